@@ -1,0 +1,127 @@
+//! User-facing problems as data: a message, the file and place it concerns, and a hint.
+//!
+//! Stages and the manifest layer return these (errors) or attach them to their output
+//! (warnings); only the CLI renders them (see `cli::report`).
+
+use std::ops::Range;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// How bad a finding is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The build goes on; the finding reaches `report.json`.
+    Warning,
+    /// The build stops.
+    Error,
+}
+
+/// A 1-based line and column in a text file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Location {
+    /// Line, from 1.
+    pub line: usize,
+    /// Column in characters, from 1.
+    pub column: usize,
+}
+
+/// One problem found in the user's input.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// Error or warning.
+    pub severity: Severity,
+    /// What is wrong, in one sentence.
+    pub message: String,
+    /// The file it concerns, as the user named it.
+    pub file: Option<PathBuf>,
+    /// Where in that file.
+    pub location: Option<Location>,
+    /// Byte range in `source` to underline.
+    pub span: Option<Range<usize>>,
+    /// The file's text, for showing the offending line.
+    pub source: Option<Arc<str>>,
+    /// What to do about it.
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    /// An error with only a message.
+    pub fn error(message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Error,
+            message: message.into(),
+            file: None,
+            location: None,
+            span: None,
+            source: None,
+            help: None,
+        }
+    }
+
+    /// A warning with only a message.
+    pub fn warning(message: impl Into<String>) -> Self {
+        Diagnostic { severity: Severity::Warning, ..Diagnostic::error(message) }
+    }
+
+    /// Names the file.
+    pub fn in_file(mut self, file: impl Into<PathBuf>) -> Self {
+        self.file = Some(file.into());
+        self
+    }
+
+    /// Points at a line (column 1).
+    pub fn at_line(mut self, line: usize) -> Self {
+        self.location = Some(Location { line, column: 1 });
+        self
+    }
+
+    /// Points at a byte span of `source`, deriving line and column.
+    pub fn at_span(mut self, source: Arc<str>, span: Range<usize>) -> Self {
+        self.location = Some(location_of(&source, span.start));
+        self.span = Some(span);
+        self.source = Some(source);
+        self
+    }
+
+    /// Adds a hint.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// `file:line:column` as far as known.
+    pub fn place(&self) -> Option<String> {
+        let file = self.file.as_ref()?.display().to_string();
+        Some(match self.location {
+            Some(l) => format!("{file}:{}:{}", l.line, l.column),
+            None => file,
+        })
+    }
+}
+
+impl std::fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self.severity {
+            Severity::Warning => "warning",
+            Severity::Error => "error",
+        };
+        match self.place() {
+            Some(place) => write!(f, "{place}: {kind}: {}", self.message)?,
+            None => write!(f, "{kind}: {}", self.message)?,
+        }
+        if let Some(help) = &self.help {
+            write!(f, "\n  help: {help}")?;
+        }
+        Ok(())
+    }
+}
+
+/// The 1-based line and column of byte `offset` in `text`.
+pub fn location_of(text: &str, offset: usize) -> Location {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary(offset)];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    Location { line, column: before[line_start..].chars().count() + 1 }
+}

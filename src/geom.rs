@@ -1,0 +1,236 @@
+//! Plane geometry shared by the stages: robust orientation tests, convex overlap, hulls, and
+//! the rotations used to fit a piece on a sheet.
+//!
+//! Everything here uses only `+ - * / sqrt`, which IEEE 754 rounds the same on every machine, and
+//! Shewchuk's adaptive predicates (the `robust` crate) where a sign decides topology. That is
+//! what makes layouts bit-identical across platforms.
+
+pub use glam::{DVec2, DVec3};
+
+/// Twice the signed area of the triangle `a b c`, exact in sign (positive: counter-clockwise in
+/// a y-up frame).
+pub fn orient(a: DVec2, b: DVec2, c: DVec2) -> f64 {
+    robust::orient2d(
+        robust::Coord { x: a.x, y: a.y },
+        robust::Coord { x: b.x, y: b.y },
+        robust::Coord { x: c.x, y: c.y },
+    )
+}
+
+/// Signed area of a simple polygon (positive: counter-clockwise in a y-up frame).
+pub fn signed_area(polygon: &[DVec2]) -> f64 {
+    let n = polygon.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let p = polygon[i];
+        let q = polygon[(i + 1) % n];
+        s += p.x * q.y - q.x * p.y;
+    }
+    s / 2.0
+}
+
+/// True when the interiors of two convex, counter-clockwise polygons share positive area.
+///
+/// Exact: two convex polygons are interior-disjoint iff one of their edges has the whole other
+/// polygon on its closed outer side, and each of those sign tests is a robust orientation.
+/// Polygons that only touch along an edge or at a point do not overlap.
+pub fn convex_interiors_overlap(p: &[DVec2], q: &[DVec2]) -> bool {
+    !(has_separating_edge(p, q) || has_separating_edge(q, p))
+}
+
+fn has_separating_edge(p: &[DVec2], q: &[DVec2]) -> bool {
+    let n = p.len();
+    (0..n).any(|i| {
+        let a = p[i];
+        let b = p[(i + 1) % n];
+        q.iter().all(|&c| orient(a, b, c) <= 0.0)
+    })
+}
+
+/// True when two convex, counter-clockwise polygons are at least `gap` apart along one of their
+/// edge normals (a sufficient test for a clearance of `gap`; conservative near corners).
+pub fn convex_separated_by(p: &[DVec2], q: &[DVec2], gap: f64) -> bool {
+    separated_along_edges(p, q, gap) || separated_along_edges(q, p, gap)
+}
+
+fn separated_along_edges(p: &[DVec2], q: &[DVec2], gap: f64) -> bool {
+    let n = p.len();
+    (0..n).any(|i| {
+        let a = p[i];
+        let b = p[(i + 1) % n];
+        let d = b - a;
+        let len = d.length();
+        if len == 0.0 {
+            return false;
+        }
+        // Outward normal of a counter-clockwise polygon's edge.
+        let normal = DVec2::new(d.y, -d.x) / len;
+        q.iter().all(|&c| (c - a).dot(normal) >= gap)
+    })
+}
+
+/// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
+pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
+    let mut pts: Vec<DVec2> = points.to_vec();
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let mut hull: Vec<DVec2> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &DVec2>> =
+            if pass == 0 { Box::new(pts.iter()) } else { Box::new(pts.iter().rev()) };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && orient(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// An exact rotation by a unit direction: `(cos, sin)` of the angle, never computed by trig.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rotation {
+    /// Cosine of the angle.
+    pub cos: f64,
+    /// Sine of the angle.
+    pub sin: f64,
+}
+
+impl Rotation {
+    /// No rotation.
+    pub const IDENTITY: Rotation = Rotation { cos: 1.0, sin: 0.0 };
+
+    /// The rotation that turns `direction` onto the +x axis.
+    pub fn aligning(direction: DVec2) -> Rotation {
+        let len = direction.length();
+        Rotation { cos: direction.x / len, sin: -direction.y / len }
+    }
+
+    /// This rotation followed by a quarter turn counter-clockwise.
+    pub fn quarter_turn(self) -> Rotation {
+        Rotation { cos: -self.sin, sin: self.cos }
+    }
+
+    /// Rotates a point about the origin.
+    pub fn apply(self, p: DVec2) -> DVec2 {
+        DVec2::new(self.cos * p.x - self.sin * p.y, self.sin * p.x + self.cos * p.y)
+    }
+}
+
+/// Axis-aligned bounding box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Smallest corner.
+    pub min: DVec2,
+    /// Largest corner.
+    pub max: DVec2,
+}
+
+impl Bounds {
+    /// Bounds of a non-empty point set.
+    pub fn of(points: impl IntoIterator<Item = DVec2>) -> Bounds {
+        let mut b = Bounds { min: DVec2::splat(f64::INFINITY), max: DVec2::splat(f64::NEG_INFINITY) };
+        for p in points {
+            b.min = b.min.min(p);
+            b.max = b.max.max(p);
+        }
+        b
+    }
+
+    /// Width and height.
+    pub fn size(&self) -> DVec2 {
+        self.max - self.min
+    }
+}
+
+/// Picks the rotation of a piece (given by its convex hull) that fits a `width` × `height` box
+/// with the smallest bounding rectangle, trying the piece's own frame and every hull edge
+/// direction (the minimum-area rectangle is always aligned with a hull edge), each also turned a
+/// quarter. Returns the rotation and the rotated bounding box, or `None` when no candidate fits.
+pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation, Bounds)> {
+    let mut best: Option<(Rotation, Bounds, f64)> = None;
+    let mut consider = |rotation: Rotation| {
+        let bounds = Bounds::of(hull.iter().map(|&p| rotation.apply(p)));
+        let size = bounds.size();
+        if size.x <= width && size.y <= height {
+            let area = size.x * size.y;
+            // Prefer smaller area; on ties keep the earlier candidate (deterministic).
+            if best.as_ref().is_none_or(|(_, _, a)| area < *a * (1.0 - 1e-12)) {
+                best = Some((rotation, bounds, area));
+            }
+        }
+    };
+    let mut candidates = vec![Rotation::IDENTITY];
+    for i in 0..hull.len() {
+        let d = hull[(i + 1) % hull.len()] - hull[i];
+        if d.length_squared() > 0.0 {
+            candidates.push(Rotation::aligning(d));
+        }
+    }
+    for r in candidates {
+        consider(r);
+        consider(r.quarter_turn());
+    }
+    best.map(|(r, b, _)| (r, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
+        vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
+    }
+
+    #[test]
+    fn touching_squares_do_not_overlap() {
+        assert!(!convex_interiors_overlap(&square(0.0, 0.0, 1.0), &square(1.0, 0.0, 1.0)));
+        assert!(!convex_interiors_overlap(&square(0.0, 0.0, 1.0), &square(1.0, 1.0, 1.0)));
+        assert!(convex_interiors_overlap(&square(0.0, 0.0, 1.0), &square(0.999, 0.5, 1.0)));
+        assert!(convex_interiors_overlap(&square(0.0, 0.0, 3.0), &square(1.0, 1.0, 1.0)));
+    }
+
+    #[test]
+    fn separation_respects_the_gap() {
+        assert!(convex_separated_by(&square(0.0, 0.0, 1.0), &square(1.5, 0.0, 1.0), 0.5));
+        assert!(!convex_separated_by(&square(0.0, 0.0, 1.0), &square(1.4, 0.0, 1.0), 0.5));
+    }
+
+    #[test]
+    fn hull_drops_interior_and_collinear_points() {
+        let pts = [
+            DVec2::new(0.0, 0.0),
+            DVec2::new(1.0, 0.0),
+            DVec2::new(2.0, 0.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(1.0, 1.0),
+            DVec2::new(0.0, 2.0),
+        ];
+        let hull = convex_hull(&pts);
+        assert_eq!(hull.len(), 4);
+        assert!(signed_area(&hull) > 0.0);
+    }
+
+    #[test]
+    fn a_diagonal_bar_is_turned_to_fit() {
+        // A 100 x 4 bar at 45 degrees has a 73.5 mm square bounding box; it fits a 110 x 10 box
+        // only when turned.
+        let d = DVec2::new(1.0, 1.0).normalize();
+        let n = DVec2::new(-d.y, d.x);
+        let bar = [DVec2::ZERO, d * 100.0, d * 100.0 + n * 4.0, n * 4.0];
+        let (rotation, bounds) = fit_rotation(&convex_hull(&bar), 110.0, 10.0).unwrap();
+        let size = bounds.size();
+        assert!((size.x - 100.0).abs() < 1e-9 && (size.y - 4.0).abs() < 1e-9, "{size:?}");
+        assert!((rotation.cos * rotation.cos + rotation.sin * rotation.sin - 1.0).abs() < 1e-12);
+        assert!(fit_rotation(&convex_hull(&bar), 90.0, 90.0).is_some());
+        assert!(fit_rotation(&convex_hull(&bar), 60.0, 60.0).is_none());
+    }
+}

@@ -1,0 +1,2 @@
+//! The `twofold` command: parses arguments, runs, maps the outcome to an exit code.
+fn main() {}

@@ -1,0 +1,127 @@
+//! The manifest (`twofold.toml`) in two layers: [`raw`] is what serde reads (and what the JSON
+//! schema is generated from); [`resolve`] validates it into a [`Project`] with defaults applied,
+//! paths absolute and units in millimetres. Stage code never sees TOML.
+
+pub mod raw;
+pub mod resolve;
+
+use std::path::PathBuf;
+
+pub use resolve::{load_manifest, resolve};
+
+/// A validated project: everything a build needs, nothing left to default.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Project {
+    /// The manifest file as the user named it (for messages).
+    pub manifest_path: PathBuf,
+    /// `[project] name`.
+    pub name: String,
+    /// Where outputs go (absolute, or relative to the working directory when the manifest path
+    /// was relative).
+    pub out_dir: PathBuf,
+    /// `[paper]`.
+    pub paper: Paper,
+    /// `[cutter]`, resolved to a full profile.
+    pub cutter: CutterProfile,
+    /// `[tags]`.
+    pub tags: Tags,
+    /// `[[model]]` entries in manifest order; names are unique.
+    pub models: Vec<ModelSpec>,
+}
+
+/// Paper and sheet settings, millimetres.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Paper {
+    /// Paper thickness.
+    pub thickness: f64,
+    /// Distance between the two layers' surfaces (defaults to the thickness; 0 turns the
+    /// thickness compensation off).
+    pub compensation: f64,
+    /// Sheet size, width × height (landscape for the named sizes).
+    pub sheet: SheetSize,
+    /// Free band at each sheet edge.
+    pub margin: f64,
+    /// Minimum distance between pieces.
+    pub spacing: f64,
+}
+
+/// A sheet's size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SheetSize {
+    /// Width in mm (x, to the right).
+    pub width: f64,
+    /// Height in mm (y, downwards on the sheet).
+    pub height: f64,
+    /// The name it was given (`"A3"`), if any.
+    pub name: Option<String>,
+}
+
+/// How the cutter is told what to do with each line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CutterProfile {
+    /// Profile name (`laser`, `drag-knife`).
+    pub name: String,
+    /// Through-cuts (strip outlines).
+    pub cut: Stroke,
+    /// Fold lines (scored by a laser, perforated by a drag knife).
+    pub fold: Stroke,
+    /// Engraved tags.
+    pub engrave: Stroke,
+    /// Fold lines drawn as dashes `[on, off]` in mm (a drag knife perforates), or solid.
+    pub fold_dash: Option<[f64; 2]>,
+}
+
+/// One operation's line style.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stroke {
+    /// `#rrggbb`.
+    pub color: String,
+    /// Stroke width in mm.
+    pub width: f64,
+}
+
+/// Identification tags on the strips.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tags {
+    /// Whether and how tags are made.
+    pub style: TagStyle,
+    /// Largest letter height in mm (smaller where the face is small).
+    pub size: f64,
+}
+
+/// `[tags] style`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TagStyle {
+    /// Tags engraved (laser) or drawn (pen) on the strips.
+    Engrave,
+    /// No tags on the strips (the assembly sheet still names them).
+    None,
+}
+
+/// Supported mesh file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeshFormat {
+    /// Wavefront OBJ.
+    Obj,
+    /// STL, ASCII or binary.
+    Stl,
+    /// glTF 2.0, JSON (`.gltf`) or binary (`.glb`).
+    Gltf,
+}
+
+/// One `[[model]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelSpec {
+    /// Unique name; prefixes nothing in strip ids (ids are unique per model).
+    pub name: String,
+    /// The mesh file, resolved against the manifest's directory.
+    pub mesh: PathBuf,
+    /// The mesh file as written in the manifest (for messages).
+    pub mesh_display: PathBuf,
+    /// File format (from the extension unless given).
+    pub format: MeshFormat,
+    /// Mesh units to millimetres.
+    pub scale: f64,
+    /// Face whose vertices seed the orange peel on closed parts (default: each part's first face).
+    pub seed_face: Option<u32>,
+}

@@ -1,0 +1,1 @@
+//! Raw manifest types (serde + schemars). TODO(helper).
