@@ -22,7 +22,9 @@
 //! The manifest is read by [`manifest`] (raw serde types, then a resolved [`manifest::Project`]).
 //! [`verify`] checks a finished layout independently of the stages that made it.
 
+pub mod cli;
 pub mod diagnostic;
+pub mod flat;
 pub mod geom;
 pub mod manifest;
 pub mod mesh;

@@ -1,1 +1,214 @@
-//! placeholder
+//! The machine-readable outputs: `layout.json` (the contract checked by
+//! `verify_layout.py` and by [`crate::verify`]) and `report.json`, as serde types with their
+//! own file format, separate from the stage types they are built from.
+//!
+//! Numbers are rounded to 1e-6 mm (a nanometre) before they are written, so the files are the
+//! same on every machine and free of float noise like `0.30000000000000004`.
+
+use serde::{Deserialize, Serialize, Serializer};
+
+/// A float written with at most six decimals.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(transparent)]
+pub struct Mm(pub f64);
+
+impl Serialize for Mm {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_f64(round6(self.0))
+    }
+}
+
+/// Rounds to six decimals; no negative zero.
+pub fn round6(x: f64) -> f64 {
+    let r = (x * 1e6).round() / 1e6;
+    if r == 0.0 { 0.0 } else { r }
+}
+
+/// `layout.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Layout {
+    /// Always `"twofold-layout"`.
+    pub format: String,
+    /// Format version, 1.
+    pub version: u32,
+    /// Always `"mm"`.
+    pub units: String,
+    /// Per model.
+    pub models: Vec<LayoutModel>,
+    /// Every sheet.
+    pub sheets: Vec<LayoutSheet>,
+}
+
+/// A model in `layout.json`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutModel {
+    /// Model name.
+    pub name: String,
+    /// Distance between the layers' surfaces, mm.
+    pub compensation: Mm,
+    /// Welded mesh vertices, mm.
+    pub vertices: Vec<[Mm; 3]>,
+    /// Faces as vertex index lists.
+    pub faces: Vec<Vec<u32>>,
+    /// Layers A and B.
+    pub layers: LayoutLayers,
+    /// Face pairs folded in neither layer.
+    pub unconnected: Vec<[u32; 2]>,
+}
+
+/// Both layers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutLayers {
+    /// Layer A.
+    #[serde(rename = "A")]
+    pub a: LayoutLayer,
+    /// Layer B.
+    #[serde(rename = "B")]
+    pub b: LayoutLayer,
+}
+
+/// One layer: its offset mesh and strips.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutLayer {
+    /// Offset mesh vertices (same indices as the model's).
+    pub vertices: Vec<[Mm; 3]>,
+    /// Strips.
+    pub strips: Vec<LayoutStrip>,
+}
+
+/// A strip.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutStrip {
+    /// Id, unique within the model (`A1`).
+    pub id: String,
+    /// Faces, sorted.
+    pub faces: Vec<u32>,
+    /// Folds as face pairs.
+    pub folds: Vec<[u32; 2]>,
+}
+
+/// A sheet.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutSheet {
+    /// `S1`.
+    pub id: String,
+    /// `"A"` or `"B"`.
+    pub layer: String,
+    /// Width, mm.
+    pub width: Mm,
+    /// Height, mm.
+    pub height: Mm,
+    /// Margin, mm.
+    pub margin: Mm,
+    /// SVG file, relative to the output directory.
+    pub svg: String,
+    /// PDF file, relative to the output directory.
+    pub pdf: String,
+    /// Pieces.
+    pub pieces: Vec<LayoutPiece>,
+}
+
+/// A placed strip.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutPiece {
+    /// Model name.
+    pub model: String,
+    /// Strip id.
+    pub strip: String,
+    /// Placed faces.
+    pub placed: Vec<LayoutFace>,
+}
+
+/// A placed face: one point per face vertex, in the face's vertex order; sheet mm, y down.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutFace {
+    /// Face index.
+    pub face: u32,
+    /// Points.
+    pub points: Vec<[Mm; 2]>,
+}
+
+/// `report.json`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// Always `"twofold-report"`.
+    pub format: &'static str,
+    /// Format version, 1.
+    pub version: u32,
+    /// Project name.
+    pub project: String,
+    /// Per model.
+    pub models: Vec<ModelReport>,
+    /// Whole build.
+    pub build: BuildReport,
+    /// Warnings, as text.
+    pub warnings: Vec<String>,
+}
+
+/// Per-model figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModelReport {
+    /// Model name.
+    pub name: String,
+    /// Faces.
+    pub faces: usize,
+    /// Welded vertices.
+    pub vertices: usize,
+    /// Connections (interior edges, dual-graph edges).
+    pub connections: usize,
+    /// Mean edge length, mm.
+    pub average_edge_length: Mm,
+    /// Paper thickness over mean edge length (the paper's 0.01 rule of thumb, 3.3).
+    pub thickness_ratio: Mm,
+    /// Strips per layer.
+    pub strips: PerLayer<usize>,
+    /// Faces in the longest strip per layer.
+    pub longest_strip: PerLayer<usize>,
+    /// Connections folded in neither layer.
+    pub unconnected: usize,
+    /// Share of connections folded in at least one layer.
+    pub coverage: Mm,
+    /// Strip selection algorithm.
+    pub algorithm: &'static str,
+}
+
+/// A value per layer.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PerLayer<T> {
+    /// Layer A.
+    #[serde(rename = "A")]
+    pub a: T,
+    /// Layer B.
+    #[serde(rename = "B")]
+    pub b: T,
+}
+
+/// Whole-build figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BuildReport {
+    /// Sheets in all.
+    pub sheets: usize,
+    /// Sheets per layer.
+    pub sheets_per_layer: PerLayer<usize>,
+    /// Sheet size, mm.
+    pub sheet_size: [Mm; 2],
+    /// Total length of cut lines, mm.
+    pub cut_length: Mm,
+    /// Total length of fold lines, mm.
+    pub fold_length: Mm,
+    /// Placed face area over total sheet area.
+    pub utilisation: Mm,
+}
+
+/// JSON text of a value: compact for the layout (large), pretty for the report (read by
+/// people); always a trailing newline.
+pub fn to_json<T: Serialize>(value: &T, pretty: bool) -> String {
+    let mut text = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    }
+    .expect("output types serialize");
+    text.push('\n');
+    text
+}

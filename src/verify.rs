@@ -1,1 +1,254 @@
-//! placeholder
+//! Independent verification of a finished [`Layout`]: it trusts nothing the stages computed and
+//! rechecks, from the layout file alone, that the strips fold back onto the surface.
+//!
+//! The same checks as `verify_layout.py`: the dual graph recomputed from the faces; per layer
+//! every face in exactly one strip, folds that are dual edges forming a tree per strip; every
+//! dual edge folded or reported unconnected; layers about `compensation` apart; every placed
+//! face isometric to its offset face, one handedness per piece, folds coinciding in 2D; faces
+//! inside the margins, not overlapping (exact predicates), pieces at least `spacing` apart; every
+//! strip placed once on a sheet of its layer. Every build runs it before writing anything.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use crate::geom::{Bounds, DVec2, DVec3, convex_interiors_overlap, convex_separated_by, signed_area};
+use crate::output::Layout;
+
+/// Absolute length tolerance, mm (as `verify_layout.py`).
+const TOL_ABS: f64 = 1e-4;
+/// Relative length tolerance.
+const TOL_REL: f64 = 1e-6;
+
+/// Checks a layout; returns every violation found (empty: the layout is right).
+pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
+    let mut errors = Vec::new();
+    let mut strip_layer: BTreeMap<(String, String), String> = BTreeMap::new();
+    let mut offsets: BTreeMap<(String, String), Vec<DVec3>> = BTreeMap::new();
+    let mut strip_faces: BTreeMap<(String, String), (Vec<u32>, Vec<[u32; 2]>)> = BTreeMap::new();
+    let mut faces_of: BTreeMap<String, Vec<Vec<u32>>> = BTreeMap::new();
+
+    for model in &layout.models {
+        let name = &model.name;
+        let nf = model.faces.len();
+        let nv = model.vertices.len();
+        if model.faces.iter().any(|f| f.len() < 3 || f.iter().any(|&v| v as usize >= nv)) {
+            errors.push(format!("{name}: a face has bad vertex indices"));
+            continue;
+        }
+        faces_of.insert(name.clone(), model.faces.clone());
+        let edges = dual_edges(&model.faces);
+        let mut covered = BTreeSet::new();
+        let mut ids = BTreeSet::new();
+        for (letter, layer) in [("A", &model.layers.a), ("B", &model.layers.b)] {
+            let points: Vec<DVec3> = layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
+            if points.len() != nv || points.iter().any(|p| !p.is_finite()) {
+                errors.push(format!("{name}/{letter}: offset mesh has {} vertices, model has {nv}", points.len()));
+                continue;
+            }
+            offsets.insert((name.clone(), letter.to_string()), points);
+            let mut seen = vec![0u32; nf];
+            let mut dsu = crate::stage::strips::Dsu::new(nf);
+            for strip in &layer.strips {
+                if !ids.insert(strip.id.clone()) {
+                    errors.push(format!("{name}: strip id {} is used twice", strip.id));
+                }
+                strip_layer.insert((name.clone(), strip.id.clone()), letter.to_string());
+                strip_faces.insert((name.clone(), strip.id.clone()), (strip.faces.clone(), strip.folds.clone()));
+                let inside: BTreeSet<u32> = strip.faces.iter().copied().collect();
+                for &f in &strip.faces {
+                    match seen.get_mut(f as usize) {
+                        Some(s) => *s += 1,
+                        None => errors.push(format!("{name}/{}: face {f} out of range", strip.id)),
+                    }
+                }
+                for &[a, b] in &strip.folds {
+                    let e = (a.min(b), a.max(b));
+                    if !edges.contains(&e) {
+                        errors.push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
+                        continue;
+                    }
+                    if !inside.contains(&a) || !inside.contains(&b) {
+                        errors.push(format!("{name}/{}: fold {a}-{b} leaves the strip", strip.id));
+                    }
+                    if !dsu.union(a as usize, b as usize) {
+                        errors.push(format!("{name}/{}: folds form a cycle at {a}-{b}", strip.id));
+                    }
+                    covered.insert(e);
+                }
+                if strip.folds.len() + 1 != strip.faces.len() {
+                    errors.push(format!("{name}/{}: {} folds do not connect {} faces", strip.id, strip.folds.len(), strip.faces.len()));
+                }
+            }
+            if let Some(f) = seen.iter().position(|&k| k != 1) {
+                errors.push(format!("{name}/{letter}: face {f} appears in {} strips", seen[f]));
+            }
+        }
+        let unconnected: BTreeSet<(u32, u32)> =
+            model.unconnected.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
+        if unconnected.intersection(&covered).next().is_some() {
+            errors.push(format!("{name}: an edge reported unconnected is folded"));
+        }
+        let missing = edges.iter().filter(|e| !covered.contains(e) && !unconnected.contains(e)).count();
+        if missing > 0 {
+            errors.push(format!("{name}: {missing} dual edges neither folded nor reported unconnected"));
+        }
+        if let (Some(a), Some(b)) =
+            (offsets.get(&(name.clone(), "A".into())), offsets.get(&(name.clone(), "B".into())))
+        {
+            let mean = a.iter().zip(b).map(|(p, q)| p.distance(*q)).sum::<f64>() / nv.max(1) as f64;
+            let c = model.compensation.0;
+            if (c > 0.0 && !(0.5 * c..=2.0 * c).contains(&mean)) || (c == 0.0 && mean > 1e-6) {
+                errors.push(format!("{name}: layers are {mean:.4} mm apart on average, compensation is {c} mm"));
+            }
+        }
+    }
+
+    let mut placed: BTreeMap<(String, String), usize> = BTreeMap::new();
+    for sheet in &layout.sheets {
+        let (w, h, m) = (sheet.width.0, sheet.height.0, sheet.margin.0);
+        let mut polygons: Vec<(usize, Vec<DVec2>)> = Vec::new();
+        for (pi, piece) in sheet.pieces.iter().enumerate() {
+            let key = (piece.model.clone(), piece.strip.clone());
+            *placed.entry(key.clone()).or_default() += 1;
+            if strip_layer.get(&key) != Some(&sheet.layer) {
+                errors.push(format!("sheet {}: strip {}/{} is not of layer {}", sheet.id, piece.model, piece.strip, sheet.layer));
+                continue;
+            }
+            let (Some(points3), Some(faces)) =
+                (offsets.get(&(piece.model.clone(), sheet.layer.clone())), faces_of.get(&piece.model))
+            else {
+                continue;
+            };
+            let mut handedness = None;
+            let mut at: BTreeMap<(u32, u32), DVec2> = BTreeMap::new();
+            for pf in &piece.placed {
+                let Some(fv) = faces.get(pf.face as usize) else {
+                    errors.push(format!("{}/{}: face {} out of range", piece.model, piece.strip, pf.face));
+                    continue;
+                };
+                let pts: Vec<DVec2> = pf.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+                if pts.len() != fv.len() || pts.iter().any(|p| !p.is_finite()) {
+                    errors.push(format!("{}/{}: face {} has bad points", piece.model, piece.strip, pf.face));
+                    continue;
+                }
+                for i in 0..fv.len() {
+                    for j in i + 1..fv.len() {
+                        let d3 = points3[fv[i] as usize].distance(points3[fv[j] as usize]);
+                        let d2 = pts[i].distance(pts[j]);
+                        if (d3 - d2).abs() > TOL_ABS + TOL_REL * d3 {
+                            errors.push(format!("{}/{}: face {} is not isometric ({d2:.6} vs {d3:.6} mm)", piece.model, piece.strip, pf.face));
+                        }
+                    }
+                }
+                let sign = signed_area(&pts) > 0.0;
+                if *handedness.get_or_insert(sign) != sign {
+                    errors.push(format!("{}/{}: face {} is mirrored against its piece", piece.model, piece.strip, pf.face));
+                }
+                if pts.iter().any(|p| p.x < m - TOL_ABS || p.y < m - TOL_ABS || p.x > w - m + TOL_ABS || p.y > h - m + TOL_ABS) {
+                    errors.push(format!("sheet {}: {}/{} face {} leaves the printable area", sheet.id, piece.model, piece.strip, pf.face));
+                }
+                for (i, &v) in fv.iter().enumerate() {
+                    at.insert((pf.face, v), pts[i]);
+                }
+                polygons.push((pi, pts));
+            }
+            if let Some((sfaces, folds)) = strip_faces.get(&key) {
+                let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
+                if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(sfaces.iter()) {
+                    errors.push(format!("{}/{}: placed faces differ from the strip's faces", piece.model, piece.strip));
+                }
+                for &[a, b] in folds {
+                    for &v in &faces[a as usize] {
+                        if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
+                            && p.distance(*q) > TOL_ABS * 10.0
+                        {
+                            errors.push(format!("{}/{}: fold {a}-{b} is torn apart", piece.model, piece.strip));
+                        }
+                    }
+                }
+            }
+        }
+        check_sheet_overlaps(&sheet.id, &polygons, spacing, &mut errors);
+    }
+    for (key, _) in strip_layer {
+        let n = placed.get(&key).copied().unwrap_or(0);
+        if n != 1 {
+            errors.push(format!("strip {}/{} placed {n} times", key.0, key.1));
+        }
+    }
+    errors
+}
+
+fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
+    let mut owners: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
+    for (f, fv) in faces.iter().enumerate() {
+        for i in 0..fv.len() {
+            let (a, b) = (fv[i], fv[(i + 1) % fv.len()]);
+            owners.entry((a.min(b), a.max(b))).or_default().push(f as u32);
+        }
+    }
+    owners
+        .values()
+        .filter(|fs| fs.len() == 2 && fs[0] != fs[1])
+        .map(|fs| (fs[0].min(fs[1]), fs[0].max(fs[1])))
+        .collect()
+}
+
+/// Faces on one sheet must not overlap; faces of different pieces must keep `spacing`.
+fn check_sheet_overlaps(sheet: &str, polygons: &[(usize, Vec<DVec2>)], spacing: f64, errors: &mut Vec<String>) {
+    // Counter-clockwise copies for the convex tests (sheet faces are clockwise, y down).
+    let ccw: Vec<Vec<DVec2>> = polygons
+        .iter()
+        .map(|(_, p)| if signed_area(p) < 0.0 { p.iter().rev().copied().collect() } else { p.clone() })
+        .collect();
+    let boxes: Vec<Bounds> = ccw.iter().map(|p| Bounds::of(p.iter().copied())).collect();
+    let mut order: Vec<usize> = (0..ccw.len()).collect();
+    order.sort_by(|&i, &j| boxes[i].min.x.total_cmp(&boxes[j].min.x).then(i.cmp(&j)));
+    let reach = spacing.max(0.0);
+    let mut open: Vec<usize> = Vec::new();
+    let mut found = 0;
+    for &i in &order {
+        open.retain(|&j| boxes[j].max.x + reach > boxes[i].min.x);
+        for &j in &open {
+            if boxes[j].max.y + reach <= boxes[i].min.y || boxes[i].max.y + reach <= boxes[j].min.y {
+                continue;
+            }
+            let different_pieces = polygons[i].0 != polygons[j].0;
+            let bad = if convex_interiors_overlap(&ccw[i], &ccw[j]) {
+                Some("overlap")
+            } else if different_pieces
+                && spacing > 0.0
+                && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
+                && polygon_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
+            {
+                Some("are closer than the spacing")
+            } else {
+                None
+            };
+            if let Some(what) = bad {
+                found += 1;
+                if found <= 5 {
+                    errors.push(format!("sheet {sheet}: faces of pieces {} and {} {what}", polygons[i].0, polygons[j].0));
+                }
+            }
+        }
+        open.push(i);
+    }
+}
+
+/// Distance between two disjoint polygons' boundaries.
+fn polygon_distance(p: &[DVec2], q: &[DVec2]) -> f64 {
+    let segment_distance = |x: DVec2, a: DVec2, b: DVec2| {
+        let d = b - a;
+        let t = if d.length_squared() == 0.0 { 0.0 } else { ((x - a).dot(d) / d.length_squared()).clamp(0.0, 1.0) };
+        x.distance(a + d * t)
+    };
+    let mut best = f64::INFINITY;
+    for (s, t) in [(p, q), (q, p)] {
+        for &x in s {
+            for i in 0..t.len() {
+                best = best.min(segment_distance(x, t[i], t[(i + 1) % t.len()]));
+            }
+        }
+    }
+    best
+}

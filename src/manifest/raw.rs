@@ -1,1 +1,4 @@
-//! Raw manifest types (serde + schemars). TODO(helper).
+//! Raw manifest types (temporary stub until the manifest layer lands).
+/// The manifest.
+#[derive(schemars::JsonSchema, serde::Deserialize)]
+pub struct Manifest {}

@@ -1,1 +1,340 @@
-//! placeholder
+//! The pipeline driver: the only code that knows the order of the stages. It reads input files
+//! through the recording [`files::Files`] seam, runs every stage, checks the result with
+//! [`crate::verify`], and hands back the output files in memory; [`write`] puts them on disk.
+
+pub mod files;
+pub mod write;
+
+use std::path::PathBuf;
+
+use crate::diagnostic::Diagnostic;
+use crate::manifest::Project;
+use crate::mesh::{FaceId, Mesh};
+use crate::output::{self, Layout, Mm, Report};
+use crate::stage::assembly::{self, AssemblyPlan};
+use crate::stage::dual::{self, DualGraph};
+use crate::stage::load::{self, LoadOptions};
+use crate::stage::nest::{self, NestItem, NestOptions, Nesting};
+use crate::stage::offset::{self, OffsetMeshes, OffsetOptions};
+use crate::stage::strips::{self, StripOptions, StripSets};
+use crate::stage::unfold::{self, Nets};
+use crate::stage::{Layer, render};
+pub use files::Files;
+
+/// One model carried through the per-model stages.
+#[derive(Clone, Debug)]
+pub struct ModelBuild {
+    /// Model name.
+    pub name: String,
+    /// The validated mesh.
+    pub mesh: Mesh,
+    /// G_C.
+    pub dual: DualGraph,
+    /// G_A and G_B.
+    pub strips: StripSets,
+    /// Offset meshes.
+    pub offsets: OffsetMeshes,
+    /// Nets, parallel to the strips.
+    pub nets: Nets,
+    /// Tag text per layer and strip.
+    pub labels: [Vec<String>; 2],
+}
+
+/// An output file, path relative to the output directory.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OutputFile {
+    /// Relative path (`sheets/S1-A.svg`).
+    pub path: PathBuf,
+    /// Contents.
+    pub bytes: Vec<u8>,
+}
+
+/// A finished build, not yet written.
+#[derive(Clone, Debug)]
+pub struct Build {
+    /// Per model.
+    pub models: Vec<ModelBuild>,
+    /// Sheets.
+    pub nesting: Nesting,
+    /// The assembly plan.
+    pub plan: AssemblyPlan,
+    /// `layout.json` as data.
+    pub layout: Layout,
+    /// `report.json` as data.
+    pub report: Report,
+    /// Every output file.
+    pub outputs: Vec<OutputFile>,
+    /// Warnings from every stage, with the files they concern.
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Why a build stopped.
+#[derive(Debug)]
+pub enum BuildError {
+    /// The user's input is wrong (exit code 1).
+    Input(Vec<Diagnostic>),
+    /// twofold's own self-check failed: a bug (exit code 3).
+    Internal(String),
+}
+
+impl From<Diagnostic> for BuildError {
+    fn from(d: Diagnostic) -> Self {
+        BuildError::Input(vec![d])
+    }
+}
+
+/// Stage names reported to a progress callback.
+pub type Progress<'a> = &'a dyn Fn(&str);
+
+/// Runs the whole pipeline for a project.
+pub fn build(project: &Project, files: &Files, progress: Progress<'_>) -> Result<Build, BuildError> {
+    let mut warnings = Vec::new();
+    let mut models = Vec::with_capacity(project.models.len());
+    let several = project.models.len() > 1;
+    for spec in &project.models {
+        progress(&format!("loading {}", spec.name));
+        let bytes = files.read(&spec.mesh).map_err(|e| {
+            Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
+                .in_file(&spec.mesh_display)
+        })?;
+        let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
+        let resources = |uri: &str| files.read(&base.join(uri));
+        let loaded = load::load(&bytes, &resources, &LoadOptions { format: spec.format, scale: spec.scale })
+            .map_err(|d| d.in_file(&spec.mesh_display))?;
+        warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
+        let mesh = loaded.mesh;
+
+        progress(&format!("selecting strips of {}", spec.name));
+        let dual = dual::dual_graph(&mesh);
+        let seed_face = match spec.seed_face {
+            Some(f) if f as usize >= mesh.face_count() => {
+                return Err(Diagnostic::error(format!(
+                    "seed_face {f} of model `{}` does not exist: the mesh has {} faces",
+                    spec.name,
+                    mesh.face_count()
+                ))
+                .in_file(&project.manifest_path)
+                .into());
+            }
+            other => other.map(FaceId),
+        };
+        let strip_options = StripOptions {
+            printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
+            printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
+            seed_face,
+        };
+        let strips = strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
+        warnings.extend(strips.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
+
+        progress(&format!("unfolding {}", spec.name));
+        let offsets = offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
+        warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
+        let nets = unfold::unfold(&mesh, &dual, &strips, &offsets).map_err(|d| d.in_file(&spec.mesh_display))?;
+        let labels = Layer::BOTH.map(|layer| {
+            (1..=strips.layer(layer).len())
+                .map(|k| {
+                    let id = format!("{}{k}", layer.letter());
+                    if several { format!("{} {id}", spec.name) } else { id }
+                })
+                .collect()
+        });
+        models.push(ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels });
+    }
+
+    progress("nesting");
+    let items: Vec<NestItem<'_>> = models
+        .iter()
+        .enumerate()
+        .flat_map(|(m, model)| {
+            Layer::BOTH.into_iter().flat_map(move |layer| {
+                model.nets.layers[layer.index()].iter().enumerate().map(move |(k, net)| NestItem {
+                    model: m,
+                    layer,
+                    strip: k,
+                    label: &model.labels[layer.index()][k],
+                    net,
+                })
+            })
+        })
+        .collect();
+    let paper = &project.paper;
+    let nesting = nest::nest(
+        &items,
+        &NestOptions {
+            width: paper.sheet.width,
+            height: paper.sheet.height,
+            margin: paper.margin,
+            spacing: paper.spacing,
+        },
+    )?;
+
+    progress("rendering");
+    let inputs: Vec<assembly::ModelInput<'_>> = models
+        .iter()
+        .map(|m| assembly::ModelInput {
+            name: &m.name,
+            mesh: &m.mesh,
+            dual: &m.dual,
+            strips: &m.strips,
+            labels: [&m.labels[0], &m.labels[1]],
+        })
+        .collect();
+    let plan = assembly::plan(&project.name, &inputs);
+    let layout = layout(&models, &nesting);
+    let problems = crate::verify::check_layout(&layout, paper.spacing);
+    if !problems.is_empty() {
+        return Err(BuildError::Internal(format!(
+            "the finished layout failed twofold's own check (a bug, please report it):\n  {}",
+            problems.join("\n  ")
+        )));
+    }
+    let report = report(project, &models, &nesting, &warnings);
+
+    let mut outputs = Vec::new();
+    for sheet in &nesting.sheets {
+        let stem = sheet.file_stem();
+        outputs.push(OutputFile {
+            path: PathBuf::from(format!("sheets/{stem}.svg")),
+            bytes: render::sheet_svg(sheet, &project.cutter, &project.tags).into_bytes(),
+        });
+        outputs.push(OutputFile {
+            path: PathBuf::from(format!("sheets/{stem}.pdf")),
+            bytes: render::sheet_pdf(sheet, &project.cutter, &project.tags),
+        });
+    }
+    outputs.push(OutputFile { path: "assembly.svg".into(), bytes: render::assembly_svg(&plan).into_bytes() });
+    outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: render::assembly_pdf(&plan) });
+    outputs.push(OutputFile { path: "layout.json".into(), bytes: output::to_json(&layout, false).into_bytes() });
+    outputs.push(OutputFile { path: "report.json".into(), bytes: output::to_json(&report, true).into_bytes() });
+    Ok(Build { models, nesting, plan, layout, report, outputs, warnings })
+}
+
+fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
+    [Mm(p.x), Mm(p.y), Mm(p.z)]
+}
+
+/// `layout.json` from the build.
+fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
+    use output::{LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip};
+    let layer_of = |m: &ModelBuild, layer: Layer| LayoutLayer {
+        vertices: m.offsets.layers[layer.index()].iter().map(|&p| mm3(p)).collect(),
+        strips: m
+            .strips
+            .layer(layer)
+            .iter()
+            .enumerate()
+            .map(|(k, s)| LayoutStrip {
+                id: format!("{}{}", layer.letter(), k + 1),
+                faces: s.faces.iter().map(|f| f.0).collect(),
+                folds: s.folds.iter().map(|&c| m.dual.connection(c).faces.map(|f| f.0)).collect(),
+            })
+            .collect(),
+    };
+    Layout {
+        format: "twofold-layout".into(),
+        version: 1,
+        units: "mm".into(),
+        models: models
+            .iter()
+            .map(|m| LayoutModel {
+                name: m.name.clone(),
+                compensation: Mm(m.offsets.compensation),
+                vertices: m.mesh.vertices().iter().map(|&p| mm3(p)).collect(),
+                faces: m.mesh.face_lists(),
+                layers: LayoutLayers { a: layer_of(m, Layer::A), b: layer_of(m, Layer::B) },
+                unconnected: m
+                    .strips
+                    .unconnected
+                    .iter()
+                    .map(|&c| m.dual.connection(c).faces.map(|f| f.0))
+                    .collect(),
+            })
+            .collect(),
+        sheets: nesting
+            .sheets
+            .iter()
+            .map(|sheet| LayoutSheet {
+                id: sheet.id(),
+                layer: sheet.layer.letter().into(),
+                width: Mm(sheet.width),
+                height: Mm(sheet.height),
+                margin: Mm(sheet.margin),
+                svg: format!("sheets/{}.svg", sheet.file_stem()),
+                pdf: format!("sheets/{}.pdf", sheet.file_stem()),
+                pieces: sheet
+                    .pieces
+                    .iter()
+                    .map(|p| LayoutPiece {
+                        model: models[p.model].name.clone(),
+                        strip: format!("{}{}", sheet.layer.letter(), p.strip + 1),
+                        placed: p
+                            .faces
+                            .iter()
+                            .map(|f| LayoutFace {
+                                face: f.face.0,
+                                points: f.points.iter().map(|q| [Mm(q.x), Mm(q.y)]).collect(),
+                            })
+                            .collect(),
+                    })
+                    .collect(),
+            })
+            .collect(),
+    }
+}
+
+/// `report.json` from the build.
+fn report(project: &Project, models: &[ModelBuild], nesting: &Nesting, warnings: &[Diagnostic]) -> Report {
+    use output::{BuildReport, ModelReport, PerLayer};
+    let length = |segments: &mut dyn Iterator<Item = &[crate::geom::DVec2; 2]>| -> f64 {
+        segments.map(|s| s[0].distance(s[1])).sum()
+    };
+    let pieces = || nesting.sheets.iter().flat_map(|s| &s.pieces);
+    let cut_length = length(&mut pieces().flat_map(|p| &p.cuts));
+    let fold_length = length(&mut pieces().flat_map(|p| &p.folds));
+    let face_area: f64 = pieces()
+        .flat_map(|p| &p.faces)
+        .map(|f| crate::geom::signed_area(&f.points).abs())
+        .sum();
+    let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
+    let count = |layer: Layer| nesting.sheets.iter().filter(|s| s.layer == layer).count();
+    Report {
+        format: "twofold-report",
+        version: 1,
+        project: project.name.clone(),
+        models: models
+            .iter()
+            .map(|m| {
+                let connections = m.dual.connections.len();
+                let unconnected = m.strips.unconnected.len();
+                let edge = m.mesh.average_edge_length();
+                let longest = |layer: Layer| m.strips.layer(layer).iter().map(|s| s.faces.len()).max().unwrap_or(0);
+                ModelReport {
+                    name: m.name.clone(),
+                    faces: m.mesh.face_count(),
+                    vertices: m.mesh.vertex_count(),
+                    connections,
+                    average_edge_length: Mm(edge),
+                    thickness_ratio: Mm(if edge > 0.0 { project.paper.thickness / edge } else { 0.0 }),
+                    strips: PerLayer { a: m.strips.layers[0].len(), b: m.strips.layers[1].len() },
+                    longest_strip: PerLayer { a: longest(Layer::A), b: longest(Layer::B) },
+                    unconnected,
+                    coverage: Mm(if connections == 0 {
+                        1.0
+                    } else {
+                        (connections - unconnected) as f64 / connections as f64
+                    }),
+                    algorithm: "paper",
+                }
+            })
+            .collect(),
+        build: BuildReport {
+            sheets: nesting.sheets.len(),
+            sheets_per_layer: PerLayer { a: count(Layer::A), b: count(Layer::B) },
+            sheet_size: [Mm(project.paper.sheet.width), Mm(project.paper.sheet.height)],
+            cut_length: Mm(cut_length),
+            fold_length: Mm(fold_length),
+            utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
+        },
+        warnings: warnings.iter().map(|w| w.to_string()).collect(),
+    }
+}

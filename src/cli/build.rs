@@ -1,0 +1,104 @@
+//! `twofold build`: reads the manifest, runs the pipeline with a progress indicator, writes
+//! the outputs (only when everything succeeded) and prints a summary.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::manifest::{self, Project};
+use crate::pipeline::{self, Build, BuildError, Files};
+
+/// The result of running the pipeline from a manifest path.
+pub(super) enum BuildOutcome {
+    /// Built in memory.
+    Built { project: Box<Project>, build: Box<Build> },
+    /// Failed; the problem was printed; the exit code.
+    Failed(u8),
+}
+
+/// Reads and resolves the manifest and runs the pipeline, printing problems as they come.
+pub(super) fn run_pipeline(manifest_path: &Path, out: Option<&Path>, progress: bool) -> BuildOutcome {
+    let files = Files::new();
+    let text = match files.read(manifest_path) {
+        Ok(bytes) => match String::from_utf8(bytes) {
+            Ok(text) => text,
+            Err(_) => {
+                eprintln!("{}: error: the manifest is not UTF-8 text", manifest_path.display());
+                return BuildOutcome::Failed(super::EXIT_INPUT);
+            }
+        },
+        Err(e) => {
+            eprintln!("{}: error: cannot read the manifest: {e}", manifest_path.display());
+            return BuildOutcome::Failed(super::EXIT_USAGE_OR_IO);
+        }
+    };
+    let mut project = match manifest::load_manifest(manifest_path, &text) {
+        Ok(project) => project,
+        Err(problems) => {
+            for p in &problems {
+                super::report::eprint(p);
+            }
+            return BuildOutcome::Failed(super::EXIT_INPUT);
+        }
+    };
+    if let Some(out) = out {
+        project.out_dir = out.to_path_buf();
+    }
+    let bar = if progress { ProgressBar::new_spinner() } else { ProgressBar::hidden() };
+    bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+    bar.enable_steady_tick(Duration::from_millis(120));
+    let result = pipeline::build(&project, &files, &|stage| bar.set_message(stage.to_string()));
+    bar.finish_and_clear();
+    match result {
+        Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
+        Err(BuildError::Input(problems)) => {
+            for p in &problems {
+                super::report::eprint(p);
+            }
+            BuildOutcome::Failed(super::EXIT_INPUT)
+        }
+        Err(BuildError::Internal(message)) => {
+            eprintln!("internal error: {message}");
+            BuildOutcome::Failed(super::EXIT_INTERNAL)
+        }
+    }
+}
+
+pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool) -> u8 {
+    let started = Instant::now();
+    let (project, build) = match run_pipeline(manifest_path, out, !quiet) {
+        BuildOutcome::Built { project, build } => (project, build),
+        BuildOutcome::Failed(code) => return code,
+    };
+    if let Err(e) = pipeline::write::write_outputs(&project.out_dir, &build.outputs) {
+        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
+        return super::EXIT_USAGE_OR_IO;
+    }
+    if !quiet {
+        for w in &build.warnings {
+            super::report::eprint(w);
+        }
+        for m in &build.report.models {
+            eprintln!(
+                "{}: {} faces, strips A {} / B {}, coverage {:.1} % ({} unconnected)",
+                m.name,
+                m.faces,
+                m.strips.a,
+                m.strips.b,
+                m.coverage.0 * 100.0,
+                m.unconnected
+            );
+        }
+        let b = &build.report.build;
+        eprintln!(
+            "built {} sheet(s) (A {}, B {}) in {} ms → {}",
+            b.sheets,
+            b.sheets_per_layer.a,
+            b.sheets_per_layer.b,
+            started.elapsed().as_millis(),
+            project.out_dir.display()
+        );
+    }
+    super::EXIT_OK
+}

@@ -1,0 +1,19 @@
+//! `twofold check`: validates the manifest and runs the build in memory, writing nothing.
+
+use std::path::Path;
+
+use super::build::{BuildOutcome, run_pipeline};
+
+pub(super) fn run(manifest: &Path) -> u8 {
+    match run_pipeline(manifest, None, false) {
+        BuildOutcome::Built { build, .. } => {
+            for w in &build.warnings {
+                super::report::eprint(w);
+            }
+            let sheets = build.nesting.sheets.len();
+            eprintln!("ok: {} model(s), {sheets} sheet(s) would be written", build.models.len());
+            super::EXIT_OK
+        }
+        BuildOutcome::Failed(code) => code,
+    }
+}

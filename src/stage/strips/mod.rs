@@ -1,0 +1,333 @@
+//! Stage 2, `strips`: the two strip sets G_A and G_B, by the paper's algorithm for arbitrary
+//! topology (3.2.2), every strip free of self-overlap and fitting the sheet.
+//!
+//! 1. Orange peel: breadth-first levels ("rings") of mesh *vertices* from the boundary, or from
+//!    a seed face's vertices on a closed part (Taubin and Rossignac); a face's ring is the lowest
+//!    level of its vertices; a connection weighs 0 inside a ring and 1 across.
+//! 2. G_A: Kruskal over the weight-0 connections, each union accepted only when the joined strip
+//!    still unfolds without overlap and fits the sheet (the paper's "unfold and split invalid
+//!    chains", done as the tree grows, so a strip is split exactly where it stops being valid).
+//! 3. G_B: the same over E_C \ E_A, then each connection of E_A added back when it joins two
+//!    different trees of G_B and the joined strip passes the same checks.
+//! 4. Repair: a connection still folded by neither layer is offered to A, then to B, under the
+//!    same rule, so strips split for the sheet lose as little coverage as possible.
+//!
+//! What remains folded in neither layer is reported as unconnected.
+
+mod patch;
+
+use crate::diagnostic::Diagnostic;
+use crate::mesh::{FaceId, Mesh};
+use crate::stage::Layer;
+use crate::stage::dual::{ConnectionId, DualGraph};
+use patch::{PatchRules, Patches};
+
+/// Bump when the selection changes for the same inputs (cache keys, issue 4).
+pub const VERSION: u32 = 1;
+
+/// The sheet's printable area may shrink by this fraction when the nets are made from the
+/// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
+/// fitted into the printable area reduced by it (plus [`FIT_SLACK_MM`]).
+pub const FIT_SLACK: f64 = 0.02;
+/// Absolute part of the sheet-fit slack, mm.
+pub const FIT_SLACK_MM: f64 = 1.0;
+/// Faces of one strip that share no mesh vertex stay this far apart in the trial unfolding, mm,
+/// so the thickness offset cannot make them overlap.
+pub const CLEARANCE_MM: f64 = 0.05;
+
+/// What strip selection reads from the project.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StripOptions {
+    /// Printable width of a sheet (sheet width minus both margins), mm.
+    pub printable_width: f64,
+    /// Printable height of a sheet, mm.
+    pub printable_height: f64,
+    /// Face whose vertices seed the orange peel on closed parts.
+    pub seed_face: Option<FaceId>,
+}
+
+/// One strip: a tree of faces in the dual graph.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Strip {
+    /// Its faces, sorted.
+    pub faces: Vec<FaceId>,
+    /// The connections it folds (tree edges), sorted.
+    pub folds: Vec<ConnectionId>,
+}
+
+/// The two strip sets of one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StripSets {
+    /// Strips of layer A and of layer B, each ordered by smallest face; strip `k` of layer A has
+    /// id `A{k+1}`.
+    pub layers: [Vec<Strip>; 2],
+    /// Connections folded in neither layer, sorted.
+    pub unconnected: Vec<ConnectionId>,
+    /// Non-fatal findings (unconnected connections).
+    pub warnings: Vec<Diagnostic>,
+}
+
+impl StripSets {
+    /// The strips of one layer.
+    pub fn layer(&self, layer: Layer) -> &[Strip] {
+        &self.layers[layer.index()]
+    }
+}
+
+/// Selects both strip sets. Fails only when a single face does not fit the sheet.
+pub fn select(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+) -> Result<StripSets, Diagnostic> {
+    let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
+    let rules = PatchRules {
+        width: shrink(options.printable_width),
+        height: shrink(options.printable_height),
+        clearance: CLEARANCE_MM,
+        cell: (2.0 * mesh.average_edge_length()).max(1e-3),
+    };
+    let singletons = |mesh| {
+        Patches::singletons(mesh, dual, rules).map_err(|(face, size)| {
+            Diagnostic::error(format!(
+                "face {} ({:.1} × {:.1} mm) is larger than the sheet's printable area",
+                face.0, size.x, size.y
+            ))
+            .with_help("use a larger sheet, smaller margins, or a smaller `scale`")
+        })
+    };
+
+    let rings = face_rings(mesh, dual, options.seed_face);
+    let n = dual.connections.len();
+    let mut folded = [vec![false; n], vec![false; n]];
+
+    // G_A: Kruskal over the weight-0 (same ring) connections.
+    let mut a = singletons(mesh)?;
+    for (id, connection) in dual.connections.iter().enumerate() {
+        let [f, g] = connection.faces;
+        if rings[f.index()] == rings[g.index()] && a.try_join(ConnectionId(id as u32)) {
+            folded[0][id] = true;
+        }
+    }
+
+    // G_B: E_C \ E_A, then E_A added back one by one.
+    let mut b = singletons(mesh)?;
+    for pass_folded_in_a in [false, true] {
+        for id in 0..n {
+            if folded[0][id] == pass_folded_in_a && b.try_join(ConnectionId(id as u32)) {
+                folded[1][id] = true;
+            }
+        }
+    }
+
+    // Repair: what neither layer folds, offered to A, then to B.
+    for id in 0..n {
+        if !folded[0][id] && !folded[1][id] {
+            let c = ConnectionId(id as u32);
+            if a.try_join(c) {
+                folded[0][id] = true;
+            } else if b.try_join(c) {
+                folded[1][id] = true;
+            }
+        }
+    }
+
+    let layers = [strips_of(&a, dual, &folded[0]), strips_of(&b, dual, &folded[1])];
+    let unconnected: Vec<ConnectionId> =
+        (0..n).filter(|&id| !folded[0][id] && !folded[1][id]).map(|id| ConnectionId(id as u32)).collect();
+    let mut warnings = Vec::new();
+    if !unconnected.is_empty() {
+        warnings.push(
+            Diagnostic::warning(format!(
+                "{} of {} connections are folded in neither layer; glue them by hand",
+                unconnected.len(),
+                n
+            ))
+            .with_help("the assembly sheet marks them; a larger sheet can help"),
+        );
+    }
+    let sets = StripSets { layers, unconnected, warnings };
+    debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
+    Ok(sets)
+}
+
+fn strips_of(patches: &Patches<'_>, dual: &DualGraph, folded: &[bool]) -> Vec<Strip> {
+    let groups = patches.groups();
+    let mut index_of_owner = std::collections::BTreeMap::new();
+    for (k, group) in groups.iter().enumerate() {
+        index_of_owner.insert(patches.owner(group[0]), k);
+    }
+    let mut strips: Vec<Strip> =
+        groups.into_iter().map(|faces| Strip { faces, folds: Vec::new() }).collect();
+    for (id, connection) in dual.connections.iter().enumerate() {
+        if folded[id] {
+            let k = index_of_owner[&patches.owner(connection.faces[0])];
+            strips[k].folds.push(ConnectionId(id as u32));
+        }
+    }
+    strips
+}
+
+/// Orange-peel rings: per face, the lowest breadth-first level of its vertices, counted from the
+/// boundary vertices of its part, or from a seed face's vertices when the part is closed.
+fn face_rings(mesh: &Mesh, dual: &DualGraph, seed_face: Option<FaceId>) -> Vec<u32> {
+    let nv = mesh.vertex_count();
+    // Vertex adjacency (CSR) from face edges.
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    for f in mesh.face_ids() {
+        let face = mesh.face(f);
+        for (i, &a) in face.iter().enumerate() {
+            let b = face[(i + 1) % face.len()];
+            pairs.push((a.0, b.0));
+            pairs.push((b.0, a.0));
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    let mut start = vec![0usize; nv + 1];
+    for &(a, _) in &pairs {
+        start[a as usize + 1] += 1;
+    }
+    for k in 0..nv {
+        start[k + 1] += start[k];
+    }
+
+    // Parts: faces joined by connections.
+    let mut part = Dsu::new(mesh.face_count());
+    for c in &dual.connections {
+        part.union(c.faces[0].index(), c.faces[1].index());
+    }
+    let mut level = vec![u32::MAX; nv];
+    let mut queue = std::collections::VecDeque::new();
+    let mut part_has_boundary = vec![false; mesh.face_count()];
+    for f in mesh.face_ids() {
+        let face = mesh.face(f);
+        for (i, &a) in face.iter().enumerate() {
+            let b = face[(i + 1) % face.len()];
+            let interior = dual.connections_of(f).iter().any(|&c| {
+                let e = dual.connection(c).edge;
+                (e[0] == a && e[1] == b) || (e[0] == b && e[1] == a)
+            });
+            if !interior {
+                part_has_boundary[part.find(f.index())] = true;
+                for v in [a, b] {
+                    if level[v.index()] == u32::MAX {
+                        level[v.index()] = 0;
+                        queue.push_back(v.0);
+                    }
+                }
+            }
+        }
+    }
+    // Closed parts: seed at the chosen face if it lies in the part, else the part's first face.
+    let mut seeded = vec![false; mesh.face_count()];
+    let chosen = seed_face.filter(|f| f.index() < mesh.face_count());
+    let mut seeds: Vec<FaceId> = chosen.into_iter().collect();
+    seeds.extend(mesh.face_ids());
+    for f in seeds {
+        let root = part.find(f.index());
+        if part_has_boundary[root] || seeded[root] {
+            continue;
+        }
+        seeded[root] = true;
+        for &v in mesh.face(f) {
+            if level[v.index()] == u32::MAX {
+                level[v.index()] = 0;
+                queue.push_back(v.0);
+            }
+        }
+    }
+    while let Some(v) = queue.pop_front() {
+        let next = level[v as usize] + 1;
+        for &(_, w) in &pairs[start[v as usize]..start[v as usize + 1]] {
+            if level[w as usize] == u32::MAX {
+                level[w as usize] = next;
+                queue.push_back(w);
+            }
+        }
+    }
+    mesh.face_ids()
+        .map(|f| mesh.face(f).iter().map(|v| level[v.index()]).min().unwrap_or(0))
+        .collect()
+}
+
+/// Union–find over indices.
+pub(crate) struct Dsu {
+    parent: Vec<usize>,
+}
+
+impl Dsu {
+    pub(crate) fn new(n: usize) -> Self {
+        Dsu { parent: (0..n).collect() }
+    }
+
+    pub(crate) fn find(&mut self, mut x: usize) -> usize {
+        while self.parent[x] != x {
+            self.parent[x] = self.parent[self.parent[x]];
+            x = self.parent[x];
+        }
+        x
+    }
+
+    /// Returns false when `a` and `b` were already joined.
+    pub(crate) fn union(&mut self, a: usize, b: usize) -> bool {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra == rb {
+            return false;
+        }
+        self.parent[ra.max(rb)] = ra.min(rb);
+        true
+    }
+}
+
+/// The strip sets' invariants, as named predicates (also used by the tests).
+pub mod invariants {
+    use super::*;
+
+    /// Every face lies in exactly one strip of each layer.
+    pub fn every_face_in_one_strip(mesh: &Mesh, sets: &StripSets) -> bool {
+        sets.layers.iter().all(|strips| {
+            let mut seen = vec![0u32; mesh.face_count()];
+            for s in strips {
+                for f in &s.faces {
+                    seen[f.index()] += 1;
+                }
+            }
+            seen.iter().all(|&k| k == 1)
+        })
+    }
+
+    /// Each strip's folds form a spanning tree of its faces.
+    pub fn strips_are_trees(mesh: &Mesh, dual: &DualGraph, sets: &StripSets) -> bool {
+        sets.layers.iter().flatten().all(|s| {
+            let mut dsu = Dsu::new(mesh.face_count());
+            let inside = |f: FaceId| s.faces.binary_search(&f).is_ok();
+            s.folds.len() + 1 == s.faces.len()
+                && s.folds.iter().all(|&c| {
+                    let [f, g] = dual.connection(c).faces;
+                    inside(f) && inside(g) && dsu.union(f.index(), g.index())
+                })
+        })
+    }
+
+    /// Every connection is folded in a layer or reported unconnected, never both.
+    pub fn coverage_is_accounted(dual: &DualGraph, sets: &StripSets) -> bool {
+        let mut state = vec![0u8; dual.connections.len()];
+        for s in sets.layers.iter().flatten() {
+            for c in &s.folds {
+                state[c.index()] |= 1;
+            }
+        }
+        sets.unconnected.iter().all(|c| state[c.index()] == 0)
+            && state.iter().enumerate().all(|(id, &s)| {
+                s != 0 || sets.unconnected.binary_search(&ConnectionId(id as u32)).is_ok()
+            })
+    }
+
+    /// All of the above.
+    pub fn hold(mesh: &Mesh, dual: &DualGraph, sets: &StripSets) -> bool {
+        every_face_in_one_strip(mesh, sets)
+            && strips_are_trees(mesh, dual, sets)
+            && coverage_is_accounted(dual, sets)
+    }
+}

@@ -1,0 +1,226 @@
+//! Rigid flat patches of faces: the trial unfoldings strip selection grows and joins.
+//!
+//! Every face starts as its own patch, laid flat. Joining two patches across a connection moves
+//! the smaller one rigidly onto the larger, so only pairs of faces from different patches can
+//! newly collide; a join is refused when such a pair would overlap or the joined patch would no
+//! longer fit the sheet. These checks are deliberately a little stricter than the final ones in
+//! the unfold stage (a clearance between faces, a slack on the sheet size): selection runs on the
+//! mesh itself, the nets on the thickness-offset meshes, which differ by a fraction of a
+//! millimetre.
+
+use std::collections::HashMap;
+
+use crate::flat;
+use crate::geom::{Bounds, DVec2, Rotation, convex_hull, convex_separated_by, fit_rotation};
+use crate::mesh::{FaceId, Mesh};
+use crate::stage::dual::{ConnectionId, DualGraph};
+
+/// Where patches must fit and how far apart unrelated faces of one patch must stay.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatchRules {
+    /// Printable width available to one patch, mm.
+    pub width: f64,
+    /// Printable height available to one patch, mm.
+    pub height: f64,
+    /// Minimum distance between faces of one patch that share no mesh vertex, mm.
+    pub clearance: f64,
+    /// Grid cell for the collision broad phase, mm.
+    pub cell: f64,
+}
+
+/// Faces sharing a mesh vertex may touch there; allow this much rounding across the join.
+const TOUCH_TOLERANCE: f64 = 1e-7;
+
+#[derive(Clone, Debug)]
+struct Patch {
+    faces: Vec<FaceId>,
+    points: Vec<Vec<DVec2>>,
+    grid: HashMap<(i64, i64), Vec<u32>>,
+    bounds: Bounds,
+    hull: Vec<DVec2>,
+}
+
+/// A partition of the mesh's faces into patches, each laid flat.
+#[derive(Clone, Debug)]
+pub struct Patches<'m> {
+    mesh: &'m Mesh,
+    dual: &'m DualGraph,
+    rules: PatchRules,
+    owner: Vec<u32>,
+    slot: Vec<u32>,
+    patches: Vec<Option<Patch>>,
+}
+
+impl<'m> Patches<'m> {
+    /// Every face its own patch. Fails with the first face that alone does not fit.
+    pub fn singletons(
+        mesh: &'m Mesh,
+        dual: &'m DualGraph,
+        rules: PatchRules,
+    ) -> Result<Self, (FaceId, DVec2)> {
+        let mut patches = Vec::with_capacity(mesh.face_count());
+        for f in mesh.face_ids() {
+            let points = flat::place_root(mesh, mesh.vertices(), f);
+            let hull = convex_hull(&points);
+            let bounds = Bounds::of(points.iter().copied());
+            if fit_rotation(&hull, rules.width, rules.height).is_none() {
+                return Err((f, bounds.size()));
+            }
+            let mut patch =
+                Patch { faces: vec![f], points: vec![], grid: HashMap::new(), bounds, hull };
+            insert(&mut patch, f, points, rules.cell);
+            patches.push(Some(patch));
+        }
+        let n = mesh.face_count() as u32;
+        Ok(Patches {
+            mesh,
+            dual,
+            rules,
+            owner: (0..n).collect(),
+            slot: vec![0; n as usize],
+            patches,
+        })
+    }
+
+    /// The patch holding face `f`.
+    pub fn owner(&self, f: FaceId) -> u32 {
+        self.owner[f.index()]
+    }
+
+    /// Joins the patches on either side of connection `c` if they differ and the joined patch
+    /// stays free of overlaps and fits. Returns whether it joined.
+    pub fn try_join(&mut self, c: ConnectionId) -> bool {
+        let connection = *self.dual.connection(c);
+        let [f, g] = connection.faces;
+        let (pf, pg) = (self.owner(f), self.owner(g));
+        if pf == pg {
+            return false;
+        }
+        let (big_id, small_id, fb, fs) = {
+            let nf = self.patch(pf).faces.len();
+            let ng = self.patch(pg).faces.len();
+            if nf >= ng { (pf, pg, f, g) } else { (pg, pf, g, f) }
+        };
+        let [a, b] = connection.edge;
+        let big = self.patch(big_id);
+        let small = self.patch(small_id);
+        let fb_points = &big.points[self.slot[fb.index()] as usize];
+        let fs_points = &small.points[self.slot[fs.index()] as usize];
+        let (Some(pa), Some(pb)) = (
+            flat::point_of(self.mesh, fb, fb_points, a),
+            flat::point_of(self.mesh, fb, fb_points, b),
+        ) else {
+            return false;
+        };
+        let (Some(qa), Some(qb)) = (
+            flat::point_of(self.mesh, fs, fs_points, a),
+            flat::point_of(self.mesh, fs, fs_points, b),
+        ) else {
+            return false;
+        };
+        // The rigid motion taking the small patch's copy of the edge onto the big one's.
+        let u = qb - qa;
+        let w = pb - pa;
+        let norm = u.length() * w.length();
+        if norm == 0.0 {
+            return false;
+        }
+        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
+        let moved = |p: DVec2| pa + rotation.apply(p - qa);
+
+        let moved_hull: Vec<DVec2> = small.hull.iter().map(|&p| moved(p)).collect();
+        let mut joint_points = big.hull.clone();
+        joint_points.extend_from_slice(&moved_hull);
+        let hull = convex_hull(&joint_points);
+        let bounds = Bounds::of(hull.iter().copied());
+        let size = bounds.size();
+        let (w_fit, h_fit) = (self.rules.width, self.rules.height);
+        let quick = (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
+        if !quick && fit_rotation(&hull, w_fit, h_fit).is_none() {
+            return false;
+        }
+
+        let moved_faces: Vec<Vec<DVec2>> =
+            small.points.iter().map(|pts| pts.iter().map(|&p| moved(p)).collect()).collect();
+        for (k, points) in moved_faces.iter().enumerate() {
+            if self.collides(big, small.faces[k], points) {
+                return false;
+            }
+        }
+
+        // Commit: move the small patch's faces into the big one.
+        let small = self.patches[small_id as usize].take().expect("small patch is alive");
+        let cell = self.rules.cell;
+        let big = self.patches[big_id as usize].as_mut().expect("big patch is alive");
+        for (face, points) in small.faces.into_iter().zip(moved_faces) {
+            self.owner[face.index()] = big_id;
+            self.slot[face.index()] = big.faces.len() as u32;
+            big.faces.push(face);
+            insert(big, face, points, cell);
+        }
+        big.bounds = bounds;
+        big.hull = hull;
+        true
+    }
+
+    /// Whether face `face` at `points` would collide with any face of `patch`.
+    fn collides(&self, patch: &Patch, face: FaceId, points: &[DVec2]) -> bool {
+        let clearance = self.rules.clearance;
+        let b = Bounds::of(points.iter().copied());
+        let (lo, hi) = (cell_of(b.min - clearance, self.rules.cell), cell_of(b.max + clearance, self.rules.cell));
+        let verts = self.mesh.face(face);
+        for gx in lo.0..=hi.0 {
+            for gy in lo.1..=hi.1 {
+                let Some(bucket) = patch.grid.get(&(gx, gy)) else { continue };
+                for &k in bucket {
+                    let other = patch.faces[k as usize];
+                    let other_points = &patch.points[k as usize];
+                    let shares_vertex =
+                        self.mesh.face(other).iter().any(|v| verts.contains(v));
+                    let gap = if shares_vertex { -TOUCH_TOLERANCE } else { clearance };
+                    if !convex_separated_by(points, other_points, gap) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    fn patch(&self, id: u32) -> &Patch {
+        self.patches[id as usize].as_ref().expect("owners point at live patches")
+    }
+
+    /// The live patches' faces, each sorted, patches ordered by their smallest face.
+    pub fn groups(&self) -> Vec<Vec<FaceId>> {
+        let mut groups: Vec<Vec<FaceId>> = self
+            .patches
+            .iter()
+            .flatten()
+            .map(|p| {
+                let mut faces = p.faces.clone();
+                faces.sort_unstable();
+                faces
+            })
+            .collect();
+        groups.sort_unstable_by_key(|g| g[0]);
+        groups
+    }
+}
+
+fn cell_of(p: DVec2, cell: f64) -> (i64, i64) {
+    ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
+}
+
+fn insert(patch: &mut Patch, face: FaceId, points: Vec<DVec2>, cell: f64) {
+    let k = patch.points.len() as u32;
+    debug_assert_eq!(patch.faces.last(), Some(&face));
+    let b = Bounds::of(points.iter().copied());
+    let (lo, hi) = (cell_of(b.min, cell), cell_of(b.max, cell));
+    for gx in lo.0..=hi.0 {
+        for gy in lo.1..=hi.1 {
+            patch.grid.entry((gx, gy)).or_default().push(k);
+        }
+    }
+    patch.points.push(points);
+}
