@@ -8,7 +8,7 @@ pub mod write;
 use std::path::PathBuf;
 
 use crate::diagnostic::Diagnostic;
-use crate::manifest::Project;
+use crate::manifest::{ModelSpec, Project};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -90,7 +90,6 @@ pub type Progress<'a> = &'a dyn Fn(&str);
 pub fn build(project: &Project, files: &Files, progress: Progress<'_>) -> Result<Build, BuildError> {
     let mut warnings = Vec::new();
     let mut models = Vec::with_capacity(project.models.len());
-    let several = project.models.len() > 1;
     for spec in &project.models {
         progress(&format!("loading {}", spec.name));
         let bytes = files.read(&spec.mesh).map_err(|e| {
@@ -103,44 +102,67 @@ pub fn build(project: &Project, files: &Files, progress: Progress<'_>) -> Result
             .map_err(|d| d.in_file(&spec.mesh_display))?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
         let mesh = loaded.mesh;
-
-        progress(&format!("selecting strips of {}", spec.name));
-        let dual = dual::dual_graph(&mesh);
-        let seed_face = match spec.seed_face {
-            Some(f) if f as usize >= mesh.face_count() => {
-                return Err(Diagnostic::error(format!(
-                    "seed_face {f} of model `{}` does not exist: the mesh has {} faces",
-                    spec.name,
-                    mesh.face_count()
-                ))
-                .in_file(&project.manifest_path)
-                .into());
-            }
-            other => other.map(FaceId),
-        };
-        let strip_options = StripOptions {
-            printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
-            printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
-            seed_face,
-        };
-        let strips = strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
-        warnings.extend(strips.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
-
-        progress(&format!("unfolding {}", spec.name));
-        let offsets = offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
-        warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
-        let nets = unfold::unfold(&mesh, &dual, &strips, &offsets).map_err(|d| d.in_file(&spec.mesh_display))?;
-        let labels = Layer::BOTH.map(|layer| {
-            (1..=strips.layer(layer).len())
-                .map(|k| {
-                    let id = format!("{}{k}", layer.letter());
-                    if several { format!("{} {id}", spec.name) } else { id }
-                })
-                .collect()
-        });
-        models.push(ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels });
+        let (model, model_warnings) = model_stages(project, spec, mesh, progress)?;
+        warnings.extend(model_warnings);
+        models.push(model);
     }
+    finish(project, models, warnings, progress)
+}
 
+/// The per-model stages after loading: dual graph, strips, offsets, nets.
+pub fn model_stages(
+    project: &Project,
+    spec: &ModelSpec,
+    mesh: Mesh,
+    progress: Progress<'_>,
+) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
+    let mut warnings = Vec::new();
+    let several = project.models.len() > 1;
+
+    progress(&format!("selecting strips of {}", spec.name));
+    let dual = dual::dual_graph(&mesh);
+    let seed_face = match spec.seed_face {
+        Some(f) if f as usize >= mesh.face_count() => {
+            return Err(Diagnostic::error(format!(
+                "seed_face {f} of model `{}` does not exist: the mesh has {} faces",
+                spec.name,
+                mesh.face_count()
+            ))
+            .in_file(&project.manifest_path)
+            .into());
+        }
+        other => other.map(FaceId),
+    };
+    let strip_options = StripOptions {
+        printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
+        printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
+        seed_face,
+    };
+    let strips = strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
+    warnings.extend(strips.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
+
+    progress(&format!("unfolding {}", spec.name));
+    let offsets = offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
+    warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
+    let nets = unfold::unfold(&mesh, &dual, &strips, &offsets).map_err(|d| d.in_file(&spec.mesh_display))?;
+    let labels = Layer::BOTH.map(|layer| {
+        (1..=strips.layer(layer).len())
+            .map(|k| {
+                let id = format!("{}{k}", layer.letter());
+                if several { format!("{} {id}", spec.name) } else { id }
+            })
+            .collect()
+    });
+    Ok((ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels }, warnings))
+}
+
+/// The stages over all models: nesting, the assembly plan, rendering, the layout check.
+pub fn finish(
+    project: &Project,
+    models: Vec<ModelBuild>,
+    warnings: Vec<Diagnostic>,
+    progress: Progress<'_>,
+) -> Result<Build, BuildError> {
     progress("nesting");
     let items: Vec<NestItem<'_>> = models
         .iter()
