@@ -1,1 +1,320 @@
-//! Raw manifest types (serde + schemars). TODO(helper).
+//! Raw manifest types: exactly what serde reads from `twofold.toml`, and the source of the
+//! generated JSON schema (`schemas/twofold.schema.json`).
+//!
+//! Nothing here is validated beyond TOML types; [`super::resolve`] checks values, applies
+//! defaults and builds the [`super::Project`]. Values that resolution checks are wrapped in
+//! [`Located`] so its errors can point at the value's line and column. The `///` comments on the
+//! fields become the schema's descriptions (shown by editors), so they are written for users.
+
+use std::borrow::Cow;
+use std::ops::Range;
+
+use schemars::generate::SchemaSettings;
+use schemars::transform::RecursiveTransform;
+use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
+use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
+use serde_json::Value;
+
+/// The top-level keys of a manifest, in schema order (resolution checks them one by one).
+pub const TOP_LEVEL_KEYS: [&str; 5] = ["project", "paper", "cutter", "tags", "model"];
+
+/// A `twofold.toml` manifest: one paper model project.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(title = "twofold.toml")]
+pub struct Manifest {
+    /// The project: its name and where the cut files go. Required.
+    pub project: Project,
+    /// The paper: its thickness and the sheet size the pieces are laid out on. Required.
+    pub paper: Paper,
+    /// The cutting machine the files are made for. Optional; defaults to `profile = "laser"`.
+    pub cutter: Option<Cutter>,
+    /// Identification tags on the strips. Optional; defaults to engraved tags of 4 mm.
+    pub tags: Option<Tags>,
+    /// The 3D models to unfold, one `[[model]]` table each. At least one is required.
+    #[serde(rename = "model")]
+    #[schemars(extend("minItems" = 1))]
+    pub models: Vec<Model>,
+}
+
+/// `[project]`: the project's name and output directory.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Project {
+    /// The project's name, shown on the assembly sheet and in reports. Required, not empty.
+    #[schemars(extend("minLength" = 1))]
+    pub name: Located<String>,
+    /// The directory the cut files are written to, relative to this manifest's directory.
+    /// Default: `"out"`.
+    #[schemars(extend("default" = "out", "minLength" = 1))]
+    pub out: Option<Located<String>>,
+}
+
+/// `[paper]`: the paper and the sheets it comes in. All lengths in millimetres.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Paper {
+    /// Paper thickness in mm, more than 0 and at most 5. Required. Ordinary printer paper is
+    /// about 0.1 mm, card 0.2 to 0.4 mm.
+    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 5))]
+    pub thickness: Located<f64>,
+    /// Distance in mm between the surfaces of the two layers: one layer is moved out by half
+    /// of it and the other in by half, so that the glued layers nest. At least 0; 0 turns the
+    /// compensation off. Default: the paper thickness.
+    #[schemars(extend("minimum" = 0))]
+    pub compensation: Option<Located<f64>>,
+    /// Sheet size: a name (`"A4"`, `"A3"`, `"A2"`, `"A1"`, `"letter"`, `"tabloid"`, any case),
+    /// always used landscape, or `[width, height]` in mm. Required.
+    pub sheet: Located<Sheet>,
+    /// Free band in mm along every sheet edge, where no piece is placed. At least 0.
+    /// Default: 5.
+    #[schemars(extend("default" = 5.0, "minimum" = 0))]
+    pub margin: Option<Located<f64>>,
+    /// Smallest gap in mm between two pieces on a sheet. At least 0, less than the printable
+    /// width. Default: 2.
+    #[schemars(extend("default" = 2.0, "minimum" = 0))]
+    pub spacing: Option<Located<f64>>,
+}
+
+/// `[cutter]`: which machine the cut files are for.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Cutter {
+    /// Cutter profile: `"laser"` (red hairline cuts, blue hairline scored folds, black engraved
+    /// tags) or `"drag-knife"` (black cuts, folds perforated as dashes, green pen tags).
+    /// Default: `"laser"`.
+    #[schemars(extend("enum" = ["laser", "drag-knife"], "default" = "laser"))]
+    pub profile: Option<Located<String>>,
+}
+
+/// `[tags]`: the small labels that say which strip goes where.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Tags {
+    /// `"engrave"` marks each strip with its tag (engraved by a laser, drawn by a pen);
+    /// `"none"` leaves the strips blank (the assembly sheet still names them).
+    /// Default: `"engrave"`.
+    #[schemars(extend("enum" = ["engrave", "none"], "default" = "engrave"))]
+    pub style: Option<Located<String>>,
+    /// Largest letter height in mm, more than 0; tags on small faces are made smaller.
+    /// Default: 4.
+    #[schemars(extend("default" = 4.0, "exclusiveMinimum" = 0))]
+    pub size: Option<Located<f64>>,
+}
+
+/// `[[model]]`: one 3D model to unfold.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Model {
+    /// The model's name, unique in the project and not empty. Default: the mesh file's name
+    /// without its extension.
+    #[schemars(extend("minLength" = 1))]
+    pub name: Option<Located<String>>,
+    /// The mesh file, relative to this manifest's directory. Required.
+    #[schemars(extend("minLength" = 1))]
+    pub mesh: Located<String>,
+    /// How many millimetres one mesh unit is (10 for a mesh modelled in centimetres), more
+    /// than 0. Default: 1.
+    #[schemars(extend("default" = 1.0, "exclusiveMinimum" = 0))]
+    pub scale: Option<Located<f64>>,
+    /// The mesh file's format: `"obj"`, `"stl"` or `"gltf"` (which covers `.glb` too).
+    /// Default: from the file's extension (`.obj`, `.stl`, `.gltf`, `.glb`, any case).
+    #[schemars(extend("enum" = ["obj", "stl", "gltf"]))]
+    pub format: Option<Located<String>>,
+    /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
+    /// Default: each closed part's first face.
+    pub seed_face: Option<u32>,
+}
+
+/// The JSON schema of [`Manifest`] (what `schemas/twofold.schema.json` holds).
+///
+/// Draft 2020-12, with the `null` that schemars allows for optional fields removed: TOML has no
+/// null, a key is either there or not.
+pub fn schema() -> Schema {
+    SchemaSettings::draft2020_12()
+        .with_transform(RecursiveTransform(drop_null))
+        .into_generator()
+        .into_root_schema_for::<Manifest>()
+}
+
+/// Removes `null` from one schema's `type` list and `anyOf` alternatives.
+fn drop_null(schema: &mut Schema) {
+    let Some(object) = schema.as_object_mut() else { return };
+    if let Some(Value::Array(types)) = object.get_mut("type") {
+        types.retain(|t| t != "null");
+        if let [only] = types.as_slice() {
+            let only = only.clone();
+            object.insert("type".to_owned(), only);
+        }
+    }
+    if let Some(Value::Array(alternatives)) = object.get_mut("anyOf") {
+        alternatives.retain(|a| a.get("type").is_none_or(|t| t != "null"));
+        if let [Value::Object(only)] = alternatives.as_slice() {
+            let only = only.clone();
+            object.remove("anyOf");
+            for (key, value) in only {
+                object.entry(key).or_insert(value);
+            }
+        }
+    }
+}
+
+/// `sheet = "A3"` or `sheet = [width, height]`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sheet {
+    /// A named size, as written.
+    Named(String),
+    /// `[width, height]` in mm, as written.
+    Custom([f64; 2]),
+}
+
+impl<'de> Deserialize<'de> for Sheet {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        deserializer.deserialize_any(SheetVisitor)
+    }
+}
+
+/// Reads a sheet name or a `[width, height]` pair, with messages in the manifest's terms
+/// (an untagged enum would only say "did not match any variant").
+struct SheetVisitor;
+
+impl<'de> Visitor<'de> for SheetVisitor {
+    type Value = Sheet;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a sheet name such as \"A3\" or a size [width, height] in mm")
+    }
+
+    fn visit_str<E: de::Error>(self, value: &str) -> Result<Sheet, E> {
+        Ok(Sheet::Named(value.to_owned()))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Sheet, A::Error> {
+        let mut size = [0.0; 2];
+        for (index, slot) in size.iter_mut().enumerate() {
+            *slot = seq.next_element()?.ok_or_else(|| de::Error::invalid_length(index, &self))?;
+        }
+        if seq.next_element::<de::IgnoredAny>()?.is_some() {
+            return Err(de::Error::invalid_length(3, &self));
+        }
+        Ok(Sheet::Custom(size))
+    }
+}
+
+impl JsonSchema for Sheet {
+    fn schema_name() -> Cow<'static, str> {
+        "Sheet".into()
+    }
+
+    fn json_schema(_generator: &mut SchemaGenerator) -> Schema {
+        json_schema!({
+            "anyOf": [
+                {
+                    "description": "A named size, used landscape (any case).",
+                    "type": "string",
+                    "examples": ["A4", "A3", "A2", "A1", "letter", "tabloid"]
+                },
+                {
+                    "description": "[width, height] in mm, each more than 0 and at most 10000.",
+                    "type": "array",
+                    "items": { "type": "number", "exclusiveMinimum": 0, "maximum": 10000 },
+                    "minItems": 2,
+                    "maxItems": 2
+                }
+            ]
+        })
+    }
+}
+
+/// A value with the byte range it was read from, so that resolution errors can point at it.
+///
+/// Deserializes exactly like `T` (it only asks the TOML reader for the span) and has `T`'s
+/// schema.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Located<T>(pub toml::Spanned<T>);
+
+impl<T> Located<T> {
+    /// A value with the given span (for building manifests in code).
+    pub fn new(span: Range<usize>, value: T) -> Self {
+        Located(toml::Spanned::new(span, value))
+    }
+
+    /// The value.
+    pub fn get(&self) -> &T {
+        self.0.get_ref()
+    }
+
+    /// Where the value was written: a byte range of the manifest's text.
+    pub fn span(&self) -> Range<usize> {
+        self.0.span()
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Located<T> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        toml::Spanned::deserialize(deserializer).map(Located)
+    }
+}
+
+impl<T: JsonSchema> JsonSchema for Located<T> {
+    fn inline_schema() -> bool {
+        T::inline_schema()
+    }
+
+    fn schema_name() -> Cow<'static, str> {
+        T::schema_name()
+    }
+
+    fn schema_id() -> Cow<'static, str> {
+        T::schema_id()
+    }
+
+    fn json_schema(generator: &mut SchemaGenerator) -> Schema {
+        T::json_schema(generator)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SCHEMA_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/twofold.schema.json");
+
+    fn schema_text() -> String {
+        let mut text = serde_json::to_string_pretty(&schema()).expect("schema serializes");
+        text.push('\n');
+        text
+    }
+
+    /// The checked-in schema is what the raw types generate (style guide 4).
+    #[test]
+    fn schema_is_fresh() {
+        let fresh = schema_text();
+        if std::env::var_os("UPDATE_SCHEMA").is_some_and(|v| v == "1") {
+            std::fs::write(SCHEMA_PATH, &fresh).expect("write schema");
+            return;
+        }
+        let stored = std::fs::read_to_string(SCHEMA_PATH).unwrap_or_default();
+        assert!(
+            stored == fresh,
+            "{SCHEMA_PATH} is stale or missing: run `UPDATE_SCHEMA=1 cargo test` and commit it"
+        );
+    }
+
+    #[test]
+    fn schema_has_no_null() {
+        assert!(!schema_text().contains("null"), "TOML has no null; see `drop_null`");
+    }
+
+    #[test]
+    fn top_level_keys_match_schema() {
+        let schema = schema();
+        let properties = schema.get("properties").and_then(|p| p.as_object()).expect("properties");
+        let keys: Vec<&str> = properties.keys().map(String::as_str).collect();
+        let mut expected = TOP_LEVEL_KEYS.to_vec();
+        expected.sort_unstable();
+        let mut keys = keys;
+        keys.sort_unstable();
+        assert_eq!(keys, expected);
+    }
+}

@@ -1,8 +1,1055 @@
-//! Manifest resolution. TODO(helper).
-use super::Project;
-use crate::diagnostic::Diagnostic;
-use std::path::Path;
-/// Reads and resolves a manifest file's text.
-pub fn load_manifest(path: &Path, text: &str) -> Result<Project, Vec<Diagnostic>> { let _ = (path, text); Err(vec![]) }
-/// Resolves raw manifest types.
-pub fn resolve() {}
+//! Manifest resolution: TOML text → [`raw::Manifest`] → validated [`Project`].
+//!
+//! [`load_manifest`] parses and resolves; [`resolve`] validates raw types that are already read.
+//! Both report every problem they find at once, each with the file, the line and column of the
+//! offending value (from [`raw::Located`] spans and the TOML reader's error spans) and a hint.
+//! No IO happens here: the caller reads the file and hands over its text.
+//!
+//! Built-in sheet sizes and cutter profiles live here too, as plain tables ([`SHEET_SIZES`],
+//! [`cutter_profile`]).
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use serde::Deserialize;
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use super::raw::{self, Located};
+use super::{
+    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, Stroke, TagStyle, Tags,
+};
+use crate::diagnostic::{Diagnostic, location_of};
+
+/// Named sheet sizes, landscape (width ≥ height), in mm.
+pub const SHEET_SIZES: [(&str, f64, f64); 6] = [
+    ("A4", 297.0, 210.0),
+    ("A3", 420.0, 297.0),
+    ("A2", 594.0, 420.0),
+    ("A1", 841.0, 594.0),
+    ("letter", 279.4, 215.9),
+    ("tabloid", 431.8, 279.4),
+];
+
+/// Largest custom sheet side, mm (10 m: beyond any cutter bed, so surely a unit mistake).
+pub const MAX_SHEET_SIDE: f64 = 10_000.0;
+
+/// Largest paper thickness, mm (thicker than this is board, not paper).
+pub const MAX_THICKNESS: f64 = 5.0;
+
+/// Names of the built-in cutter profiles, in [`cutter_profile`] order.
+pub const CUTTER_PROFILES: [&str; 2] = ["laser", "drag-knife"];
+
+/// Default `[paper] margin`, mm.
+pub const DEFAULT_MARGIN: f64 = 5.0;
+/// Default `[paper] spacing`, mm.
+pub const DEFAULT_SPACING: f64 = 2.0;
+/// Default `[tags] size`, mm.
+pub const DEFAULT_TAG_SIZE: f64 = 4.0;
+/// Default `[project] out`, relative to the manifest's directory.
+pub const DEFAULT_OUT: &str = "out";
+
+/// The built-in cutter profile called `name` (exact spelling), if there is one.
+pub fn cutter_profile(name: &str) -> Option<CutterProfile> {
+    let stroke = |color: &str, width: f64| Stroke { color: color.to_owned(), width };
+    match name {
+        // Hairlines in the colours laser software maps to operations by default.
+        "laser" => Some(CutterProfile {
+            name: name.to_owned(),
+            cut: stroke("#ff0000", 0.025),
+            fold: stroke("#0000ff", 0.025),
+            engrave: stroke("#000000", 0.1),
+            fold_dash: None,
+        }),
+        // A drag knife cannot score, so folds are perforated; tags are drawn with a pen.
+        "drag-knife" => Some(CutterProfile {
+            name: name.to_owned(),
+            cut: stroke("#000000", 0.3),
+            fold: stroke("#000000", 0.3),
+            engrave: stroke("#00a000", 0.3),
+            fold_dash: Some([3.0, 1.5]),
+        }),
+        _ => None,
+    }
+}
+
+/// Parses a manifest's text and resolves it into a [`Project`].
+///
+/// `path` is the manifest as the user named it: it appears in messages, and mesh paths and the
+/// output directory are resolved against its directory.
+pub fn load_manifest(path: &Path, text: &str) -> Result<Project, Vec<Diagnostic>> {
+    let source: Arc<str> = Arc::from(text);
+    let raw = parse(path, &source)?;
+    resolve(raw, path, source)
+}
+
+/// Validates a raw manifest read from `source` (the text its spans point into) and applies
+/// defaults.
+pub fn resolve(
+    raw: raw::Manifest,
+    path: &Path,
+    source: Arc<str>,
+) -> Result<Project, Vec<Diagnostic>> {
+    let mut report = Report { path, source, diagnostics: Vec::new() };
+    let dir = manifest_dir(path);
+
+    let name = report.non_empty(&raw.project.name, "[project] name");
+    let out = match &raw.project.out {
+        Some(out) => report.non_empty(out, "[project] out").map(|out| dir.join(out)),
+        None => Some(dir.join(DEFAULT_OUT)),
+    };
+    let paper = report.paper(&raw.paper);
+    let cutter = report.cutter(raw.cutter.as_ref());
+    let tags = report.tags(raw.tags.as_ref());
+    let models = report.models(&raw.models, &dir);
+
+    match (name, out, paper, cutter, tags, models) {
+        (Some(name), Some(out_dir), Some(paper), Some(cutter), Some(tags), Some(models))
+            if report.diagnostics.is_empty() =>
+        {
+            Ok(Project {
+                manifest_path: path.to_owned(),
+                name: name.to_owned(),
+                out_dir,
+                paper,
+                cutter,
+                tags,
+                models,
+            })
+        }
+        _ => Err(report.finish()),
+    }
+}
+
+/// The directory relative paths in the manifest are resolved against.
+fn manifest_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_owned(),
+        _ => PathBuf::from("."),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parsing: TOML syntax and serde errors, as many as can be found.
+
+/// Reads the raw manifest. On failure, reports every syntax error, or else the type errors of
+/// each table separately (serde stops at the first error of the document, which would hide the
+/// rest).
+fn parse(path: &Path, source: &Arc<str>) -> Result<raw::Manifest, Vec<Diagnostic>> {
+    let mut report = Report { path, source: source.clone(), diagnostics: Vec::new() };
+    let (root, syntax_errors) = DeTable::parse_recoverable(source);
+    if !syntax_errors.is_empty() {
+        // Recovery often reports a second error further along the same line; keep the first.
+        let mut last_line = None;
+        for error in &syntax_errors {
+            let line = error.span().map(|span| location_of(source, span.start).line);
+            if line.is_none() || line != last_line {
+                report.toml_error(error, None);
+            }
+            last_line = line;
+        }
+        return Err(report.finish());
+    }
+    let whole = raw::Manifest::deserialize(toml::Deserializer::from(root.clone()));
+    match whole {
+        Ok(manifest) => Ok(manifest),
+        Err(error) => {
+            report.check_tables(root.get_ref());
+            if report.diagnostics.is_empty() {
+                report.toml_error(&error, None);
+            }
+            Err(report.finish())
+        }
+    }
+}
+
+/// A snippet to paste for each required table, shown when it is missing.
+fn table_snippet(key: &str) -> &'static str {
+    match key {
+        "project" => "[project]\nname = \"my-model\"",
+        "paper" => "[paper]\nthickness = 0.38\nsheet = \"A3\"",
+        _ => "[[model]]\nmesh = \"model.obj\"",
+    }
+}
+
+/// An example line for a required key, shown when it is missing.
+fn key_example(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "name" => "name = \"my-model\"",
+        "thickness" => "thickness = 0.38",
+        "sheet" => "sheet = \"A3\"",
+        "mesh" => "mesh = \"model.obj\"",
+        _ => return None,
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation helpers.
+
+/// Collects diagnostics for one manifest.
+struct Report<'a> {
+    path: &'a Path,
+    source: Arc<str>,
+    diagnostics: Vec<Diagnostic>,
+}
+
+/// What range a number must lie in.
+#[derive(Clone, Copy)]
+enum Bound {
+    /// More than 0.
+    Positive,
+    /// 0 or more.
+    NonNegative,
+}
+
+impl Report<'_> {
+    /// Records an error at `span`.
+    fn error(&mut self, span: Range<usize>, message: impl Into<String>, help: Option<String>) {
+        let mut diagnostic =
+            Diagnostic::error(message).in_file(self.path).at_span(self.source.clone(), span);
+        diagnostic.help = help;
+        self.diagnostics.push(diagnostic);
+    }
+
+    /// The diagnostics in the order they appear in the file.
+    fn finish(mut self) -> Vec<Diagnostic> {
+        self.diagnostics.sort_by_key(|d| d.span.as_ref().map_or(0, |s| s.start));
+        self.diagnostics
+    }
+
+    /// The line `span` starts on (for "the first one is on line 3").
+    fn line_of(&self, span: &Range<usize>) -> usize {
+        location_of(&self.source, span.start).line
+    }
+
+    /// Records a TOML reader error, rewording serde's messages into the manifest's terms.
+    /// `table` names where it happened (`[paper]`), when known.
+    fn toml_error(&mut self, error: &toml::de::Error, table: Option<&str>) {
+        let message = error.message().trim();
+        let (message, help) = if message == "duplicate key"
+            && let Some(key) = error.span().and_then(|span| self.source.get(span))
+        {
+            (format!("`{key}` is set twice"), Some("keep one of them".to_owned()))
+        } else {
+            explain_toml_message(message, table)
+        };
+        let mut diagnostic = Diagnostic::error(message).in_file(self.path);
+        if let Some(span) = error.span() {
+            diagnostic = diagnostic.at_span(self.source.clone(), span);
+        }
+        diagnostic.help = help;
+        self.diagnostics.push(diagnostic);
+    }
+
+    /// Checks the top-level tables one by one: missing or misspelt tables, and each table's own
+    /// type errors.
+    fn check_tables(&mut self, root: &DeTable<'_>) {
+        for (key, value) in root.iter() {
+            let name = key.get_ref().as_ref();
+            match name {
+                "project" => self.check_table::<raw::Project>(value, "[project]"),
+                "paper" => self.check_table::<raw::Paper>(value, "[paper]"),
+                "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
+                "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
+                "model" => match value.get_ref() {
+                    DeValue::Array(models) => {
+                        for model in models.iter() {
+                            self.check_table::<raw::Model>(model, "[[model]]");
+                        }
+                    }
+                    _ => self.error(
+                        key.span(),
+                        "`model` must be a list of tables",
+                        Some(
+                            "write each model as its own `[[model]]` table (double brackets)"
+                                .into(),
+                        ),
+                    ),
+                },
+                _ => {
+                    let help = match closest(name, &raw::TOP_LEVEL_KEYS) {
+                        Some(known) => format!("did you mean `{known}`?"),
+                        None => format!("the tables are {}", list(&raw::TOP_LEVEL_KEYS, "and")),
+                    };
+                    self.error(key.span(), format!("unknown table `{name}`"), Some(help));
+                }
+            }
+        }
+        for key in ["project", "paper", "model"] {
+            if root.get(key).is_none() {
+                let what = if key == "model" {
+                    "no `[[model]]`".to_owned()
+                } else {
+                    format!("no `[{key}]` table")
+                };
+                let help = format!("add\n\n{}\n", table_snippet(key));
+                self.error(0..0, format!("the manifest has {what}"), Some(help));
+            }
+        }
+    }
+
+    /// Records the type errors of one table (serde stops at the first).
+    fn check_table<T: for<'de> Deserialize<'de>>(
+        &mut self,
+        value: &Spanned<DeValue<'_>>,
+        name: &str,
+    ) {
+        let DeValue::Table(table) = value.get_ref() else {
+            self.error(
+                value.span(),
+                format!("`{}` must be a table", name.trim_matches(['[', ']'])),
+                Some(format!("write `{name}` on a line of its own, followed by its keys")),
+            );
+            return;
+        };
+        let table = Spanned::new(value.span(), table.clone());
+        if let Err(error) = T::deserialize(toml::Deserializer::from(table)) {
+            self.toml_error(&error, Some(name));
+        }
+    }
+
+    /// A string that must not be empty (or only spaces).
+    fn non_empty<'v>(&mut self, value: &'v Located<String>, what: &str) -> Option<&'v str> {
+        if value.get().trim().is_empty() {
+            self.error(value.span(), format!("{what} is empty"), None);
+            return None;
+        }
+        Some(value.get())
+    }
+
+    /// A finite number within `bound` (and at most `max`), in mm unless `unit` says otherwise.
+    fn number(
+        &mut self,
+        value: &Located<f64>,
+        what: &str,
+        bound: Bound,
+        max: Option<f64>,
+    ) -> Option<f64> {
+        let number = *value.get();
+        let problem = if !number.is_finite() {
+            Some(format!("{what} must be a finite number, not {number}"))
+        } else {
+            match bound {
+                Bound::Positive if number <= 0.0 => {
+                    Some(format!("{what} must be more than 0 (it is {number})"))
+                }
+                Bound::NonNegative if number < 0.0 => {
+                    Some(format!("{what} must be 0 or more (it is {number})"))
+                }
+                _ => match max {
+                    Some(max) if number > max => {
+                        Some(format!("{what} must be at most {max} mm (it is {number} mm)"))
+                    }
+                    _ => None,
+                },
+            }
+        };
+        match problem {
+            Some(message) => {
+                self.error(value.span(), message, number_help(what));
+                None
+            }
+            None => Some(number),
+        }
+    }
+
+    /// An optional number with a default.
+    fn number_or(
+        &mut self,
+        value: Option<&Located<f64>>,
+        default: f64,
+        what: &str,
+        bound: Bound,
+    ) -> Option<f64> {
+        match value {
+            Some(value) => self.number(value, what, bound, None),
+            None => Some(default),
+        }
+    }
+
+    /// `[paper]`.
+    fn paper(&mut self, raw: &raw::Paper) -> Option<Paper> {
+        let thickness =
+            self.number(&raw.thickness, "thickness", Bound::Positive, Some(MAX_THICKNESS));
+        let compensation = match &raw.compensation {
+            Some(value) => self.number(value, "compensation", Bound::NonNegative, None),
+            None => thickness,
+        };
+        let sheet = self.sheet(&raw.sheet);
+        let margin =
+            self.number_or(raw.margin.as_ref(), DEFAULT_MARGIN, "margin", Bound::NonNegative);
+        let spacing =
+            self.number_or(raw.spacing.as_ref(), DEFAULT_SPACING, "spacing", Bound::NonNegative);
+
+        let (sheet, margin) = (sheet?, margin?);
+        let printable = [sheet.width - 2.0 * margin, sheet.height - 2.0 * margin];
+        if printable[0] <= 0.0 || printable[1] <= 0.0 {
+            let span = raw.margin.as_ref().map_or(raw.sheet.span(), Located::span);
+            self.error(
+                span,
+                format!(
+                    "the sheet ({} × {} mm) is smaller than its margins (2 × {margin} mm)",
+                    sheet.width, sheet.height
+                ),
+                Some("make `margin` smaller or `sheet` larger".into()),
+            );
+            return None;
+        }
+        let spacing = spacing?;
+        if spacing >= printable[0] {
+            let span = raw.spacing.as_ref().map_or(raw.sheet.span(), Located::span);
+            self.error(
+                span,
+                format!(
+                    "spacing ({spacing} mm) leaves no room for pieces: the printable width is {} mm",
+                    printable[0]
+                ),
+                Some("spacing is the gap between pieces; a few millimetres is plenty".into()),
+            );
+            return None;
+        }
+        Some(Paper { thickness: thickness?, compensation: compensation?, sheet, margin, spacing })
+    }
+
+    /// `[paper] sheet`.
+    fn sheet(&mut self, raw: &Located<raw::Sheet>) -> Option<SheetSize> {
+        match raw.get() {
+            raw::Sheet::Named(name) => {
+                let found = SHEET_SIZES.iter().find(|(known, ..)| known.eq_ignore_ascii_case(name));
+                match found {
+                    Some(&(known, width, height)) => {
+                        Some(SheetSize { width, height, name: Some(known.to_owned()) })
+                    }
+                    None => {
+                        let names: Vec<&str> = SHEET_SIZES.iter().map(|(n, ..)| *n).collect();
+                        self.error(
+                            raw.span(),
+                            format!("unknown sheet size `{name}`"),
+                            Some(format!(
+                                "use {}, or a size in mm such as `sheet = [420, 297]`",
+                                list(&names, "or")
+                            )),
+                        );
+                        None
+                    }
+                }
+            }
+            &raw::Sheet::Custom([width, height]) => {
+                let valid = |side: f64| side.is_finite() && side > 0.0 && side <= MAX_SHEET_SIDE;
+                if valid(width) && valid(height) {
+                    Some(SheetSize { width, height, name: None })
+                } else {
+                    self.error(
+                        raw.span(),
+                        format!("the sheet size [{width}, {height}] is not usable"),
+                        Some(format!(
+                            "width and height are millimetres, each more than 0 and at most {MAX_SHEET_SIDE}"
+                        )),
+                    );
+                    None
+                }
+            }
+        }
+    }
+
+    /// `[cutter]`.
+    fn cutter(&mut self, raw: Option<&raw::Cutter>) -> Option<CutterProfile> {
+        let Some(profile) = raw.and_then(|c| c.profile.as_ref()) else {
+            return cutter_profile(CUTTER_PROFILES[0]);
+        };
+        let name = profile.get();
+        let found = cutter_profile(name);
+        if found.is_none() {
+            let mut help = format!("the built-in profiles are {}", list(&CUTTER_PROFILES, "and"));
+            if let Some(known) = closest(name, &CUTTER_PROFILES) {
+                help = format!("did you mean `{known}`? {help}");
+            }
+            self.error(profile.span(), format!("unknown cutter profile `{name}`"), Some(help));
+        }
+        found
+    }
+
+    /// `[tags]`.
+    fn tags(&mut self, raw: Option<&raw::Tags>) -> Option<Tags> {
+        let style = match raw.and_then(|t| t.style.as_ref()) {
+            None => Some(TagStyle::Engrave),
+            Some(style) => match style.get().as_str() {
+                "engrave" => Some(TagStyle::Engrave),
+                "none" => Some(TagStyle::None),
+                other => {
+                    self.error(
+                        style.span(),
+                        format!("unknown tag style `{other}`"),
+                        Some("use `\"engrave\"` or `\"none\"`".into()),
+                    );
+                    None
+                }
+            },
+        };
+        let size = raw.and_then(|t| t.size.as_ref());
+        let size = self.number_or(size, DEFAULT_TAG_SIZE, "tag size", Bound::Positive);
+        Some(Tags { style: style?, size: size? })
+    }
+
+    /// `[[model]]` entries.
+    fn models(&mut self, raw: &[raw::Model], dir: &Path) -> Option<Vec<ModelSpec>> {
+        if raw.is_empty() {
+            self.error(
+                0..0,
+                "the manifest has no `[[model]]`",
+                Some(format!("add\n\n{}\n", table_snippet("model"))),
+            );
+            return None;
+        }
+        let mut first_by_name: BTreeMap<String, Range<usize>> = BTreeMap::new();
+        let mut models = Vec::with_capacity(raw.len());
+        let mut all_valid = true;
+        for model in raw {
+            let spec = self.model(model, dir);
+            if let Some(spec) = &spec {
+                let span = model.name.as_ref().map_or(model.mesh.span(), Located::span);
+                if let Some(first) = first_by_name.get(&spec.name) {
+                    let first_line = self.line_of(first);
+                    self.error(
+                        span,
+                        format!("two models are named `{}`", spec.name),
+                        Some(format!(
+                            "the other one is on line {first_line}; give each [[model]] its own `name`"
+                        )),
+                    );
+                    all_valid = false;
+                    continue;
+                }
+                first_by_name.insert(spec.name.clone(), span);
+            }
+            match spec {
+                Some(spec) => models.push(spec),
+                None => all_valid = false,
+            }
+        }
+        all_valid.then_some(models)
+    }
+
+    /// One `[[model]]`.
+    fn model(&mut self, raw: &raw::Model, dir: &Path) -> Option<ModelSpec> {
+        let mesh = self.non_empty(&raw.mesh, "[[model]] mesh").map(|mesh| dir.join(mesh));
+        let name = match &raw.name {
+            Some(name) => self.non_empty(name, "[[model]] name").map(str::to_owned),
+            None => mesh.as_ref().and_then(|mesh| {
+                let stem = mesh.file_stem().map(|s| s.to_string_lossy().into_owned());
+                if stem.is_none() {
+                    self.error(
+                        raw.mesh.span(),
+                        "cannot name this model after its mesh file",
+                        Some("give the [[model]] a `name`".into()),
+                    );
+                }
+                stem
+            }),
+        };
+        let scale = self.number_or(raw.scale.as_ref(), 1.0, "scale", Bound::Positive);
+        let format = match &raw.format {
+            Some(format) => self.format_named(format),
+            None => mesh.as_ref().and_then(|mesh| self.format_of(mesh, raw.mesh.span())),
+        };
+        let mesh = mesh?;
+        Some(ModelSpec {
+            name: name?,
+            mesh_display: mesh.clone(),
+            mesh,
+            format: format?,
+            scale: scale?,
+            seed_face: raw.seed_face,
+        })
+    }
+
+    /// `format = "..."`.
+    fn format_named(&mut self, format: &Located<String>) -> Option<MeshFormat> {
+        let name = format.get();
+        let found = match name.as_str() {
+            "obj" => Some(MeshFormat::Obj),
+            "stl" => Some(MeshFormat::Stl),
+            "gltf" => Some(MeshFormat::Gltf),
+            _ => None,
+        };
+        if found.is_none() {
+            let formats = ["obj", "stl", "gltf"];
+            let help = match closest(&name.to_ascii_lowercase(), &formats) {
+                Some(known) => format!("did you mean `{known}`?"),
+                None => {
+                    format!("the formats are {} (`gltf` also reads `.glb`)", list(&formats, "and"))
+                }
+            };
+            self.error(format.span(), format!("unknown mesh format `{name}`"), Some(help));
+        }
+        found
+    }
+
+    /// The format a mesh file's extension names.
+    fn format_of(&mut self, mesh: &Path, span: Range<usize>) -> Option<MeshFormat> {
+        let extension = mesh.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        let found = match extension.as_deref() {
+            Some("obj") => Some(MeshFormat::Obj),
+            Some("stl") => Some(MeshFormat::Stl),
+            Some("gltf" | "glb") => Some(MeshFormat::Gltf),
+            _ => None,
+        };
+        if found.is_none() {
+            let message = match &extension {
+                Some(extension) => {
+                    format!("cannot tell the mesh format from the extension `.{extension}`")
+                }
+                None => "cannot tell the mesh format: the file has no extension".to_owned(),
+            };
+            let help = "set `format = \"obj\"`, `\"stl\"` or `\"gltf\"` in this [[model]] \
+                        (the readable extensions are .obj, .stl, .gltf and .glb)";
+            self.error(span, message, Some(help.to_owned()));
+        }
+        found
+    }
+}
+
+/// A hint for a number that is out of range.
+fn number_help(what: &str) -> Option<String> {
+    Some(
+        match what {
+            "thickness" => "the paper thickness in mm: printer paper is about 0.1, card 0.2 to 0.4",
+            "compensation" => "the distance in mm between the two layers; 0 turns it off",
+            "margin" => "the free band in mm along each sheet edge",
+            "spacing" => "the gap in mm between pieces",
+            "tag size" => "the tags' largest letter height in mm",
+            "scale" => "millimetres per mesh unit: 1 for a mesh in mm, 10 for cm, 1000 for m",
+            _ => return None,
+        }
+        .to_owned(),
+    )
+}
+
+/// Rewords a serde message from the TOML reader; returns the message and a hint.
+fn explain_toml_message(message: &str, table: Option<&str>) -> (String, Option<String>) {
+    let place = table.map(|t| format!(" in {t}")).unwrap_or_default();
+    let quoted = backquoted(message);
+    if let Some(rest) = message.strip_prefix("unknown field ") {
+        let (unknown, known) = match quoted.split_first() {
+            Some((unknown, known)) => (*unknown, known.to_vec()),
+            None => (rest, Vec::new()),
+        };
+        let help = match closest(unknown, &known) {
+            Some(close) => Some(format!("did you mean `{close}`?")),
+            None if known.is_empty() => None,
+            None => Some(format!("the keys here are {}", list(&known, "and"))),
+        };
+        return (format!("unknown key `{unknown}`{place}"), help);
+    }
+    if message.starts_with("missing field ")
+        && let Some(key) = quoted.first()
+    {
+        let help = key_example(key).map(|example| format!("add `{example}`"));
+        return (format!("missing `{key}`{place}"), help);
+    }
+    let kinds = [("invalid type: ", "wrong type"), ("invalid value: ", "wrong value")];
+    for (prefix, kind) in kinds {
+        let Some(rest) = message.strip_prefix(prefix) else { continue };
+        let rest = rest
+            .replace("expected f64", "expected a number")
+            .replace("expected u32", "expected a whole number, 0 or more");
+        let help = rest
+            .contains("expected a number")
+            .then(|| "numbers are written without quotes, for example `0.38`".to_owned());
+        return (format!("{kind}{place}: found {rest}"), help);
+    }
+    (format!("{message}{}", place), None)
+}
+
+/// The `backquoted` words of a serde message, in order.
+fn backquoted(message: &str) -> Vec<&str> {
+    message.split('`').skip(1).step_by(2).collect()
+}
+
+/// `` `a`, `b` and `c` ``.
+fn list(items: &[&str], conjunction: &str) -> String {
+    let quoted: Vec<String> = items.iter().map(|item| format!("`{item}`")).collect();
+    match quoted.split_last() {
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} {conjunction} {last}", rest.join(", ")),
+        None => String::new(),
+    }
+}
+
+/// The candidate closest to `word`, if it is close enough to be a likely typo.
+fn closest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
+    let limit = (word.chars().count() / 3).max(2);
+    candidates
+        .iter()
+        .map(|candidate| (levenshtein(word, candidate), *candidate))
+        .filter(|&(distance, candidate)| distance <= limit && distance < candidate.chars().count())
+        .min_by_key(|&(distance, _)| distance)
+        .map(|(_, candidate)| candidate)
+}
+
+/// Edit distance (insertions, deletions, substitutions) between two strings, by characters.
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut previous: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut current = Vec::with_capacity(b.len() + 1);
+        current.push(i + 1);
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous[j] + usize::from(ca != *cb);
+            current.push(substitution.min(previous[j + 1] + 1).min(current[j] + 1));
+        }
+        previous = current;
+    }
+    previous[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MANIFEST: &str = "projects/sine/twofold.toml";
+
+    const EXAMPLE: &str = r#"#:schema ../../schemas/twofold.schema.json
+[project]
+name = "sine-wave"
+out = "out"
+[paper]
+thickness = 0.38
+compensation = 0.38
+sheet = "A3"
+margin = 5.0
+spacing = 2.0
+[cutter]
+profile = "laser"
+[tags]
+style = "engrave"
+size = 4.0
+[[model]]
+name = "wave"
+mesh = "wave.obj"
+scale = 1.0
+format = "obj"
+seed_face = 0
+"#;
+
+    /// The smallest valid manifest, for tests to extend.
+    const MINIMAL: &str = r#"[project]
+name = "p"
+[paper]
+thickness = 0.3
+sheet = "A4"
+[[model]]
+mesh = "m.obj"
+"#;
+
+    fn check(text: &str) -> Result<Project, Vec<Diagnostic>> {
+        load_manifest(Path::new(MANIFEST), text)
+    }
+
+    /// The diagnostics of a manifest that must fail.
+    fn errors(text: &str) -> Vec<Diagnostic> {
+        match check(text) {
+            Ok(project) => panic!("expected errors, got {project:#?}"),
+            Err(diagnostics) => {
+                assert!(!diagnostics.is_empty(), "an error must come with diagnostics");
+                for d in &diagnostics {
+                    assert_eq!(d.file.as_deref(), Some(Path::new(MANIFEST)));
+                }
+                diagnostics
+            }
+        }
+    }
+
+    /// The single diagnostic of a manifest that must fail.
+    fn error(text: &str) -> Diagnostic {
+        let mut diagnostics = errors(text);
+        assert_eq!(diagnostics.len(), 1, "{diagnostics:#?}");
+        diagnostics.remove(0)
+    }
+
+    fn line(d: &Diagnostic) -> usize {
+        d.location.expect("location").line
+    }
+
+    fn help(d: &Diagnostic) -> &str {
+        d.help.as_deref().unwrap_or("")
+    }
+
+    fn ok(text: &str) -> Project {
+        match check(text) {
+            Ok(project) => project,
+            Err(diagnostics) => panic!("{diagnostics:#?}"),
+        }
+    }
+
+    #[test]
+    fn full_example_resolves() {
+        let project = ok(EXAMPLE);
+        assert_eq!(project.manifest_path, Path::new(MANIFEST));
+        assert_eq!(project.name, "sine-wave");
+        assert_eq!(project.out_dir, Path::new("projects/sine/out"));
+        assert_eq!(
+            project.paper,
+            Paper {
+                thickness: 0.38,
+                compensation: 0.38,
+                sheet: SheetSize { width: 420.0, height: 297.0, name: Some("A3".into()) },
+                margin: 5.0,
+                spacing: 2.0,
+            }
+        );
+        assert_eq!(project.cutter, cutter_profile("laser").expect("laser"));
+        assert_eq!(project.cutter.cut.color, "#ff0000");
+        assert_eq!(project.tags, Tags { style: TagStyle::Engrave, size: 4.0 });
+        assert_eq!(
+            project.models,
+            vec![ModelSpec {
+                name: "wave".into(),
+                mesh: PathBuf::from("projects/sine/wave.obj"),
+                mesh_display: PathBuf::from("projects/sine/wave.obj"),
+                format: MeshFormat::Obj,
+                scale: 1.0,
+                seed_face: Some(0),
+            }]
+        );
+    }
+
+    #[test]
+    fn defaults_apply() {
+        let project = ok(MINIMAL);
+        assert_eq!(project.out_dir, Path::new("projects/sine/out"));
+        assert_eq!(project.paper.compensation, 0.3);
+        assert_eq!(project.paper.margin, DEFAULT_MARGIN);
+        assert_eq!(project.paper.spacing, DEFAULT_SPACING);
+        assert_eq!(project.cutter.name, "laser");
+        assert_eq!(project.tags, Tags { style: TagStyle::Engrave, size: DEFAULT_TAG_SIZE });
+        let model = &project.models[0];
+        assert_eq!((model.name.as_str(), model.format, model.scale), ("m", MeshFormat::Obj, 1.0));
+        assert_eq!(model.seed_face, None);
+    }
+
+    #[test]
+    fn bare_manifest_name_resolves_against_dot() {
+        let project = load_manifest(Path::new("twofold.toml"), MINIMAL).expect("valid");
+        assert_eq!(project.out_dir, Path::new("./out"));
+        assert_eq!(project.models[0].mesh, Path::new("./m.obj"));
+    }
+
+    #[test]
+    fn drag_knife_profile_and_no_tags() {
+        let text =
+            format!("{MINIMAL}[cutter]\nprofile = \"drag-knife\"\n[tags]\nstyle = \"none\"\n");
+        let project = ok(&text);
+        assert_eq!(project.cutter.fold_dash, Some([3.0, 1.5]));
+        assert_eq!(project.cutter.engrave.color, "#00a000");
+        assert_eq!(project.tags.style, TagStyle::None);
+    }
+
+    #[test]
+    fn compensation_zero_turns_it_off() {
+        let text = MINIMAL.replace("thickness = 0.3", "thickness = 0.3\ncompensation = 0");
+        assert_eq!(ok(&text).paper.compensation, 0.0);
+    }
+
+    #[test]
+    fn unknown_key_suggests_the_known_one() {
+        let text = "[paper]\nsheet = \"A4\"\nthikness = 0.3\n[project]\nname = \"p\"\n[[model]]\nmesh = \"m.obj\"\n";
+        let d = error(text);
+        assert_eq!(d.location.expect("location").line, 3);
+        assert_eq!(d.location.expect("location").column, 1);
+        assert!(d.message.contains("thikness"), "{d:#?}");
+        assert!(help(&d).contains("`thickness`"), "{d:#?}");
+    }
+
+    #[test]
+    fn unknown_table_suggests_the_known_one() {
+        let d = error(&format!("{MINIMAL}[tag]\nsize = 3\n"));
+        assert_eq!(line(&d), 8);
+        assert!(help(&d).contains("`tags`"), "{d:#?}");
+    }
+
+    #[test]
+    fn wrong_type_names_its_line() {
+        let d = error(&MINIMAL.replace("thickness = 0.3", "thickness = \"thin\""));
+        assert_eq!(line(&d), 4);
+        assert!(d.message.contains("expected a number"), "{d:#?}");
+    }
+
+    #[test]
+    fn negative_thickness() {
+        let d = error(&MINIMAL.replace("0.3", "-0.3"));
+        assert_eq!(line(&d), 4);
+        assert!(d.message.contains("more than 0"), "{d:#?}");
+    }
+
+    #[test]
+    fn nan_thickness() {
+        let d = error(&MINIMAL.replace("0.3", "nan"));
+        assert_eq!(line(&d), 4);
+        assert!(d.message.contains("finite"), "{d:#?}");
+    }
+
+    #[test]
+    fn too_thick() {
+        let d = error(&MINIMAL.replace("0.3", "6"));
+        assert!(d.message.contains("at most 5 mm"), "{d:#?}");
+    }
+
+    #[test]
+    fn sheet_smaller_than_margins() {
+        let text = MINIMAL.replace("sheet = \"A4\"", "sheet = \"A3\"\nmargin = 200");
+        let d = error(&text);
+        assert_eq!(line(&d), 6);
+        assert_eq!(d.message, "the sheet (420 × 297 mm) is smaller than its margins (2 × 200 mm)");
+    }
+
+    #[test]
+    fn spacing_wider_than_printable_area() {
+        let text =
+            MINIMAL.replace("sheet = \"A4\"", "sheet = [100, 100]\nmargin = 10\nspacing = 80");
+        let d = error(&text);
+        assert_eq!(line(&d), 7);
+        assert!(d.message.contains("printable width is 80 mm"), "{d:#?}");
+    }
+
+    #[test]
+    fn unknown_sheet_name_lists_names() {
+        let d = error(&MINIMAL.replace("\"A4\"", "\"A5\""));
+        assert_eq!(line(&d), 5);
+        for name in ["A4", "A3", "A2", "A1", "letter", "tabloid"] {
+            assert!(help(&d).contains(name), "{d:#?}");
+        }
+    }
+
+    #[test]
+    fn sheet_names_ignore_case() {
+        let sheet = ok(&MINIMAL.replace("\"A4\"", "\"Tabloid\"")).paper.sheet;
+        assert_eq!(sheet, SheetSize { width: 431.8, height: 279.4, name: Some("tabloid".into()) });
+    }
+
+    #[test]
+    fn custom_sheet() {
+        let sheet = ok(&MINIMAL.replace("\"A4\"", "[812, 508]")).paper.sheet;
+        assert_eq!(sheet, SheetSize { width: 812.0, height: 508.0, name: None });
+    }
+
+    #[test]
+    fn custom_sheet_out_of_range() {
+        let d = error(&MINIMAL.replace("\"A4\"", "[20000, 0]"));
+        assert_eq!(line(&d), 5);
+    }
+
+    #[test]
+    fn custom_sheet_needs_two_sides() {
+        let d = error(&MINIMAL.replace("\"A4\"", "[812]"));
+        assert_eq!(line(&d), 5);
+    }
+
+    #[test]
+    fn duplicate_model_names() {
+        let text = format!("{MINIMAL}[[model]]\nname = \"m\"\nmesh = \"other.stl\"\n");
+        let d = error(&text);
+        assert_eq!(line(&d), 9);
+        assert!(d.message.contains("`m`"), "{d:#?}");
+        assert!(help(&d).contains("line 7"), "{d:#?}");
+    }
+
+    #[test]
+    fn unknown_mesh_extension() {
+        let d = error(&MINIMAL.replace("m.obj", "m.ply"));
+        assert_eq!(line(&d), 7);
+        assert!(help(&d).contains("format"), "{d:#?}");
+    }
+
+    #[test]
+    fn format_overrides_extension() {
+        let text = MINIMAL.replace("mesh = \"m.obj\"", "mesh = \"m.mesh\"\nformat = \"stl\"");
+        assert_eq!(ok(&text).models[0].format, MeshFormat::Stl);
+        let text = MINIMAL.replace("m.obj", "M.GLB");
+        assert_eq!(ok(&text).models[0].format, MeshFormat::Gltf);
+    }
+
+    #[test]
+    fn unknown_profile_lists_builtins() {
+        let d = error(&format!("{MINIMAL}[cutter]\nprofile = \"plotter\"\n"));
+        assert!(help(&d).contains("`laser`") && help(&d).contains("`drag-knife`"), "{d:#?}");
+    }
+
+    #[test]
+    fn several_errors_at_once() {
+        let text = MINIMAL.replace("0.3", "-1").replace("\"A4\"", "\"A4\"\nmargin = -2");
+        let diagnostics = errors(&text);
+        assert_eq!(diagnostics.len(), 2, "{diagnostics:#?}");
+        assert_eq!(diagnostics.iter().map(line).collect::<Vec<_>>(), vec![4, 6]);
+    }
+
+    #[test]
+    fn type_errors_in_several_tables_at_once() {
+        let text =
+            MINIMAL.replace("0.3", "\"thin\"").replace("\"m.obj\"", "\"m.obj\"\nscale = \"big\"");
+        let diagnostics = errors(&text);
+        assert_eq!(
+            diagnostics.iter().map(line).collect::<Vec<_>>(),
+            vec![4, 8],
+            "{diagnostics:#?}"
+        );
+    }
+
+    #[test]
+    fn missing_model() {
+        let d = error("[project]\nname = \"p\"\n[paper]\nthickness = 0.3\nsheet = \"A4\"\n");
+        assert!(d.message.contains("[[model]]"), "{d:#?}");
+        assert!(help(&d).contains("[[model]]\nmesh = "), "{d:#?}");
+    }
+
+    #[test]
+    fn empty_model_list() {
+        let d = error(
+            "model = []\n[project]\nname = \"p\"\n[paper]\nthickness = 0.3\nsheet = \"A4\"\n",
+        );
+        assert!(help(&d).contains("[[model]]"), "{d:#?}");
+    }
+
+    #[test]
+    fn missing_required_key() {
+        let d = error(&MINIMAL.replace("thickness = 0.3\n", ""));
+        assert!(d.message.contains("`thickness`"), "{d:#?}");
+        assert!(help(&d).contains("thickness = "), "{d:#?}");
+    }
+
+    #[test]
+    fn syntax_error_points_at_it() {
+        let d = error(&MINIMAL.replace("thickness = 0.3", "thickness = = 0.3"));
+        assert_eq!(line(&d), 4);
+    }
+
+    #[test]
+    fn empty_names_are_errors() {
+        let text =
+            MINIMAL.replace("name = \"p\"", "name = \"\"").replace("mesh", "name = \" \"\nmesh");
+        assert_eq!(errors(&text).iter().map(line).collect::<Vec<_>>(), vec![2, 7]);
+    }
+
+    #[test]
+    fn key_set_twice() {
+        let d = error(&MINIMAL.replace("sheet = \"A4\"", "sheet = \"A4\"\nsheet = \"A3\""));
+        assert_eq!((line(&d), d.message.as_str()), (6, "`sheet` is set twice"));
+    }
+
+    #[test]
+    fn negative_seed_face() {
+        let d = error(&MINIMAL.replace("\"m.obj\"", "\"m.obj\"\nseed_face = -1"));
+        assert_eq!(line(&d), 8);
+    }
+
+    #[test]
+    fn levenshtein_counts_edits() {
+        assert_eq!(levenshtein("thikness", "thickness"), 1);
+        assert_eq!(levenshtein("", "abc"), 3);
+        assert_eq!(levenshtein("kitten", "sitting"), 3);
+        assert_eq!(closest("shet", &["sheet", "spacing"]), Some("sheet"));
+        assert_eq!(closest("zzz", &["sheet", "spacing"]), None);
+    }
+}

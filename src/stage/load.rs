@@ -30,7 +30,11 @@ pub type Resources<'a> = &'a dyn Fn(&str) -> std::io::Result<Vec<u8>>;
 
 /// Parses and validates a mesh. Errors are diagnostics without a file name (the driver adds
 /// it); they name the line (OBJ, ASCII STL), face or vertex.
-pub fn load(bytes: &[u8], resources: Resources<'_>, options: &LoadOptions) -> Result<Loaded, Diagnostic> {
+pub fn load(
+    bytes: &[u8],
+    resources: Resources<'_>,
+    options: &LoadOptions,
+) -> Result<Loaded, Diagnostic> {
     let _ = (bytes, resources, options);
     Err(Diagnostic::error("mesh loading is not implemented yet"))
 }
