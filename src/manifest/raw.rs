@@ -1,7 +1,7 @@
 //! Raw manifest types: exactly what serde reads from `twofold.toml`, and the source of the
 //! generated JSON schema (`schemas/twofold.schema.json`).
 //!
-//! Nothing here is validated beyond TOML types; [`super::resolve`] checks values, applies
+//! Nothing here is validated beyond TOML types; [`super::resolve()`] checks values, applies
 //! defaults and builds the [`super::Project`]. Values that resolution checks are wrapped in
 //! [`Located`] so its errors can point at the value's line and column. The `///` comments on the
 //! fields become the schema's descriptions (shown by editors), so they are written for users.

@@ -319,7 +319,7 @@ impl Report<'_> {
         Some(value.get())
     }
 
-    /// A finite number within `bound` (and at most `max`), in mm unless `unit` says otherwise.
+    /// A finite number within `bound` and at most `max` (mm).
     fn number(
         &mut self,
         value: &Located<f64>,
@@ -1042,6 +1042,24 @@ mesh = "m.obj"
     fn negative_seed_face() {
         let d = error(&MINIMAL.replace("\"m.obj\"", "\"m.obj\"\nseed_face = -1"));
         assert_eq!(line(&d), 8);
+    }
+
+    /// The messages shown in `docs/manifest.md`.
+    #[test]
+    fn documented_messages() {
+        let text = EXAMPLE
+            .replace("thickness = 0.38", "thickness = -0.38")
+            .replace("margin = 5.0", "margin = 200");
+        let shown: Vec<String> = errors(&text).iter().map(ToString::to_string).collect();
+        assert_eq!(
+            shown,
+            [
+                "projects/sine/twofold.toml:6:13: error: thickness must be more than 0 (it is -0.38)\n  \
+                 help: the paper thickness in mm: printer paper is about 0.1, card 0.2 to 0.4",
+                "projects/sine/twofold.toml:9:10: error: the sheet (420 × 297 mm) is smaller than its \
+                 margins (2 × 200 mm)\n  help: make `margin` smaller or `sheet` larger",
+            ]
+        );
     }
 
     #[test]
