@@ -1,15 +1,7 @@
 //! `twofold schema`: prints the manifest's JSON schema (the same text as
-//! `schemas/twofold.schema.json`).
-
-/// The schema as pretty JSON with a trailing newline.
-pub fn text() -> String {
-    let schema = schemars::schema_for!(crate::manifest::raw::Manifest);
-    let mut text = serde_json::to_string_pretty(&schema).expect("schemas serialize");
-    text.push('\n');
-    text
-}
+//! `schemas/twofold.schema.json`, which a test keeps fresh).
 
 pub(super) fn run() -> u8 {
-    print!("{}", text());
+    print!("{}", crate::manifest::raw::schema_text());
     super::EXIT_OK
 }

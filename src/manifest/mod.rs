@@ -1,5 +1,5 @@
 //! The manifest (`twofold.toml`) in two layers: [`raw`] is what serde reads (and what the JSON
-//! schema is generated from); [`resolve`] validates it into a [`Project`] with defaults applied,
+//! schema is generated from); [`resolve()`] validates it into a [`Project`] with defaults applied,
 //! paths absolute and units in millimetres. Stage code never sees TOML.
 
 pub mod raw;

@@ -137,6 +137,13 @@ pub fn schema() -> Schema {
         .into_root_schema_for::<Manifest>()
 }
 
+/// The schema as the text of `schemas/twofold.schema.json`: pretty JSON, trailing newline.
+pub fn schema_text() -> String {
+    let mut text = serde_json::to_string_pretty(&schema()).expect("schemas serialize");
+    text.push('\n');
+    text
+}
+
 /// Removes `null` from one schema's `type` list and `anyOf` alternatives.
 fn drop_null(schema: &mut Schema) {
     let Some(object) = schema.as_object_mut() else { return };
@@ -279,12 +286,6 @@ mod tests {
     use super::*;
 
     const SCHEMA_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/schemas/twofold.schema.json");
-
-    fn schema_text() -> String {
-        let mut text = serde_json::to_string_pretty(&schema()).expect("schema serializes");
-        text.push('\n');
-        text
-    }
 
     /// The checked-in schema is what the raw types generate (style guide 4).
     #[test]
