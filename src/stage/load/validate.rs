@@ -1,0 +1,588 @@
+//! Format-independent checks of a parsed mesh, and the only caller of [`Mesh::new_validated`].
+//!
+//! Steps, in order (each error names the vertex or face, and its line when the format has
+//! lines): finite and not absurdly large coordinates after scaling; welding of coincident
+//! vertices; per-face checks (degenerate, repeated vertex, planar, convex); edge checks
+//! (manifold, no two faces sharing two edges); consistent orientation per connected part, with
+//! closed parts turned to face outwards.
+//!
+//! Determinism: hash maps are only ever looked up by key, never iterated, so no hash order can
+//! reach the output; everything that is iterated is a `Vec` in file order or a sorted `Vec`.
+
+use std::collections::HashMap;
+
+use glam::DVec3;
+
+use crate::diagnostic::Diagnostic;
+use crate::mesh::{Mesh, newell_normal};
+
+/// Coordinates beyond this (in mm, after scaling) are a unit mistake, not a paper model, and
+/// would make the relative tolerances below meaningless.
+const MAX_COORDINATE_MM: f64 = 1e7;
+/// Welding tolerance relative to the bounding-box diagonal.
+const WELD_RELATIVE: f64 = 1e-9;
+/// The welding tolerance never drops below this, so a mesh of one repeated point still welds.
+const WELD_MINIMUM_MM: f64 = 1e-12;
+/// A face whose area is below this times the squared diagonal is degenerate.
+const AREA_RELATIVE: f64 = 1e-12;
+/// A polygon may leave its plane by this fraction of its diameter (exporters round).
+const PLANARITY_RELATIVE: f64 = 1e-3;
+/// Absolute slack on the planarity test, for tiny faces.
+const PLANARITY_ABSOLUTE_MM: f64 = 1e-9;
+/// A corner counts as turning the wrong way only beyond this relative amount, so that a
+/// vertex lying on a straight edge (collinear corner) is still accepted as convex.
+const CONVEXITY_RELATIVE: f64 = 1e-9;
+
+/// A mesh as a format reader produced it: positions in file units, faces as indices into
+/// `positions`, and where each came from.
+#[derive(Clone, Debug, Default)]
+pub(super) struct RawMesh {
+    /// Vertex positions in file units.
+    pub positions: Vec<DVec3>,
+    /// Faces as indices into `positions`, in file order.
+    pub faces: Vec<Vec<usize>>,
+    /// The source line of each face (same length as `faces`), where the format has lines.
+    pub face_lines: Vec<Option<usize>>,
+    /// The source line of each vertex (same length as `positions`, or empty).
+    pub vertex_lines: Vec<Option<usize>>,
+    /// How the format numbers vertices in messages.
+    pub vertex_naming: VertexNaming,
+    /// How faces are numbered, for messages about faces without a line (ends a help text).
+    pub face_numbering: &'static str,
+}
+
+/// How to name a raw vertex so the user can find it in the file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(super) enum VertexNaming {
+    /// OBJ: vertices are numbered from 1 as in `f` statements.
+    FromOne,
+    /// STL: three vertices per facet, named by their facet.
+    #[default]
+    PerFacet,
+    /// glTF: numbered from 0 across all primitives in scene order.
+    FromZero,
+}
+
+impl RawMesh {
+    /// "face 17", with the line when known.
+    fn face_label(&self, face: usize) -> String {
+        match self.face_line(face) {
+            Some(line) => format!("face {face} (line {line})"),
+            None => format!("face {face}"),
+        }
+    }
+
+    fn face_line(&self, face: usize) -> Option<usize> {
+        self.face_lines.get(face).copied().flatten()
+    }
+
+    /// An error about one face: points at its line, or explains the face numbering.
+    fn face_error(&self, face: usize, message: String, help: Option<&str>) -> Diagnostic {
+        self.faces_error(&[face], message, help)
+    }
+
+    /// An error about several faces; the location is the first face with a line.
+    fn faces_error(&self, faces: &[usize], message: String, help: Option<&str>) -> Diagnostic {
+        let mut diagnostic = Diagnostic::error(message);
+        if let Some(line) = faces.iter().find_map(|&f| self.face_line(f)) {
+            diagnostic = diagnostic.at_line(line);
+        }
+        let all_have_lines = faces.iter().all(|&f| self.face_line(f).is_some());
+        match (help, all_have_lines) {
+            (Some(help), true) => diagnostic.with_help(help),
+            (Some(help), false) => {
+                diagnostic.with_help(format!("{help} ({})", self.face_numbering))
+            }
+            (None, true) => diagnostic,
+            (None, false) => diagnostic.with_help(self.face_numbering),
+        }
+    }
+
+    /// An error about one raw vertex.
+    fn vertex_error(&self, vertex: usize, problem: &str) -> Diagnostic {
+        match self.vertex_naming {
+            VertexNaming::FromOne => {
+                let diagnostic = Diagnostic::error(format!("vertex {} {problem}", vertex + 1));
+                match self.vertex_lines.get(vertex).copied().flatten() {
+                    Some(line) => diagnostic.at_line(line),
+                    None => diagnostic,
+                }
+            }
+            VertexNaming::PerFacet => {
+                let (facet, corner) = (vertex / 3, vertex % 3);
+                let diagnostic =
+                    Diagnostic::error(format!("vertex {corner} of facet {facet} {problem}"));
+                match self.face_line(facet) {
+                    Some(line) => diagnostic.at_line(line),
+                    None => diagnostic.with_help("facets are numbered from 0 in file order"),
+                }
+            }
+            VertexNaming::FromZero => Diagnostic::error(format!("vertex {vertex} {problem}"))
+                .with_help(
+                    "vertices are numbered from 0 across all primitives, in the order of the \
+                     scene's nodes",
+                ),
+        }
+    }
+}
+
+/// Validates `raw` (in file units, scaled by `scale` to mm) and builds the [`Mesh`], with the
+/// warnings found on the way.
+pub(super) fn validate(raw: RawMesh, scale: f64) -> Result<(Mesh, Vec<Diagnostic>), Diagnostic> {
+    let positions = scaled_positions(&raw, scale)?;
+    if raw.faces.is_empty() {
+        return Err(Diagnostic::error("the mesh has no faces").with_help(
+            "check that this is the right file and that the exporter wrote faces, not only \
+             points or lines",
+        ));
+    }
+    if u32::try_from(raw.faces.len()).is_err() {
+        return Err(Diagnostic::error(format!("the mesh has {} faces, too many", raw.faces.len())));
+    }
+    let welded = weld(&raw, &positions)?;
+    let faces = checked_faces(&raw, &welded)?;
+    let mut warnings = Vec::new();
+    let faces = orient(&raw, &welded.positions, faces, &mut warnings)?;
+    debug_assert!(interior_edges_run_both_ways(&faces));
+    Ok((Mesh::new_validated(welded.positions, &faces), warnings))
+}
+
+/// Step 1: every coordinate finite before and after scaling, and within a sane range.
+fn scaled_positions(raw: &RawMesh, scale: f64) -> Result<Vec<DVec3>, Diagnostic> {
+    let mut positions = Vec::with_capacity(raw.positions.len());
+    for (i, &p) in raw.positions.iter().enumerate() {
+        if !p.is_finite() {
+            return Err(
+                raw.vertex_error(i, &format!("has a coordinate that is not a finite number ({p})"))
+            );
+        }
+        let scaled = p * scale;
+        if !scaled.is_finite() || scaled.abs().max_element() > MAX_COORDINATE_MM {
+            return Err(raw
+                .vertex_error(
+                    i,
+                    &format!(
+                        "has coordinates too large: {:.3e} mm after scaling (the limit is \
+                         {MAX_COORDINATE_MM:e} mm)",
+                        scaled.abs().max_element()
+                    ),
+                )
+                .with_help("check the model's `scale` and the units the file was exported in"));
+        }
+        positions.push(scaled);
+    }
+    Ok(positions)
+}
+
+/// The welded vertices and the raw-to-welded index map.
+struct Welded {
+    /// Welded positions, in order of first use by the faces.
+    positions: Vec<DVec3>,
+    /// Per raw vertex, its welded index (`u32::MAX` for unreferenced vertices).
+    of_raw: Vec<u32>,
+    /// The bounding-box diagonal of the referenced vertices, the scale of all tolerances.
+    diagonal: f64,
+}
+
+/// Step 2: merges vertices closer than a tolerance relative to the model size.
+///
+/// Points go into a grid of cells as wide as the tolerance, so a point within tolerance of
+/// another is in the same or a neighbouring cell; checking all 27 neighbours welds points just
+/// across a cell boundary too. Each new point welds to the lowest-numbered welded vertex within
+/// tolerance, and welded vertices are numbered in order of first use by the faces, which drops
+/// unreferenced vertices and makes the result independent of hash order.
+fn weld(raw: &RawMesh, positions: &[DVec3]) -> Result<Welded, Diagnostic> {
+    let mut min = DVec3::splat(f64::INFINITY);
+    let mut max = DVec3::splat(f64::NEG_INFINITY);
+    for (f, face) in raw.faces.iter().enumerate() {
+        for &v in face {
+            let Some(&p) = positions.get(v) else {
+                return Err(raw.face_error(
+                    f,
+                    format!("face {f} refers to vertex {v}, which does not exist"),
+                    None,
+                ));
+            };
+            min = min.min(p);
+            max = max.max(p);
+        }
+    }
+    let diagonal = if min.x <= max.x { min.distance(max) } else { 0.0 };
+    let tolerance = (WELD_RELATIVE * diagonal).max(WELD_MINIMUM_MM);
+    // Cells are counted from `min`, so cell coordinates stay below diagonal / tolerance
+    // (at most 1e9) and fit an i64 easily.
+    let cell_of = |p: DVec3| -> [i64; 3] {
+        let c = ((p - min) / tolerance).floor();
+        [c.x as i64, c.y as i64, c.z as i64]
+    };
+    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    let mut welded_positions: Vec<DVec3> = Vec::new();
+    let mut of_raw = vec![u32::MAX; positions.len()];
+    for face in &raw.faces {
+        for &v in face {
+            if of_raw.get(v).is_none_or(|&w| w != u32::MAX) {
+                continue;
+            }
+            let Some(&p) = positions.get(v) else { continue };
+            let cell = cell_of(p);
+            let mut found: Option<u32> = None;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let key = [cell[0] + dx, cell[1] + dy, cell[2] + dz];
+                        for &w in grid.get(&key).into_iter().flatten() {
+                            let close = welded_positions
+                                .get(w as usize)
+                                .is_some_and(|&q| q.distance_squared(p) <= tolerance * tolerance);
+                            if close && found.is_none_or(|best| w < best) {
+                                found = Some(w);
+                            }
+                        }
+                    }
+                }
+            }
+            let w = match found {
+                Some(w) => w,
+                None => {
+                    let w = u32::try_from(welded_positions.len()).map_err(|_| {
+                        Diagnostic::error("the mesh has more than 4294967295 vertices, too many")
+                    })?;
+                    welded_positions.push(p);
+                    grid.entry(cell).or_default().push(w);
+                    w
+                }
+            };
+            if let Some(slot) = of_raw.get_mut(v) {
+                *slot = w;
+            }
+        }
+    }
+    Ok(Welded { positions: welded_positions, of_raw, diagonal })
+}
+
+/// A position for messages.
+fn point(p: DVec3) -> String {
+    format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z)
+}
+
+/// Step 3: maps faces to welded vertices and checks each face on its own.
+fn checked_faces(raw: &RawMesh, welded: &Welded) -> Result<Vec<Vec<u32>>, Diagnostic> {
+    let positions = &welded.positions;
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let min_area = AREA_RELATIVE * welded.diagonal * welded.diagonal;
+    let mut faces = Vec::with_capacity(raw.faces.len());
+    for (f, raw_face) in raw.faces.iter().enumerate() {
+        let mut face: Vec<u32> = Vec::with_capacity(raw_face.len());
+        for &v in raw_face {
+            let w = welded.of_raw.get(v).copied().unwrap_or(u32::MAX);
+            if face.last() != Some(&w) {
+                face.push(w);
+            }
+        }
+        // The face is a cycle, so its last vertex also follows its first.
+        while face.len() > 1 && face.first() == face.last() {
+            face.pop();
+        }
+        let degenerate = |why: &str| {
+            raw.face_error(
+                f,
+                format!("face {f} is degenerate ({why})"),
+                Some("delete it or merge its vertices in your modeller"),
+            )
+        };
+        if face.len() < 3 {
+            return Err(degenerate("its vertices coincide"));
+        }
+        let mut sorted = face.clone();
+        sorted.sort_unstable();
+        if let Some(pair) = sorted.windows(2).find(|pair| pair[0] == pair[1]) {
+            return Err(raw.face_error(
+                f,
+                format!("face {f} passes through the vertex at {} twice", point(at(pair[0]))),
+                Some("split it into simple polygons in your modeller"),
+            ));
+        }
+        let points: Vec<DVec3> = face.iter().map(|&v| at(v)).collect();
+        let normal = newell_normal(points.iter().copied());
+        if normal.length() / 2.0 < min_area || normal.length() == 0.0 {
+            return Err(degenerate("its area is zero: its vertices lie on a line"));
+        }
+        if points.len() > 3 {
+            check_planar_convex(raw, f, &points, normal / normal.length())?;
+        }
+        faces.push(face);
+    }
+    Ok(faces)
+}
+
+/// Quads and n-gons must be flat and convex: later stages unfold them as one rigid polygon.
+fn check_planar_convex(
+    raw: &RawMesh,
+    f: usize,
+    points: &[DVec3],
+    unit_normal: DVec3,
+) -> Result<(), Diagnostic> {
+    let centroid = points.iter().copied().sum::<DVec3>() / points.len() as f64;
+    let mut diameter: f64 = 0.0;
+    for (i, &p) in points.iter().enumerate() {
+        for &q in points.iter().skip(i + 1) {
+            diameter = diameter.max(p.distance(q));
+        }
+    }
+    let out_of_plane =
+        points.iter().map(|&p| (p - centroid).dot(unit_normal).abs()).fold(0.0, f64::max);
+    if out_of_plane > PLANARITY_RELATIVE * diameter + PLANARITY_ABSOLUTE_MM {
+        return Err(raw.face_error(
+            f,
+            format!("face {f} is not planar ({out_of_plane:.3} mm out of its plane)"),
+            Some("triangulate it or flatten it in your modeller"),
+        ));
+    }
+    // Convex (and simple) means every vertex lies on the inner side of every edge; checking
+    // only the corners would accept a pentagram, whose corners all turn the same way.
+    let n = points.len();
+    for i in 0..n {
+        let (Some(&a), Some(&b)) = (points.get(i), points.get((i + 1) % n)) else { continue };
+        let edge = b - a;
+        for &p in points {
+            let side = edge.cross(p - a).dot(unit_normal);
+            if side < -CONVEXITY_RELATIVE * edge.length() * (p - a).length() {
+                return Err(raw.face_error(
+                    f,
+                    format!("face {f} is not convex"),
+                    Some(
+                        "triangulate it in your modeller (twofold keeps polygons whole, so each \
+                         must be convex)",
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One face's use of an undirected edge `a < b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct EdgeUse {
+    a: u32,
+    b: u32,
+    face: u32,
+    /// Whether the face runs from `a` to `b`.
+    forward: bool,
+}
+
+/// Every edge use of `faces`, sorted by edge then face.
+fn edge_uses(faces: &[Vec<u32>]) -> Vec<EdgeUse> {
+    let mut uses = Vec::with_capacity(faces.iter().map(Vec::len).sum());
+    for (f, face) in faces.iter().enumerate() {
+        let face_id = f as u32; // Fits: the face count was checked against u32.
+        for (i, &from) in face.iter().enumerate() {
+            let Some(&to) = face.get((i + 1) % face.len()) else { continue };
+            uses.push(EdgeUse {
+                a: from.min(to),
+                b: from.max(to),
+                face: face_id,
+                forward: from < to,
+            });
+        }
+    }
+    uses.sort_unstable();
+    uses
+}
+
+/// A manifold edge between two faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct Link {
+    from: u32,
+    to: u32,
+    /// Both faces run along the edge the same way, so one of them must be flipped.
+    same_direction: bool,
+}
+
+/// Step 4: manifold checks, then consistent orientation per connected part, closed parts
+/// turned outwards. Returns the faces in their final orientation.
+fn orient(
+    raw: &RawMesh,
+    positions: &[DVec3],
+    mut faces: Vec<Vec<u32>>,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Vec<Vec<u32>>, Diagnostic> {
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let uses = edge_uses(&faces);
+    let mut links: Vec<Link> = Vec::new();
+    let mut boundary_edges = vec![0usize; faces.len()];
+    for group in uses.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
+        match group {
+            [single] => {
+                if let Some(count) = boundary_edges.get_mut(single.face as usize) {
+                    *count += 1;
+                }
+            }
+            [x, y] => {
+                let same_direction = x.forward == y.forward;
+                links.push(Link { from: x.face, to: y.face, same_direction });
+                links.push(Link { from: y.face, to: x.face, same_direction });
+            }
+            [first, ..] => {
+                let sharing: Vec<usize> = group.iter().map(|u| u.face as usize).collect();
+                let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
+                return Err(raw.faces_error(
+                    &sharing,
+                    format!(
+                        "edge between vertices {} and {} is shared by {} faces (non-manifold): {}",
+                        point(at(first.a)),
+                        point(at(first.b)),
+                        group.len(),
+                        labels.join(", ")
+                    ),
+                    Some(
+                        "an edge can join at most two faces of a paper model; separate the parts \
+                         or delete the extra faces",
+                    ),
+                ));
+            }
+            [] => {}
+        }
+    }
+    links.sort_unstable();
+    // `links` holds each face pair once per shared edge and direction, so a repeated
+    // (from, to) means two faces share more than one edge.
+    if let Some(pair) = links.windows(2).find(|p| (p[0].from, p[0].to) == (p[1].from, p[1].to)) {
+        let (f, g) = (pair[0].from as usize, pair[0].to as usize);
+        return Err(raw.faces_error(
+            &[f, g],
+            format!(
+                "{} and {} share more than one edge, which twofold does not support",
+                raw.face_label(f),
+                raw.face_label(g)
+            ),
+            Some("merge the two faces or split one of them in your modeller"),
+        ));
+    }
+    // Links sorted by `from` are an adjacency list; `starts[f]..starts[f + 1]` are f's links.
+    let mut starts = vec![0usize; faces.len() + 1];
+    for link in &links {
+        if let Some(s) = starts.get_mut(link.from as usize + 1) {
+            *s += 1;
+        }
+    }
+    for i in 1..starts.len() {
+        starts[i] += starts[i - 1];
+    }
+
+    // Breadth-first per part from its lowest face, which keeps its orientation.
+    let mut flip: Vec<Option<bool>> = vec![None; faces.len()];
+    let mut part_of = vec![0usize; faces.len()];
+    let mut parts: Vec<Part> = Vec::new();
+    let mut queue = std::collections::VecDeque::new();
+    for seed in 0..faces.len() {
+        if flip[seed].is_some() {
+            continue;
+        }
+        let part = parts.len();
+        parts.push(Part { closed: true });
+        flip[seed] = Some(false);
+        queue.push_back(seed);
+        while let Some(f) = queue.pop_front() {
+            part_of[f] = part;
+            if boundary_edges[f] > 0 {
+                parts[part].closed = false;
+            }
+            let flipped = flip[f].unwrap_or(false);
+            for link in links.get(starts[f]..starts[f + 1]).unwrap_or(&[]) {
+                let g = link.to as usize;
+                let wanted = flipped ^ link.same_direction;
+                match flip[g] {
+                    None => {
+                        flip[g] = Some(wanted);
+                        queue.push_back(g);
+                    }
+                    Some(actual) if actual != wanted => {
+                        return Err(raw.face_error(
+                            g,
+                            format!(
+                                "the mesh is not orientable (like a Möbius strip) near face {g}"
+                            ),
+                            Some(
+                                "paper has two sides: look for a twisted band or faces glued \
+                                 inside out",
+                            ),
+                        ));
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+    }
+    let mut reoriented = 0usize;
+    for (face, flipped) in faces.iter_mut().zip(&flip) {
+        if *flipped == Some(true) {
+            reverse(face);
+            reoriented += 1;
+        }
+    }
+    if reoriented > 0 {
+        warnings.push(Diagnostic::warning(format!(
+            "re-oriented {reoriented} faces to match their neighbours"
+        )));
+    }
+
+    // Closed parts enclose a volume; a negative one means their faces point inwards. The
+    // origin at the centre of the bounding box keeps the sum's terms small.
+    let origin = bounding_centre(positions);
+    let mut volume = vec![0.0f64; parts.len()];
+    for (face, &part) in faces.iter().zip(&part_of) {
+        if let (Some(&first), Some(v)) = (face.first(), volume.get_mut(part)) {
+            let p0 = at(first) - origin;
+            for pair in face.get(1..).unwrap_or(&[]).windows(2) {
+                *v += p0.dot((at(pair[0]) - origin).cross(at(pair[1]) - origin)) / 6.0;
+            }
+        }
+    }
+    let inside_out: Vec<bool> =
+        parts.iter().zip(&volume).map(|(part, &v)| part.closed && v < 0.0).collect();
+    let turned_parts = inside_out.iter().filter(|&&x| x).count();
+    if turned_parts > 0 {
+        let mut turned_faces = 0usize;
+        for (face, &part) in faces.iter_mut().zip(&part_of) {
+            if inside_out.get(part) == Some(&true) {
+                reverse(face);
+                turned_faces += 1;
+            }
+        }
+        warnings.push(Diagnostic::warning(format!(
+            "turned {turned_parts} closed part(s) ({turned_faces} faces) the other way round so \
+             that their faces point outwards"
+        )));
+    }
+    Ok(faces)
+}
+
+/// A connected part of the mesh (faces connected through manifold edges).
+struct Part {
+    /// No boundary edges: it encloses a volume.
+    closed: bool,
+}
+
+/// Reverses a face's orientation, keeping its first vertex first.
+fn reverse(face: &mut [u32]) {
+    if let Some(rest) = face.get_mut(1..) {
+        rest.reverse();
+    }
+}
+
+fn bounding_centre(positions: &[DVec3]) -> DVec3 {
+    let Some(&first) = positions.first() else { return DVec3::ZERO };
+    let (min, max) = positions.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+    (min + max) / 2.0
+}
+
+/// The orientation invariant [`Mesh`] relies on: every edge is used by at most two faces, and
+/// when by two, in opposite directions.
+pub(super) fn interior_edges_run_both_ways(faces: &[Vec<u32>]) -> bool {
+    edge_uses(faces).chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)).all(|group| match group {
+        [_] => true,
+        [x, y] => x.forward != y.forward,
+        _ => false,
+    })
+}
