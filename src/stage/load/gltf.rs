@@ -31,8 +31,14 @@ const IDENTITY: Matrix =
 /// Parses glTF or GLB bytes, reading external buffers through `resources`.
 pub(super) fn parse(bytes: &[u8], resources: Resources<'_>) -> Result<RawMesh, Diagnostic> {
     check_glb_header(bytes)?;
-    let gltf = Gltf::from_slice(bytes)
-        .map_err(|error| Diagnostic::error(format!("not a valid glTF file: {error}")))?;
+    let invalid =
+        |error: ::gltf::Error| Diagnostic::error(format!("not a valid glTF file: {error}"));
+    let unvalidated = Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
+    check_attribute_indices(unvalidated.document.as_json())?;
+    let gltf = Gltf {
+        document: ::gltf::Document::from_json(unvalidated.document.into_json()).map_err(invalid)?,
+        blob: unvalidated.blob,
+    };
     let buffers = resolve_buffers(&gltf, resources)?;
     let mut reader = Reader {
         buffers,
@@ -89,6 +95,22 @@ fn check_glb_header(bytes: &[u8]) -> Result<(), Diagnostic> {
         Some(length) if length >= 12 => Ok(()),
         _ => Err(Diagnostic::error("not a valid GLB file: its header is broken")),
     }
+}
+
+/// `gltf-json`'s validation looks up each primitive's POSITION accessor by unchecked
+/// indexing, so a dangling index would panic; check them before validating.
+fn check_attribute_indices(root: &::gltf::json::Root) -> Result<(), Diagnostic> {
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if primitive.attributes.values().any(|index| index.value() >= root.accessors.len()) {
+                return Err(Diagnostic::error(format!(
+                    "not a valid glTF file: primitive {p} of mesh {m} refers to an accessor \
+                     that does not exist"
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The bytes of every buffer, by buffer index.

@@ -1,8 +1,8 @@
 //! Stage 0, `load`: mesh file bytes (OBJ, STL, glTF/GLB) to a validated, welded [`Mesh`].
 //!
-//! Each format has its own small reader ([`obj`], [`stl`], [`gltf`]) that turns bytes into a
-//! [`validate::RawMesh`]: positions in file units, faces as index lists and, where the format
-//! has lines, the line of each face and vertex. [`validate::validate`] then does everything that
+//! Each format has its own small reader (`obj`, `stl`, `gltf`) that turns bytes into a
+//! `validate::RawMesh`: positions in file units, faces as index lists and, where the format
+//! has lines, the line of each face and vertex. `validate::validate` then does everything that
 //! does not depend on the format (scaling, welding, face and manifold checks, orientation), so
 //! every format gets the same guarantees and the same messages.
 //!
@@ -224,6 +224,7 @@ mod tests {
         assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
         assert_eq!(loaded.warnings[0].severity, Severity::Warning);
         assert!(loaded.warnings[0].message.contains("re-oriented 1 faces"));
+        assert_eq!(loaded.warnings[0].location.map(|l| l.line), Some(6));
         assert_consistent(&loaded.mesh);
         // The first face keeps the file's orientation.
         assert_eq!(loaded.mesh.face(FaceId(0)), loaded.mesh.face(FaceId(0)));
@@ -392,6 +393,28 @@ mod tests {
         assert!(missing.message.contains("cannot read buffer 0"), "{missing}");
     }
 
+    /// A GLB container around `json` and the binary chunk `bin`.
+    fn glb(mut json: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
+        json.resize(json.len().div_ceil(4) * 4, b' ');
+        bin.resize(bin.len().div_ceil(4) * 4, 0);
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut glb = b"glTF".to_vec();
+        glb.extend_from_slice(&2u32.to_le_bytes());
+        glb.extend_from_slice(&(total as u32).to_le_bytes());
+        glb.extend_from_slice(&(json.len() as u32).to_le_bytes());
+        glb.extend_from_slice(b"JSON");
+        glb.extend_from_slice(&json);
+        glb.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        glb.extend_from_slice(b"BIN\0");
+        glb.extend_from_slice(&bin);
+        glb
+    }
+
+    fn glb_triangle() -> Vec<u8> {
+        let json = triangle_gltf("", &triangle_buffer()).replace(r#", "uri": "#, r#", "unused": "#);
+        glb(json.into_bytes(), triangle_buffer())
+    }
+
     #[test]
     fn gltf_glb_with_rotation() {
         // Quarter turn about z: (x, y) -> (-y, x).
@@ -399,25 +422,22 @@ mod tests {
         let json = triangle_gltf("", &triangle_buffer())
             .replace(r#""translation": [10, 0, 0]"#, &format!(r#""rotation": [0, 0, {H}, {H}]"#))
             .replace(r#", "uri": "#, r#", "unused": "#);
-        let mut json = json.into_bytes();
-        json.resize(json.len().div_ceil(4) * 4, b' ');
-        let bin = triangle_buffer();
-        let mut bin_padded = bin.clone();
-        bin_padded.resize(bin.len().div_ceil(4) * 4, 0);
-        let total = 12 + 8 + json.len() + 8 + bin_padded.len();
-        let mut glb = b"glTF".to_vec();
-        glb.extend_from_slice(&2u32.to_le_bytes());
-        glb.extend_from_slice(&(total as u32).to_le_bytes());
-        glb.extend_from_slice(&(json.len() as u32).to_le_bytes());
-        glb.extend_from_slice(b"JSON");
-        glb.extend_from_slice(&json);
-        glb.extend_from_slice(&(bin_padded.len() as u32).to_le_bytes());
-        glb.extend_from_slice(b"BIN\0");
-        glb.extend_from_slice(&bin_padded);
+        let glb = glb(json.into_bytes(), triangle_buffer());
         let loaded = load_as(MeshFormat::Gltf, &glb).unwrap();
         let p = loaded.mesh.vertices();
         assert!(p[1].distance(DVec3::new(0.0, 1.0, 0.0)) < 1e-6, "{p:?}");
         assert!(p[2].distance(DVec3::new(-1.0, 0.0, 0.0)) < 1e-6, "{p:?}");
+    }
+
+    #[test]
+    fn gltf_mirroring_node_reverses_winding() {
+        let json = triangle_gltf("", &triangle_buffer())
+            .replace(r#""translation": [10, 0, 0]"#, r#""scale": [-1, 1, 1]"#);
+        let loaded = load_as(MeshFormat::Gltf, json.as_bytes()).unwrap();
+        let mesh = &loaded.mesh;
+        let normal = mesh.face_area_normal_in(FaceId(0), mesh.vertices());
+        // (0,0,0) (1,0,0) (0,1,0) faces +z; mirrored in x it would face -z without the fix.
+        assert!(normal.z > 0.0, "{normal:?}");
     }
 
     #[test]
@@ -438,6 +458,9 @@ mod tests {
         bad_index[36..38].copy_from_slice(&7u16.to_le_bytes());
         let bad_index = triangle_gltf("", &bad_index);
         check_error(MeshFormat::Gltf, bad_index.as_bytes(), "triangle 0 of primitive 0", None);
+        // Regression: `gltf-json` validation indexes the POSITION accessor unchecked.
+        let dangling = triangle_gltf("", &buffer).replace(r#""POSITION": 0"#, r#""POSITION": 9"#);
+        check_error(MeshFormat::Gltf, dangling.as_bytes(), "accessor that does not exist", None);
     }
 
     /// Deterministic pseudo-random bytes.
@@ -450,6 +473,46 @@ mod tests {
                 (seed >> 56) as u8
             })
             .collect()
+    }
+
+    /// Valid files of every format, to mutate.
+    fn valid_inputs() -> Vec<(MeshFormat, Vec<u8>)> {
+        let mut ascii = String::from("solid t\n");
+        for facet in TETRAHEDRON {
+            ascii.push_str("facet normal 0 0 0\nouter loop\n");
+            for v in facet {
+                ascii.push_str(&format!("vertex {} {} {}\n", v[0], v[1], v[2]));
+            }
+            ascii.push_str("endloop\nendfacet\n");
+        }
+        ascii.push_str("endsolid t\n");
+        let obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nf 1/1/1 2/1/1 3 4\nf -4//1 -1//1 -3//1\n";
+        vec![
+            (MeshFormat::Obj, obj.to_vec()),
+            (MeshFormat::Stl, ascii.into_bytes()),
+            (MeshFormat::Stl, binary_stl(&TETRAHEDRON, b"x")),
+            (MeshFormat::Gltf, triangle_gltf("", &triangle_buffer()).into_bytes()),
+            (MeshFormat::Gltf, glb_triangle()),
+        ]
+    }
+
+    #[test]
+    fn mutated_inputs_never_panic() {
+        for (format, valid) in valid_inputs() {
+            assert!(load_as(format, &valid).is_ok(), "{format:?}");
+            for seed in 0..2000u64 {
+                let mut bytes = valid.clone();
+                let random = noise(8, seed);
+                let at = usize::from(random[0]) * usize::from(random[1]) % bytes.len();
+                match random[2] % 4 {
+                    0 => bytes[at] = random[3],
+                    1 => bytes.truncate(at),
+                    2 => bytes.insert(at, random[3]),
+                    _ => bytes[at..].iter_mut().take(4).for_each(|b| *b = 0xff),
+                }
+                let _ = load_as(format, &bytes);
+            }
+        }
     }
 
     #[test]

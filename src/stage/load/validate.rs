@@ -515,16 +515,24 @@ fn orient(
         }
     }
     let mut reoriented = 0usize;
-    for (face, flipped) in faces.iter_mut().zip(&flip) {
+    let mut first_reoriented = None;
+    for (f, (face, flipped)) in faces.iter_mut().zip(&flip).enumerate() {
         if *flipped == Some(true) {
             reverse(face);
             reoriented += 1;
+            first_reoriented.get_or_insert(f);
         }
     }
-    if reoriented > 0 {
-        warnings.push(Diagnostic::warning(format!(
-            "re-oriented {reoriented} faces to match their neighbours"
-        )));
+    if let Some(first) = first_reoriented {
+        // Point at the first one so the user can find where the file's winding goes wrong.
+        let mut warning = Diagnostic::warning(format!(
+            "re-oriented {reoriented} faces to match their neighbours (the first is {})",
+            raw.face_label(first)
+        ));
+        if let Some(line) = raw.face_line(first) {
+            warning = warning.at_line(line);
+        }
+        warnings.push(warning);
     }
 
     // Closed parts enclose a volume; a negative one means their faces point inwards. The
