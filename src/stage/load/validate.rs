@@ -594,3 +594,34 @@ pub(super) fn interior_edges_run_both_ways(faces: &[Vec<u32>]) -> bool {
         _ => false,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_just_across_a_cell_boundary_weld() {
+        // The diagonal is 1000, so the tolerance (and cell size) is about 1e-6.
+        let mut positions = vec![DVec3::ZERO, DVec3::new(1000.0, 0.0, 0.0)];
+        let tolerance = WELD_RELATIVE * 1000.0;
+        let mut faces = vec![vec![0, 1]];
+        let mut straddling = 0;
+        for i in 0..40 {
+            // Pairs 0.3 tolerance apart, at positions whose fraction of a cell varies.
+            let x = 1.0 + f64::from(i) * 3.37 * tolerance;
+            let y = x + 0.3 * tolerance;
+            if (x / tolerance).floor() != (y / tolerance).floor() {
+                straddling += 1;
+            }
+            faces.push(vec![positions.len(), positions.len() + 1]);
+            positions.push(DVec3::new(x, 0.0, 0.0));
+            positions.push(DVec3::new(y, 0.0, 0.0));
+        }
+        assert!(straddling > 5, "the fixture should cross cell boundaries");
+        let raw = RawMesh { positions: positions.clone(), faces, ..RawMesh::default() };
+        let welded = weld(&raw, &positions).unwrap();
+        assert_eq!(welded.positions.len(), 2 + 40);
+        // Each pair welds to its first point, numbered in order of first use.
+        assert_eq!(welded.of_raw[2..6], [2, 2, 3, 3]);
+    }
+}
