@@ -137,8 +137,7 @@ pub struct Bounds {
 impl Bounds {
     /// Bounds of a non-empty point set.
     pub fn of(points: impl IntoIterator<Item = DVec2>) -> Bounds {
-        let mut b =
-            Bounds { min: DVec2::splat(f64::INFINITY), max: DVec2::splat(f64::NEG_INFINITY) };
+        let mut b = Bounds { min: DVec2::splat(f64::INFINITY), max: DVec2::splat(f64::NEG_INFINITY) };
         for p in points {
             b.min = b.min.min(p);
             b.max = b.max.max(p);

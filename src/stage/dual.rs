@@ -90,13 +90,7 @@ pub fn dual_graph(mesh: &Mesh) -> DualGraph {
         if i + 1 < halves.len() && halves[i + 1].0 == a && halves[i + 1].1 == b {
             let (_, _, g, gi) = halves[i + 1];
             let (lo, hi) = if f < g { (f, g) } else { (g, f) };
-            connections.push((
-                Connection { faces: [lo, hi], edge: [VertexId(a), VertexId(b)] },
-                f,
-                fi,
-                g,
-                gi,
-            ));
+            connections.push((Connection { faces: [lo, hi], edge: [VertexId(a), VertexId(b)] }, f, fi, g, gi));
             i += 2;
         } else {
             boundary_edges.push([VertexId(a), VertexId(b)]);

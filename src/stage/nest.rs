@@ -1,9 +1,9 @@
 //! Stage 5, `nest`: every net placed on sheets of its own layer, inside the margins, at least
 //! `spacing` apart, rotated as needed.
 
-use crate::geom::DVec2;
 use crate::stage::Layer;
 use crate::stage::unfold::{NetFace, TagAnchor};
+use crate::geom::DVec2;
 
 /// One strip placed on a sheet. Coordinates are sheet millimetres, origin top-left, y down.
 #[derive(Clone, Debug, PartialEq)]
