@@ -1,0 +1,344 @@
+//! The assembly sheet of the render stage: one page (A3 landscape, taller when needed) with a
+//! title line and, per model, a heading, the numbered steps in columns and the drawings of
+//! layer A and layer B side by side, all text in the stroke font.
+
+use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, text};
+use crate::geom::DVec2;
+use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Step};
+
+/// Page width (A3 landscape), mm.
+const PAGE_WIDTH: f64 = 420.0;
+/// Smallest page height (A3 landscape), mm; the page grows downwards to fit.
+const MIN_PAGE_HEIGHT: f64 = 297.0;
+/// Free band at each page edge, mm.
+const MARGIN: f64 = 12.0;
+/// Letter heights, mm (all ≥ 2.5 to stay legible).
+const TITLE_HEIGHT: f64 = 7.0;
+const HEADING_HEIGHT: f64 = 5.0;
+const STEP_HEIGHT: f64 = 2.5;
+const CAPTION_HEIGHT: f64 = 3.5;
+const LABEL_HEIGHT: f64 = 2.5;
+/// Distance between step lines, mm.
+const STEP_PITCH: f64 = 4.2;
+/// Step columns across the page and the gap between them, mm.
+const STEP_COLUMNS: usize = 4;
+const COLUMN_GAP: f64 = 6.0;
+/// Gap between the two drawings, mm.
+const VIEW_GAP: f64 = 12.0;
+/// Tallest drawing, mm.
+const MAX_VIEW_HEIGHT: f64 = 170.0;
+/// Vertical space between blocks, mm.
+const GAP: f64 = 6.0;
+
+/// Colours.
+const BLACK: [u8; 3] = [0, 0, 0];
+const WHITE: [u8; 3] = [255, 255, 255];
+const FACE_GREY: [u8; 3] = [0xa0, 0xa0, 0xa0];
+const WARNING: [u8; 3] = [0xe6, 0x5c, 0x00];
+
+/// The assembly sheet of a plan.
+pub(super) fn page(plan: &AssemblyPlan) -> Page {
+    let mut nodes = Vec::new();
+    let mut y = MARGIN;
+    let title = format!("{} assembly order", plan.project);
+    nodes.push(class("title", vec![text_path(&title, TITLE_HEIGHT, DVec2::new(MARGIN, y))]));
+    y += TITLE_HEIGHT + GAP * 1.5;
+    for model in &plan.models {
+        let (node, bottom) = model_section(model, y);
+        nodes.push(node);
+        y = bottom + GAP * 2.0;
+    }
+    let height = MIN_PAGE_HEIGHT.max(y - GAP * 2.0 + MARGIN).ceil();
+    Page {
+        width: PAGE_WIDTH,
+        height,
+        title,
+        description: format!(
+            "twofold assembly sheet of {}: {} model(s), {} step(s)",
+            plan.project,
+            plan.models.len(),
+            plan.models.iter().map(|m| m.steps.len()).sum::<usize>()
+        ),
+        nodes,
+    }
+}
+
+/// One model's block starting at `top`; returns it and its bottom edge.
+fn model_section(model: &ModelAssembly, top: f64) -> (Node, f64) {
+    let mut nodes = Vec::new();
+    let mut y = top;
+    nodes.push(class(
+        "heading",
+        vec![text_path(&model.name, HEADING_HEIGHT, DVec2::new(MARGIN, y))],
+    ));
+    y += HEADING_HEIGHT + GAP;
+
+    let (steps, steps_bottom) = step_list(&model.steps, y);
+    nodes.extend(steps);
+    y = steps_bottom + GAP;
+
+    let (views, views_bottom) = drawings(model, y);
+    nodes.extend(views);
+    (class("model", nodes), views_bottom)
+}
+
+/// The text of one step.
+fn step_text(number: usize, step: &Step) -> String {
+    let layer = step.layer.letter();
+    if step.glued_to.is_empty() {
+        format!("{number}. {}, layer {layer} (first strip)", step.label)
+    } else {
+        format!("{number}. {}, layer {layer} - glue onto {}", step.label, step.glued_to.join(", "))
+    }
+}
+
+/// The numbered steps in columns from `top`, each a `step` group; returns them and the bottom
+/// edge of the longest column.
+fn step_list(steps: &[Step], top: f64) -> (Vec<Node>, f64) {
+    let usable = PAGE_WIDTH - 2.0 * MARGIN;
+    let column_width = (usable - COLUMN_GAP * (STEP_COLUMNS - 1) as f64) / STEP_COLUMNS as f64;
+    let max_chars = characters_within(column_width, STEP_HEIGHT);
+    let wrapped: Vec<Vec<String>> =
+        steps.iter().enumerate().map(|(i, s)| wrap(&step_text(i + 1, s), max_chars)).collect();
+    let columns = columns(&wrapped.iter().map(Vec::len).collect::<Vec<_>>(), STEP_COLUMNS);
+
+    let mut nodes = Vec::new();
+    let mut bottom = top;
+    for (step_lines, &(column, row)) in wrapped.iter().zip(&columns) {
+        let x = MARGIN + column as f64 * (column_width + COLUMN_GAP);
+        let mut lines = Vec::new();
+        for (i, line) in step_lines.iter().enumerate() {
+            let baseline = top + (row + i) as f64 * STEP_PITCH + STEP_HEIGHT;
+            let polylines = text::place(line, STEP_HEIGHT, DVec2::new(x, baseline), DVec2::X);
+            lines.extend(polylines.into_iter().map(Polyline::open));
+            bottom = bottom.max(baseline);
+        }
+        nodes.push(class("step", vec![Node::Path(Path { pen: text_pen(STEP_HEIGHT), lines })]));
+    }
+    (nodes, bottom)
+}
+
+/// How many characters at letter height `height` fit in `width`.
+fn characters_within(width: f64, height: f64) -> usize {
+    let mut count = 1;
+    while text::width(&"M".repeat(count + 1), height) <= width {
+        count += 1;
+    }
+    count
+}
+
+/// Greedy word wrap to lines of at most `max_chars`; continuation lines are indented, words
+/// longer than a line are split.
+fn wrap(text: &str, max_chars: usize) -> Vec<String> {
+    const INDENT: &str = "    ";
+    let max_chars = max_chars.max(INDENT.len() + 8);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let fresh = line.is_empty() || line == INDENT;
+            let used = line.chars().count();
+            let gap = usize::from(!fresh);
+            if used + gap + word.len() <= max_chars {
+                if !fresh {
+                    line.push(' ');
+                }
+                line.extend(word.iter());
+                break;
+            }
+            if fresh {
+                // The word alone is longer than a line: split it.
+                let rest = word.split_off(max_chars - used);
+                line.extend(word.iter());
+                word = rest;
+            }
+            lines.push(std::mem::replace(&mut line, INDENT.to_owned()));
+        }
+    }
+    if !line.trim().is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// `(column, first row)` of each entry of `heights` lines, filled column by column with the
+/// shortest column height that keeps them within `columns` columns; entries stay whole.
+fn columns(heights: &[usize], columns: usize) -> Vec<(usize, usize)> {
+    let total: usize = heights.iter().sum();
+    let tallest = heights.iter().copied().max().unwrap_or(0);
+    let mut limit = total.div_ceil(columns.max(1)).max(tallest);
+    loop {
+        let mut placed = Vec::with_capacity(heights.len());
+        let (mut column, mut row) = (0, 0);
+        for &h in heights {
+            if row > 0 && row + h > limit {
+                column += 1;
+                row = 0;
+            }
+            placed.push((column, row));
+            row += h;
+        }
+        if column < columns.max(1) {
+            return placed;
+        }
+        limit += 1;
+    }
+}
+
+/// Both layers' drawings side by side from `top`, with captions and, when there are any, the
+/// unconnected connections and their legend; returns them and the bottom edge.
+fn drawings(model: &ModelAssembly, top: f64) -> (Vec<Node>, f64) {
+    let usable = PAGE_WIDTH - 2.0 * MARGIN;
+    let box_width = (usable - VIEW_GAP) / 2.0;
+    // One scale and frame for both, so the two layers can be compared.
+    let bounds = view_bounds(model);
+    let mut nodes = Vec::new();
+    let mut bottom = top;
+    let frame = bounds.and_then(|(min, max)| {
+        let size = max - min;
+        let scale = match (size.x > 0.0, size.y > 0.0) {
+            (true, true) => (box_width / size.x).min(MAX_VIEW_HEIGHT / size.y),
+            (true, false) => box_width / size.x,
+            (false, true) => MAX_VIEW_HEIGHT / size.y,
+            (false, false) => return None,
+        };
+        Some((min, max, scale))
+    });
+    let drawing_height = frame.map_or(0.0, |(min, max, scale)| (max.y - min.y) * scale);
+    let captions = ["Layer A (outer)", "Layer B (inner)"];
+    for (index, (view, caption)) in model.views.iter().zip(captions).enumerate() {
+        let left = MARGIN + index as f64 * (box_width + VIEW_GAP);
+        let mut view_nodes = Vec::new();
+        if let Some((min, max, scale)) = frame {
+            let offset_x = left + (box_width - (max.x - min.x) * scale) / 2.0;
+            // View coordinates are y up: flip onto the page.
+            let map = |p: DVec2| {
+                DVec2::new(offset_x + (p.x - min.x) * scale, top + (max.y - p.y) * scale)
+            };
+            view_nodes.extend(view_paths(view, &model.unconnected, &map));
+        }
+        let caption_top = top + drawing_height + GAP * 0.5;
+        let caption_centre = DVec2::new(left + box_width / 2.0, caption_top + CAPTION_HEIGHT / 2.0);
+        let caption_lines = text::centred(caption, CAPTION_HEIGHT, caption_centre, DVec2::X);
+        view_nodes.push(Node::Path(Path {
+            pen: text_pen(CAPTION_HEIGHT),
+            lines: caption_lines.into_iter().map(Polyline::open).collect(),
+        }));
+        bottom = bottom.max(caption_top + CAPTION_HEIGHT);
+        nodes.push(class("view", view_nodes));
+    }
+    if !model.unconnected.is_empty() {
+        let y = bottom + GAP;
+        let sample = Polyline::open(vec![
+            DVec2::new(MARGIN, y + LABEL_HEIGHT / 2.0),
+            DVec2::new(MARGIN + 10.0, y + LABEL_HEIGHT / 2.0),
+        ]);
+        let legend = text::place(
+            "connections to glue by hand",
+            STEP_HEIGHT,
+            DVec2::new(MARGIN + 13.0, y + STEP_HEIGHT),
+            DVec2::X,
+        );
+        nodes.push(class(
+            "legend",
+            vec![
+                Node::Path(Path { pen: warning_pen(), lines: vec![sample] }),
+                Node::Path(Path {
+                    pen: text_pen(STEP_HEIGHT),
+                    lines: legend.into_iter().map(Polyline::open).collect(),
+                }),
+            ],
+        ));
+        bottom = y + STEP_HEIGHT;
+    }
+    (nodes, bottom)
+}
+
+/// Faces (thin grey), seams (black), unconnected connections (warning colour) and strip labels
+/// (haloed) of one view, mapped onto the page.
+fn view_paths(
+    view: &LayerView,
+    unconnected: &[[DVec2; 2]],
+    map: &dyn Fn(DVec2) -> DVec2,
+) -> Vec<Node> {
+    let mut nodes = Vec::new();
+    let faces: Vec<Polyline> = view
+        .faces
+        .iter()
+        .filter(|f| f.len() >= 2)
+        .map(|f| Polyline { points: f.iter().map(|&p| map(p)).collect(), closed: f.len() >= 3 })
+        .collect();
+    let thin = Pen { color: FACE_GREY, width: 0.15, dash: None, round: true };
+    push_path(&mut nodes, thin, faces);
+    let segments = |segments: &[[DVec2; 2]]| -> Vec<Polyline> {
+        segments.iter().map(|&[a, b]| Polyline::open(vec![map(a), map(b)])).collect()
+    };
+    let seam = Pen { color: BLACK, width: 0.5, dash: None, round: true };
+    push_path(&mut nodes, seam, segments(&view.seams));
+    push_path(&mut nodes, warning_pen(), segments(unconnected));
+
+    let mut labels = Vec::new();
+    for (label, at) in &view.labels {
+        let lines = text::centred(label, LABEL_HEIGHT, map(*at), DVec2::X);
+        labels.extend(lines.into_iter().map(Polyline::open));
+    }
+    // A white halo under the letters keeps them readable across the lines.
+    let halo = Pen { color: WHITE, width: 0.9, dash: None, round: true };
+    push_path(&mut nodes, halo, labels.clone());
+    push_path(&mut nodes, text_pen(LABEL_HEIGHT), labels);
+    nodes
+}
+
+/// Adds a path unless it has no lines.
+fn push_path(nodes: &mut Vec<Node>, pen: Pen, lines: Vec<Polyline>) {
+    if !lines.is_empty() {
+        nodes.push(Node::Path(Path { pen, lines }));
+    }
+}
+
+/// The bounding box of everything drawn in a model's views, or `None` when they are empty.
+fn view_bounds(model: &ModelAssembly) -> Option<(DVec2, DVec2)> {
+    let points = model
+        .views
+        .iter()
+        .flat_map(|v| {
+            v.faces
+                .iter()
+                .flatten()
+                .copied()
+                .chain(v.seams.iter().flatten().copied())
+                .chain(v.labels.iter().map(|(_, p)| *p))
+        })
+        .chain(model.unconnected.iter().flatten().copied())
+        .filter(|p| p.is_finite());
+    points.fold(None, |bounds, p| match bounds {
+        None => Some((p, p)),
+        Some((min, max)) => Some((min.min(p), max.max(p))),
+    })
+}
+
+/// A text path with its baseline's left end at `top_left` + one letter height down.
+fn text_path(text_line: &str, height: f64, top_left: DVec2) -> Node {
+    let origin = DVec2::new(top_left.x, top_left.y + height);
+    let lines = text::place(text_line, height, origin, DVec2::X);
+    Node::Path(Path {
+        pen: text_pen(height),
+        lines: lines.into_iter().map(Polyline::open).collect(),
+    })
+}
+
+/// The pen of text at letter height `height`.
+fn text_pen(height: f64) -> Pen {
+    Pen { color: BLACK, width: (height * 0.09).max(0.2), dash: None, round: true }
+}
+
+/// The pen of unconnected connections.
+fn warning_pen() -> Pen {
+    Pen { color: WARNING, width: 0.7, dash: None, round: true }
+}
+
+/// A classed group.
+fn class(name: &'static str, nodes: Vec<Node>) -> Node {
+    Node::Group(Group { kind: GroupKind::Class(name), nodes })
+}

@@ -1,0 +1,164 @@
+//! The SVG writer of the render stage: a [`Page`] as an SVG document, 1 user unit = 1 mm,
+//! operation layers as Inkscape layers, numbers with at most three decimals.
+
+use super::{Group, GroupKind, Node, Page, Path, Pen};
+use std::fmt::Write;
+
+/// The Inkscape namespace, for `inkscape:groupmode="layer"`.
+const INKSCAPE: &str = "http://www.inkscape.org/namespaces/inkscape";
+
+/// The SVG text of a page.
+pub(super) fn write(page: &Page) -> String {
+    let mut out = String::new();
+    let (width, height) = (number(page.width), number(page.height));
+    out.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"{INKSCAPE}\" \
+         width=\"{width}mm\" height=\"{height}mm\" viewBox=\"0 0 {width} {height}\">"
+    );
+    let _ = writeln!(out, "<title>{}</title>", escape(&page.title));
+    let _ = writeln!(out, "<desc>{}</desc>", escape(&page.description));
+    for node in &page.nodes {
+        write_node(&mut out, node, 0);
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// One node, indented by `depth`.
+fn write_node(out: &mut String, node: &Node, depth: usize) {
+    match node {
+        Node::Group(group) => write_group(out, group, depth),
+        Node::Path(path) => write_path(out, path, depth),
+    }
+}
+
+/// A `<g>` and its content.
+fn write_group(out: &mut String, group: &Group, depth: usize) {
+    indent(out, depth);
+    match group.kind {
+        GroupKind::Layer(name) => {
+            let _ = writeln!(
+                out,
+                "<g id=\"{name}\" inkscape:groupmode=\"layer\" inkscape:label=\"{name}\">"
+            );
+        }
+        GroupKind::Class(class) => {
+            let _ = writeln!(out, "<g class=\"{class}\">");
+        }
+    }
+    for node in &group.nodes {
+        write_node(out, node, depth + 1);
+    }
+    indent(out, depth);
+    out.push_str("</g>\n");
+}
+
+/// A `<path>`: each polyline `M x y L x y …`, closed ones ending in `Z`.
+fn write_path(out: &mut String, path: &Path, depth: usize) {
+    let mut data = String::new();
+    for line in &path.lines {
+        for (i, p) in line.points.iter().enumerate() {
+            if !data.is_empty() {
+                data.push(' ');
+            }
+            let command = if i == 0 { 'M' } else { 'L' };
+            let _ = write!(data, "{command}{} {}", number(p.x), number(p.y));
+        }
+        if line.closed {
+            data.push_str(" Z");
+        }
+    }
+    if data.is_empty() {
+        return;
+    }
+    indent(out, depth);
+    let _ = writeln!(out, "<path d=\"{data}\" {}/>", pen_attributes(&path.pen));
+}
+
+/// The stroke attributes of a pen.
+fn pen_attributes(pen: &Pen) -> String {
+    let [r, g, b] = pen.color;
+    let mut attributes = format!(
+        "fill=\"none\" stroke=\"#{r:02x}{g:02x}{b:02x}\" stroke-width=\"{}\"",
+        number(pen.width)
+    );
+    if let Some([on, off]) = pen.dash {
+        let _ = write!(attributes, " stroke-dasharray=\"{} {}\"", number(on), number(off));
+    }
+    if pen.round {
+        attributes.push_str(" stroke-linecap=\"round\" stroke-linejoin=\"round\"");
+    }
+    attributes
+}
+
+/// Two spaces per level.
+fn indent(out: &mut String, depth: usize) {
+    for _ in 0..depth + 1 {
+        out.push_str("  ");
+    }
+}
+
+/// A number with at most three decimals, trailing zeros and a negative zero removed.
+pub(super) fn number(value: f64) -> String {
+    if !value.is_finite() {
+        return "0".to_owned();
+    }
+    let mut text = format!("{value:.3}");
+    while text.ends_with('0') {
+        text.pop();
+    }
+    if text.ends_with('.') {
+        text.pop();
+    }
+    if text == "-0" {
+        text = "0".to_owned();
+    }
+    text
+}
+
+/// Text escaped for XML content and attributes.
+fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c if (c as u32) < 0x20 && c != '\n' && c != '\t' => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_have_at_most_three_decimals() {
+        for (value, text) in [
+            (0.0, "0"),
+            (-0.0, "0"),
+            (-0.0001, "0"),
+            (420.0, "420"),
+            (0.025, "0.025"),
+            (1.5, "1.5"),
+            (-2.25, "-2.25"),
+            (1.23456, "1.235"),
+            (1.0004, "1"),
+            (f64::NAN, "0"),
+        ] {
+            assert_eq!(number(value), text, "{value}");
+        }
+    }
+
+    #[test]
+    fn escapes_markup() {
+        assert_eq!(escape("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
+    }
+}
