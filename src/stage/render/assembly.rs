@@ -17,7 +17,7 @@ const TITLE_HEIGHT: f64 = 7.0;
 const HEADING_HEIGHT: f64 = 5.0;
 const STEP_HEIGHT: f64 = 2.5;
 const CAPTION_HEIGHT: f64 = 3.5;
-const LABEL_HEIGHT: f64 = 2.5;
+const LABEL_HEIGHT: f64 = 3.0;
 /// Distance between step lines, mm.
 const STEP_PITCH: f64 = 4.2;
 /// Step columns across the page and the gap between them, mm.
@@ -341,4 +341,159 @@ fn warning_pen() -> Pen {
 /// A classed group.
 fn class(name: &'static str, nodes: Vec<Node>) -> Node {
     Node::Group(Group { kind: GroupKind::Class(name), nodes })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stage::Layer;
+
+    fn v(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    fn step(label: &str, layer: Layer, glued_to: &[&str]) -> Step {
+        Step {
+            label: label.to_owned(),
+            layer,
+            glued_to: glued_to.iter().map(|s| (*s).to_owned()).collect(),
+            faces: 2,
+        }
+    }
+
+    /// A square of two triangles per layer, the two layers split differently.
+    fn view(diagonal: [DVec2; 2], labels: &[(&str, DVec2)]) -> LayerView {
+        let (a, b, c, d) = (v(0.0, 0.0), v(40.0, 0.0), v(40.0, 30.0), v(0.0, 30.0));
+        LayerView {
+            faces: vec![vec![a, b, c], vec![a, c, d]],
+            seams: vec![[a, b], [b, c], [c, d], [d, a], diagonal],
+            labels: labels.iter().map(|(s, p)| ((*s).to_owned(), *p)).collect(),
+        }
+    }
+
+    fn plan(steps: Vec<Step>, unconnected: Vec<[DVec2; 2]>) -> AssemblyPlan {
+        let a = view([v(0.0, 0.0), v(40.0, 30.0)], &[("A1", v(28.0, 8.0)), ("A2", v(12.0, 22.0))]);
+        let b = view([v(40.0, 0.0), v(0.0, 30.0)], &[("B1", v(12.0, 8.0)), ("B2", v(28.0, 22.0))]);
+        AssemblyPlan {
+            project: "demo".to_owned(),
+            models: vec![ModelAssembly {
+                name: "cube".to_owned(),
+                steps,
+                views: [a, b],
+                unconnected,
+            }],
+        }
+    }
+
+    fn four_steps() -> Vec<Step> {
+        vec![
+            step("A1", Layer::A, &[]),
+            step("B1", Layer::B, &["A1"]),
+            step("A2", Layer::A, &["B1"]),
+            step("B2", Layer::B, &["A1", "A2", "B1"]),
+        ]
+    }
+
+    fn groups<'a>(document: &'a roxmltree::Document<'a>, class: &str) -> usize {
+        document
+            .descendants()
+            .filter(|n| n.has_tag_name("g") && n.attribute("class") == Some(class))
+            .count()
+    }
+
+    #[test]
+    fn assembly_svg_has_one_step_group_per_step() {
+        let svg = super::super::assembly_svg(&plan(four_steps(), vec![]));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let root = document.root_element();
+        assert_eq!(root.attribute("width"), Some("420mm"));
+        assert_eq!(root.attribute("height"), Some("297mm"));
+        assert_eq!(root.attribute("viewBox"), Some("0 0 420 297"));
+        assert_eq!(groups(&document, "step"), 4);
+        assert_eq!(groups(&document, "view"), 2);
+        assert_eq!(groups(&document, "title"), 1);
+        assert_eq!(groups(&document, "heading"), 1);
+        assert_eq!(groups(&document, "legend"), 0);
+        let title = root.children().find(|n| n.has_tag_name("title")).unwrap();
+        assert_eq!(title.text(), Some("demo assembly order"));
+    }
+
+    #[test]
+    fn unconnected_connections_get_a_legend() {
+        let plan = plan(four_steps(), vec![[v(0.0, 0.0), v(40.0, 0.0)]]);
+        let svg = super::super::assembly_svg(&plan);
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        assert_eq!(groups(&document, "legend"), 1);
+        assert!(svg.contains("stroke=\"#e65c00\""));
+    }
+
+    #[test]
+    fn step_texts_name_layer_and_partners() {
+        assert_eq!(step_text(1, &step("A1", Layer::A, &[])), "1. A1, layer A (first strip)");
+        assert_eq!(
+            step_text(4, &step("B2", Layer::B, &["A1", "A2"])),
+            "4. B2, layer B - glue onto A1, A2"
+        );
+    }
+
+    #[test]
+    fn the_page_grows_to_fit_many_steps() {
+        let steps: Vec<Step> = (0..400)
+            .map(|i| step(&format!("A{i}"), Layer::A, &["B1", "B2", "B3", "B4", "B5", "B6", "B7"]))
+            .collect();
+        let page = page(&plan(steps, vec![]));
+        assert!(page.height > MIN_PAGE_HEIGHT);
+        let mut max_y = f64::NEG_INFINITY;
+        let mut max_x = f64::NEG_INFINITY;
+        let mut stack: Vec<&Node> = page.nodes.iter().collect();
+        while let Some(node) = stack.pop() {
+            match node {
+                Node::Group(g) => stack.extend(&g.nodes),
+                Node::Path(p) => {
+                    for q in p.lines.iter().flat_map(|l| &l.points) {
+                        max_y = max_y.max(q.y);
+                        max_x = max_x.max(q.x);
+                    }
+                }
+            }
+        }
+        assert!(max_y <= page.height - MARGIN + 1e-9, "{max_y} {}", page.height);
+        assert!(max_x <= PAGE_WIDTH - MARGIN + 1e-9, "{max_x}");
+    }
+
+    #[test]
+    fn wrap_keeps_lines_short_and_indents_continuations() {
+        let lines = wrap("12. B2, layer B - glue onto A1, A2, A3, A4, A5", 20);
+        assert!(lines.len() > 1);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
+        assert!(lines[1..].iter().all(|l| l.starts_with("    ")));
+        assert_eq!(
+            lines.join(" ").split_whitespace().collect::<Vec<_>>().join(" "),
+            "12. B2, layer B - glue onto A1, A2, A3, A4, A5"
+        );
+        let long = wrap(&"X".repeat(50), 20);
+        assert!(long.iter().all(|l| l.chars().count() <= 20), "{long:?}");
+        assert_eq!(long.concat().replace(' ', ""), "X".repeat(50));
+    }
+
+    #[test]
+    fn columns_balance_and_keep_entries_whole() {
+        assert_eq!(columns(&[1, 1, 1, 1], 4), vec![(0, 0), (1, 0), (2, 0), (3, 0)]);
+        assert_eq!(
+            columns(&[1; 8], 4),
+            vec![(0, 0), (0, 1), (1, 0), (1, 1), (2, 0), (2, 1), (3, 0), (3, 1)]
+        );
+        let placed = columns(&[2, 1, 2, 1, 2, 1, 3], 4);
+        assert!(placed.iter().all(|&(c, _)| c < 4));
+        assert_eq!(columns(&[], 4), vec![]);
+    }
+
+    #[test]
+    fn assembly_pdf_is_deterministic_and_loads() {
+        let plan = plan(four_steps(), vec![[v(0.0, 0.0), v(40.0, 0.0)]]);
+        let first = super::super::assembly_pdf(&plan);
+        assert_eq!(super::super::assembly_pdf(&plan), first);
+        let document = lopdf::Document::load_mem(&first).unwrap();
+        assert_eq!(document.get_pages().len(), 1);
+    }
 }

@@ -1,10 +1,10 @@
 //! Stage 6b, `render`: sheets and the assembly plan to SVG and PDF bytes.
 //!
-//! Each output is first built as one [`Page`] of stroked polylines (millimetres, origin top-left,
-//! y down) in named groups: a sheet here ([`sheet_page`]), the assembly sheet in
-//! [`assembly`]. The writers in [`svg`] and [`pdf`] only serialise a page, so the SVG and the PDF
-//! of a sheet always carry the same lines. All text, tags included, is stroked with the vector
-//! font in [`text`]: a cutter engraves it as lines and no font is embedded anywhere.
+//! Each output is first built as one `Page` of stroked polylines (millimetres, origin top-left,
+//! y down) in named groups: a sheet here (`sheet_page`), the assembly sheet in the private
+//! `assembly` module. The writers in `svg` and `pdf` only serialise a page, so the SVG and the
+//! PDF of a sheet always carry the same lines. All text, tags included, is stroked with the
+//! vector font in `text`: a cutter engraves it as lines and no font is embedded anywhere.
 //!
 //! Everything is pure and deterministic: no clock, no randomness, pieces and segments in input
 //! order, fixed number formatting.
@@ -261,7 +261,7 @@ fn cut_loops(segments: &[[DVec2; 2]]) -> Vec<Polyline> {
 /// `None` for a zero-length segment.
 fn shrink_fold([a, b]: [DVec2; 2]) -> Option<[DVec2; 2]> {
     let length = a.distance(b);
-    if !(length > 0.0) {
+    if length.is_nan() || length <= 0.0 {
         return None;
     }
     let inset = FOLD_INSET.min(FOLD_INSET_FRACTION * length);
