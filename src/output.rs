@@ -203,12 +203,9 @@ pub struct BuildReport {
 /// JSON text of a value: compact for the layout (large), pretty for the report (read by
 /// people); always a trailing newline.
 pub fn to_json<T: Serialize>(value: &T, pretty: bool) -> String {
-    let mut text = if pretty {
-        serde_json::to_string_pretty(value)
-    } else {
-        serde_json::to_string(value)
-    }
-    .expect("output types serialize");
+    let mut text =
+        if pretty { serde_json::to_string_pretty(value) } else { serde_json::to_string(value) }
+            .expect("output types serialize");
     text.push('\n');
     text
 }

@@ -10,8 +10,13 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::geom::{Bounds, DVec2, DVec3, convex_interiors_overlap, convex_separated_by, signed_area};
+use crate::geom::{
+    Bounds, DVec2, DVec3, convex_interiors_overlap, convex_separated_by, signed_area,
+};
 use crate::output::Layout;
+
+/// A strip's faces and folds, by (model, strip id).
+type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
 
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
@@ -23,7 +28,7 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
     let mut errors = Vec::new();
     let mut strip_layer: BTreeMap<(String, String), String> = BTreeMap::new();
     let mut offsets: BTreeMap<(String, String), Vec<DVec3>> = BTreeMap::new();
-    let mut strip_faces: BTreeMap<(String, String), (Vec<u32>, Vec<[u32; 2]>)> = BTreeMap::new();
+    let mut strip_faces: BTreeMap<(String, String), StripFaces> = BTreeMap::new();
     let mut faces_of: BTreeMap<String, Vec<Vec<u32>>> = BTreeMap::new();
 
     for model in &layout.models {
@@ -39,9 +44,13 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
         let mut covered = BTreeSet::new();
         let mut ids = BTreeSet::new();
         for (letter, layer) in [("A", &model.layers.a), ("B", &model.layers.b)] {
-            let points: Vec<DVec3> = layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
+            let points: Vec<DVec3> =
+                layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
             if points.len() != nv || points.iter().any(|p| !p.is_finite()) {
-                errors.push(format!("{name}/{letter}: offset mesh has {} vertices, model has {nv}", points.len()));
+                errors.push(format!(
+                    "{name}/{letter}: offset mesh has {} vertices, model has {nv}",
+                    points.len()
+                ));
                 continue;
             }
             offsets.insert((name.clone(), letter.to_string()), points);
@@ -52,7 +61,10 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                     errors.push(format!("{name}: strip id {} is used twice", strip.id));
                 }
                 strip_layer.insert((name.clone(), strip.id.clone()), letter.to_string());
-                strip_faces.insert((name.clone(), strip.id.clone()), (strip.faces.clone(), strip.folds.clone()));
+                strip_faces.insert(
+                    (name.clone(), strip.id.clone()),
+                    (strip.faces.clone(), strip.folds.clone()),
+                );
                 let inside: BTreeSet<u32> = strip.faces.iter().copied().collect();
                 for &f in &strip.faces {
                     match seen.get_mut(f as usize) {
@@ -63,7 +75,8 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                 for &[a, b] in &strip.folds {
                     let e = (a.min(b), a.max(b));
                     if !edges.contains(&e) {
-                        errors.push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
+                        errors
+                            .push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
                         continue;
                     }
                     if !inside.contains(&a) || !inside.contains(&b) {
@@ -75,7 +88,12 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                     covered.insert(e);
                 }
                 if strip.folds.len() + 1 != strip.faces.len() {
-                    errors.push(format!("{name}/{}: {} folds do not connect {} faces", strip.id, strip.folds.len(), strip.faces.len()));
+                    errors.push(format!(
+                        "{name}/{}: {} folds do not connect {} faces",
+                        strip.id,
+                        strip.folds.len(),
+                        strip.faces.len()
+                    ));
                 }
             }
             if let Some(f) = seen.iter().position(|&k| k != 1) {
@@ -87,9 +105,12 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
         if unconnected.intersection(&covered).next().is_some() {
             errors.push(format!("{name}: an edge reported unconnected is folded"));
         }
-        let missing = edges.iter().filter(|e| !covered.contains(e) && !unconnected.contains(e)).count();
+        let missing =
+            edges.iter().filter(|e| !covered.contains(e) && !unconnected.contains(e)).count();
         if missing > 0 {
-            errors.push(format!("{name}: {missing} dual edges neither folded nor reported unconnected"));
+            errors.push(format!(
+                "{name}: {missing} dual edges neither folded nor reported unconnected"
+            ));
         }
         if let (Some(a), Some(b)) =
             (offsets.get(&(name.clone(), "A".into())), offsets.get(&(name.clone(), "B".into())))
@@ -97,7 +118,9 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
             let mean = a.iter().zip(b).map(|(p, q)| p.distance(*q)).sum::<f64>() / nv.max(1) as f64;
             let c = model.compensation.0;
             if (c > 0.0 && !(0.5 * c..=2.0 * c).contains(&mean)) || (c == 0.0 && mean > 1e-6) {
-                errors.push(format!("{name}: layers are {mean:.4} mm apart on average, compensation is {c} mm"));
+                errors.push(format!(
+                    "{name}: layers are {mean:.4} mm apart on average, compensation is {c} mm"
+                ));
             }
         }
     }
@@ -110,24 +133,35 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
             let key = (piece.model.clone(), piece.strip.clone());
             *placed.entry(key.clone()).or_default() += 1;
             if strip_layer.get(&key) != Some(&sheet.layer) {
-                errors.push(format!("sheet {}: strip {}/{} is not of layer {}", sheet.id, piece.model, piece.strip, sheet.layer));
+                errors.push(format!(
+                    "sheet {}: strip {}/{} is not of layer {}",
+                    sheet.id, piece.model, piece.strip, sheet.layer
+                ));
                 continue;
             }
-            let (Some(points3), Some(faces)) =
-                (offsets.get(&(piece.model.clone(), sheet.layer.clone())), faces_of.get(&piece.model))
-            else {
+            let (Some(points3), Some(faces)) = (
+                offsets.get(&(piece.model.clone(), sheet.layer.clone())),
+                faces_of.get(&piece.model),
+            ) else {
                 continue;
             };
             let mut handedness = None;
             let mut at: BTreeMap<(u32, u32), DVec2> = BTreeMap::new();
             for pf in &piece.placed {
                 let Some(fv) = faces.get(pf.face as usize) else {
-                    errors.push(format!("{}/{}: face {} out of range", piece.model, piece.strip, pf.face));
+                    errors.push(format!(
+                        "{}/{}: face {} out of range",
+                        piece.model, piece.strip, pf.face
+                    ));
                     continue;
                 };
-                let pts: Vec<DVec2> = pf.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+                let pts: Vec<DVec2> =
+                    pf.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
                 if pts.len() != fv.len() || pts.iter().any(|p| !p.is_finite()) {
-                    errors.push(format!("{}/{}: face {} has bad points", piece.model, piece.strip, pf.face));
+                    errors.push(format!(
+                        "{}/{}: face {} has bad points",
+                        piece.model, piece.strip, pf.face
+                    ));
                     continue;
                 }
                 for i in 0..fv.len() {
@@ -135,16 +169,30 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                         let d3 = points3[fv[i] as usize].distance(points3[fv[j] as usize]);
                         let d2 = pts[i].distance(pts[j]);
                         if (d3 - d2).abs() > TOL_ABS + TOL_REL * d3 {
-                            errors.push(format!("{}/{}: face {} is not isometric ({d2:.6} vs {d3:.6} mm)", piece.model, piece.strip, pf.face));
+                            errors.push(format!(
+                                "{}/{}: face {} is not isometric ({d2:.6} vs {d3:.6} mm)",
+                                piece.model, piece.strip, pf.face
+                            ));
                         }
                     }
                 }
                 let sign = signed_area(&pts) > 0.0;
                 if *handedness.get_or_insert(sign) != sign {
-                    errors.push(format!("{}/{}: face {} is mirrored against its piece", piece.model, piece.strip, pf.face));
+                    errors.push(format!(
+                        "{}/{}: face {} is mirrored against its piece",
+                        piece.model, piece.strip, pf.face
+                    ));
                 }
-                if pts.iter().any(|p| p.x < m - TOL_ABS || p.y < m - TOL_ABS || p.x > w - m + TOL_ABS || p.y > h - m + TOL_ABS) {
-                    errors.push(format!("sheet {}: {}/{} face {} leaves the printable area", sheet.id, piece.model, piece.strip, pf.face));
+                if pts.iter().any(|p| {
+                    p.x < m - TOL_ABS
+                        || p.y < m - TOL_ABS
+                        || p.x > w - m + TOL_ABS
+                        || p.y > h - m + TOL_ABS
+                }) {
+                    errors.push(format!(
+                        "sheet {}: {}/{} face {} leaves the printable area",
+                        sheet.id, piece.model, piece.strip, pf.face
+                    ));
                 }
                 for (i, &v) in fv.iter().enumerate() {
                     at.insert((pf.face, v), pts[i]);
@@ -153,15 +201,22 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
             }
             if let Some((sfaces, folds)) = strip_faces.get(&key) {
                 let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
-                if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(sfaces.iter()) {
-                    errors.push(format!("{}/{}: placed faces differ from the strip's faces", piece.model, piece.strip));
+                if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(sfaces.iter())
+                {
+                    errors.push(format!(
+                        "{}/{}: placed faces differ from the strip's faces",
+                        piece.model, piece.strip
+                    ));
                 }
                 for &[a, b] in folds {
                     for &v in &faces[a as usize] {
                         if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
                             && p.distance(*q) > TOL_ABS * 10.0
                         {
-                            errors.push(format!("{}/{}: fold {a}-{b} is torn apart", piece.model, piece.strip));
+                            errors.push(format!(
+                                "{}/{}: fold {a}-{b} is torn apart",
+                                piece.model, piece.strip
+                            ));
                         }
                     }
                 }
@@ -194,11 +249,20 @@ fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
 }
 
 /// Faces on one sheet must not overlap; faces of different pieces must keep `spacing`.
-fn check_sheet_overlaps(sheet: &str, polygons: &[(usize, Vec<DVec2>)], spacing: f64, errors: &mut Vec<String>) {
+fn check_sheet_overlaps(
+    sheet: &str,
+    polygons: &[(usize, Vec<DVec2>)],
+    spacing: f64,
+    errors: &mut Vec<String>,
+) {
     // Counter-clockwise copies for the convex tests (sheet faces are clockwise, y down).
     let ccw: Vec<Vec<DVec2>> = polygons
         .iter()
-        .map(|(_, p)| if signed_area(p) < 0.0 { p.iter().rev().copied().collect() } else { p.clone() })
+        .map(
+            |(_, p)| {
+                if signed_area(p) < 0.0 { p.iter().rev().copied().collect() } else { p.clone() }
+            },
+        )
         .collect();
     let boxes: Vec<Bounds> = ccw.iter().map(|p| Bounds::of(p.iter().copied())).collect();
     let mut order: Vec<usize> = (0..ccw.len()).collect();
@@ -209,7 +273,8 @@ fn check_sheet_overlaps(sheet: &str, polygons: &[(usize, Vec<DVec2>)], spacing: 
     for &i in &order {
         open.retain(|&j| boxes[j].max.x + reach > boxes[i].min.x);
         for &j in &open {
-            if boxes[j].max.y + reach <= boxes[i].min.y || boxes[i].max.y + reach <= boxes[j].min.y {
+            if boxes[j].max.y + reach <= boxes[i].min.y || boxes[i].max.y + reach <= boxes[j].min.y
+            {
                 continue;
             }
             let different_pieces = polygons[i].0 != polygons[j].0;
@@ -227,7 +292,10 @@ fn check_sheet_overlaps(sheet: &str, polygons: &[(usize, Vec<DVec2>)], spacing: 
             if let Some(what) = bad {
                 found += 1;
                 if found <= 5 {
-                    errors.push(format!("sheet {sheet}: faces of pieces {} and {} {what}", polygons[i].0, polygons[j].0));
+                    errors.push(format!(
+                        "sheet {sheet}: faces of pieces {} and {} {what}",
+                        polygons[i].0, polygons[j].0
+                    ));
                 }
             }
         }
@@ -239,7 +307,11 @@ fn check_sheet_overlaps(sheet: &str, polygons: &[(usize, Vec<DVec2>)], spacing: 
 fn polygon_distance(p: &[DVec2], q: &[DVec2]) -> f64 {
     let segment_distance = |x: DVec2, a: DVec2, b: DVec2| {
         let d = b - a;
-        let t = if d.length_squared() == 0.0 { 0.0 } else { ((x - a).dot(d) / d.length_squared()).clamp(0.0, 1.0) };
+        let t = if d.length_squared() == 0.0 {
+            0.0
+        } else {
+            ((x - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        };
         x.distance(a + d * t)
     };
     let mut best = f64::INFINITY;

@@ -18,7 +18,11 @@ pub(super) enum BuildOutcome {
 }
 
 /// Reads and resolves the manifest and runs the pipeline, printing problems as they come.
-pub(super) fn run_pipeline(manifest_path: &Path, out: Option<&Path>, progress: bool) -> BuildOutcome {
+pub(super) fn run_pipeline(
+    manifest_path: &Path,
+    out: Option<&Path>,
+    progress: bool,
+) -> BuildOutcome {
     let files = Files::new();
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {
@@ -46,7 +50,10 @@ pub(super) fn run_pipeline(manifest_path: &Path, out: Option<&Path>, progress: b
         project.out_dir = out.to_path_buf();
     }
     let bar = if progress { ProgressBar::new_spinner() } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} {elapsed}").unwrap_or_else(|_| ProgressStyle::default_spinner()));
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} {elapsed}")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
     bar.enable_steady_tick(Duration::from_millis(120));
     let result = pipeline::build(&project, &files, &|stage| bar.set_message(stage.to_string()));
     bar.finish_and_clear();

@@ -19,8 +19,10 @@ pub fn render(d: &Diagnostic) -> String {
             Severity::Error => miette::Severity::Error,
             Severity::Warning => miette::Severity::Warning,
         });
-        let report = miette::Report::new(snippet)
-            .with_source_code(miette::NamedSource::new(file.display().to_string(), source.to_string()));
+        let report = miette::Report::new(snippet).with_source_code(miette::NamedSource::new(
+            file.display().to_string(),
+            source.to_string(),
+        ));
         let handler = miette::GraphicalReportHandler::new_themed(theme());
         let mut out = String::new();
         if handler.render_report(&mut out, report.as_ref()).is_ok() {

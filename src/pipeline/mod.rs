@@ -87,7 +87,11 @@ impl From<Diagnostic> for BuildError {
 pub type Progress<'a> = &'a dyn Fn(&str);
 
 /// Runs the whole pipeline for a project.
-pub fn build(project: &Project, files: &Files, progress: Progress<'_>) -> Result<Build, BuildError> {
+pub fn build(
+    project: &Project,
+    files: &Files,
+    progress: Progress<'_>,
+) -> Result<Build, BuildError> {
     let mut warnings = Vec::new();
     let mut models = Vec::with_capacity(project.models.len());
     for spec in &project.models {
@@ -98,8 +102,9 @@ pub fn build(project: &Project, files: &Files, progress: Progress<'_>) -> Result
         })?;
         let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
         let resources = |uri: &str| files.read(&base.join(uri));
-        let loaded = load::load(&bytes, &resources, &LoadOptions { format: spec.format, scale: spec.scale })
-            .map_err(|d| d.in_file(&spec.mesh_display))?;
+        let loaded =
+            load::load(&bytes, &resources, &LoadOptions { format: spec.format, scale: spec.scale })
+                .map_err(|d| d.in_file(&spec.mesh_display))?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
         let mesh = loaded.mesh;
         let (model, model_warnings) = model_stages(project, spec, mesh, progress)?;
@@ -138,13 +143,16 @@ pub fn model_stages(
         printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
         seed_face,
     };
-    let strips = strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
+    let strips =
+        strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
     warnings.extend(strips.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
 
     progress(&format!("unfolding {}", spec.name));
-    let offsets = offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
+    let offsets =
+        offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
-    let nets = unfold::unfold(&mesh, &dual, &strips, &offsets).map_err(|d| d.in_file(&spec.mesh_display))?;
+    let nets = unfold::unfold(&mesh, &dual, &strips, &offsets)
+        .map_err(|d| d.in_file(&spec.mesh_display))?;
     let labels = Layer::BOTH.map(|layer| {
         (1..=strips.layer(layer).len())
             .map(|k| {
@@ -153,7 +161,10 @@ pub fn model_stages(
             })
             .collect()
     });
-    Ok((ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels }, warnings))
+    Ok((
+        ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels },
+        warnings,
+    ))
 }
 
 /// The stages over all models: nesting, the assembly plan, rendering, the layout check.
@@ -224,10 +235,19 @@ pub fn finish(
             bytes: render::sheet_pdf(sheet, &project.cutter, &project.tags),
         });
     }
-    outputs.push(OutputFile { path: "assembly.svg".into(), bytes: render::assembly_svg(&plan).into_bytes() });
+    outputs.push(OutputFile {
+        path: "assembly.svg".into(),
+        bytes: render::assembly_svg(&plan).into_bytes(),
+    });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: render::assembly_pdf(&plan) });
-    outputs.push(OutputFile { path: "layout.json".into(), bytes: output::to_json(&layout, false).into_bytes() });
-    outputs.push(OutputFile { path: "report.json".into(), bytes: output::to_json(&report, true).into_bytes() });
+    outputs.push(OutputFile {
+        path: "layout.json".into(),
+        bytes: output::to_json(&layout, false).into_bytes(),
+    });
+    outputs.push(OutputFile {
+        path: "report.json".into(),
+        bytes: output::to_json(&report, true).into_bytes(),
+    });
     Ok(Build { models, nesting, plan, layout, report, outputs, warnings })
 }
 
@@ -237,7 +257,9 @@ fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
 
 /// `layout.json` from the build.
 fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
-    use output::{LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip};
+    use output::{
+        LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
+    };
     let layer_of = |m: &ModelBuild, layer: Layer| LayoutLayer {
         vertices: m.offsets.layers[layer.index()].iter().map(|&p| mm3(p)).collect(),
         strips: m
@@ -305,7 +327,12 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
 }
 
 /// `report.json` from the build.
-fn report(project: &Project, models: &[ModelBuild], nesting: &Nesting, warnings: &[Diagnostic]) -> Report {
+fn report(
+    project: &Project,
+    models: &[ModelBuild],
+    nesting: &Nesting,
+    warnings: &[Diagnostic],
+) -> Report {
     use output::{BuildReport, ModelReport, PerLayer};
     let length = |segments: &mut dyn Iterator<Item = &[crate::geom::DVec2; 2]>| -> f64 {
         segments.map(|s| s[0].distance(s[1])).sum()
@@ -313,10 +340,8 @@ fn report(project: &Project, models: &[ModelBuild], nesting: &Nesting, warnings:
     let pieces = || nesting.sheets.iter().flat_map(|s| &s.pieces);
     let cut_length = length(&mut pieces().flat_map(|p| &p.cuts));
     let fold_length = length(&mut pieces().flat_map(|p| &p.folds));
-    let face_area: f64 = pieces()
-        .flat_map(|p| &p.faces)
-        .map(|f| crate::geom::signed_area(&f.points).abs())
-        .sum();
+    let face_area: f64 =
+        pieces().flat_map(|p| &p.faces).map(|f| crate::geom::signed_area(&f.points).abs()).sum();
     let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
     let count = |layer: Layer| nesting.sheets.iter().filter(|s| s.layer == layer).count();
     Report {
@@ -329,14 +354,20 @@ fn report(project: &Project, models: &[ModelBuild], nesting: &Nesting, warnings:
                 let connections = m.dual.connections.len();
                 let unconnected = m.strips.unconnected.len();
                 let edge = m.mesh.average_edge_length();
-                let longest = |layer: Layer| m.strips.layer(layer).iter().map(|s| s.faces.len()).max().unwrap_or(0);
+                let longest = |layer: Layer| {
+                    m.strips.layer(layer).iter().map(|s| s.faces.len()).max().unwrap_or(0)
+                };
                 ModelReport {
                     name: m.name.clone(),
                     faces: m.mesh.face_count(),
                     vertices: m.mesh.vertex_count(),
                     connections,
                     average_edge_length: Mm(edge),
-                    thickness_ratio: Mm(if edge > 0.0 { project.paper.thickness / edge } else { 0.0 }),
+                    thickness_ratio: Mm(if edge > 0.0 {
+                        project.paper.thickness / edge
+                    } else {
+                        0.0
+                    }),
                     strips: PerLayer { a: m.strips.layers[0].len(), b: m.strips.layers[1].len() },
                     longest_strip: PerLayer { a: longest(Layer::A), b: longest(Layer::B) },
                     unconnected,

@@ -94,10 +94,11 @@ fn plan_model(input: &ModelInput<'_>) -> ModelAssembly {
             face.iter().map(|&v| mesh.position(v)).sum::<DVec3>() / face.len() as f64
         })
         .collect();
-    let (lo, hi) = centroids.iter().fold(
-        (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
-        |(lo, hi), &c| (lo.min(c), hi.max(c)),
-    );
+    let (lo, hi) = centroids
+        .iter()
+        .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &c| {
+            (lo.min(c), hi.max(c))
+        });
     let extent = hi - lo;
     let sweep = if extent.x >= extent.y && extent.x >= extent.z {
         0
@@ -125,8 +126,8 @@ fn plan_model(input: &ModelInput<'_>) -> ModelAssembly {
     }
     // Faces shared by strip a of A and strip b of B.
     let mut shared: BTreeMap<(usize, usize), usize> = BTreeMap::new();
-    for f in 0..mesh.face_count() {
-        *shared.entry((strip_of[0][f], strip_of[1][f])).or_default() += 1;
+    for (&a, &b) in strip_of[0].iter().zip(&strip_of[1]) {
+        *shared.entry((a, b)).or_default() += 1;
     }
     let counts = [input.strips.layers[0].len(), input.strips.layers[1].len()];
     // Each strip's lowest position along the sweep axis.
@@ -227,7 +228,9 @@ fn plan_model(input: &ModelInput<'_>) -> ModelAssembly {
                 seams.push([project(mesh.position(c.edge[0])), project(mesh.position(c.edge[1]))]);
             }
         }
-        let labels = input.strips.layer(layer)
+        let labels = input
+            .strips
+            .layer(layer)
             .iter()
             .enumerate()
             .filter_map(|(k, strip)| {

@@ -115,7 +115,8 @@ struct Shelf {
 /// construction: boxes lie inside the margins and at least `spacing` apart, and each net lies
 /// inside its box. True-shape nesting is a later refinement.
 pub fn nest(items: &[NestItem<'_>], options: &NestOptions) -> Result<Nesting, Diagnostic> {
-    let printable = DVec2::new(options.width - 2.0 * options.margin, options.height - 2.0 * options.margin);
+    let printable =
+        DVec2::new(options.width - 2.0 * options.margin, options.height - 2.0 * options.margin);
     let mut sheets: Vec<Sheet> = Vec::new();
     for layer in Layer::BOTH {
         let mut oriented = Vec::new();
@@ -143,9 +144,8 @@ pub fn nest(items: &[NestItem<'_>], options: &NestOptions) -> Result<Nesting, Di
         let first_sheet = sheets.len();
         let mut shelves: Vec<Shelf> = Vec::new();
         for o in &oriented {
-            let fits = |s: &Shelf| {
-                s.x + o.size.x <= printable.x + 1e-9 && o.size.y <= s.height + 1e-9
-            };
+            let fits =
+                |s: &Shelf| s.x + o.size.x <= printable.x + 1e-9 && o.size.y <= s.height + 1e-9;
             let shelf = match shelves.iter().position(fits) {
                 Some(k) => k,
                 None => {
@@ -207,7 +207,10 @@ fn place(item: &NestItem<'_>, o: &Oriented, corner: DVec2) -> Piece {
         faces: net
             .faces
             .iter()
-            .map(|f| NetFace { face: f.face, points: f.points.iter().map(|&p| to_sheet(p)).collect() })
+            .map(|f| NetFace {
+                face: f.face,
+                points: f.points.iter().map(|&p| to_sheet(p)).collect(),
+            })
             .collect(),
         cuts: net.cuts.iter().map(segment).collect(),
         folds: net.folds.iter().map(segment).collect(),

@@ -2,9 +2,9 @@
 //! +compensation/2 (layer A) and −compensation/2 (layer B), so that after assembly the two paper
 //! layers meet instead of the concave one coming out too small (paper 3.3).
 
+use crate::diagnostic::Diagnostic;
 use crate::geom::DVec3;
 use crate::mesh::Mesh;
-use crate::diagnostic::Diagnostic;
 
 /// Bump when offsets change for the same inputs.
 pub const VERSION: u32 = 1;

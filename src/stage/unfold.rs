@@ -89,7 +89,9 @@ pub fn unfold(
                     f.0,
                     g.0
                 ))
-                .with_help("try a smaller `compensation`; this is a limit of twofold, please report it"));
+                .with_help(
+                    "try a smaller `compensation`; this is a limit of twofold, please report it",
+                ));
             }
             debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
             layers[layer.index()].push(net);
@@ -204,7 +206,8 @@ fn tag_anchor(faces: &[NetFace]) -> TagAnchor {
 
 /// The first pair of faces of a net whose interiors overlap (exact predicates).
 fn first_overlap(net: &Net) -> Option<(crate::mesh::FaceId, crate::mesh::FaceId)> {
-    let boxes: Vec<Bounds> = net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
+    let boxes: Vec<Bounds> =
+        net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
     // Sweep over x: sort by min x, compare with the faces whose x-range is still open.
     let mut order: Vec<usize> = (0..net.faces.len()).collect();
     order.sort_by(|&i, &j| boxes[i].min.x.total_cmp(&boxes[j].min.x).then(i.cmp(&j)));
@@ -214,7 +217,10 @@ fn first_overlap(net: &Net) -> Option<(crate::mesh::FaceId, crate::mesh::FaceId)
         for &j in &open {
             let overlap_y = boxes[j].max.y > boxes[i].min.y && boxes[i].max.y > boxes[j].min.y;
             if overlap_y && convex_interiors_overlap(&net.faces[i].points, &net.faces[j].points) {
-                return Some((net.faces[i].face.min(net.faces[j].face), net.faces[i].face.max(net.faces[j].face)));
+                return Some((
+                    net.faces[i].face.min(net.faces[j].face),
+                    net.faces[i].face.max(net.faces[j].face),
+                ));
             }
         }
         open.push(i);

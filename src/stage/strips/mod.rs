@@ -112,29 +112,32 @@ pub fn select(
 
     // G_B: E_C \ E_A, then E_A added back one by one.
     let mut b = singletons(mesh)?;
+    let [in_a, in_b] = &mut folded;
     for pass_folded_in_a in [false, true] {
-        for id in 0..n {
-            if folded[0][id] == pass_folded_in_a && b.try_join(ConnectionId(id as u32)) {
-                folded[1][id] = true;
+        for (id, (&a_folds, b_folds)) in in_a.iter().zip(in_b.iter_mut()).enumerate() {
+            if a_folds == pass_folded_in_a && b.try_join(ConnectionId(id as u32)) {
+                *b_folds = true;
             }
         }
     }
 
     // Repair: what neither layer folds, offered to A, then to B.
-    for id in 0..n {
-        if !folded[0][id] && !folded[1][id] {
+    for (id, (a_folds, b_folds)) in in_a.iter_mut().zip(in_b.iter_mut()).enumerate() {
+        if !*a_folds && !*b_folds {
             let c = ConnectionId(id as u32);
             if a.try_join(c) {
-                folded[0][id] = true;
+                *a_folds = true;
             } else if b.try_join(c) {
-                folded[1][id] = true;
+                *b_folds = true;
             }
         }
     }
 
     let layers = [strips_of(&a, dual, &folded[0]), strips_of(&b, dual, &folded[1])];
-    let unconnected: Vec<ConnectionId> =
-        (0..n).filter(|&id| !folded[0][id] && !folded[1][id]).map(|id| ConnectionId(id as u32)).collect();
+    let unconnected: Vec<ConnectionId> = (0..n)
+        .filter(|&id| !folded[0][id] && !folded[1][id])
+        .map(|id| ConnectionId(id as u32))
+        .collect();
     let mut warnings = Vec::new();
     if !unconnected.is_empty() {
         warnings.push(

@@ -167,7 +167,10 @@ impl<'m> Patches<'m> {
     fn collides(&self, patch: &Patch, face: FaceId, points: &[DVec2]) -> bool {
         let clearance = self.rules.clearance;
         let b = Bounds::of(points.iter().copied());
-        let (lo, hi) = (cell_of(b.min - clearance, self.rules.cell), cell_of(b.max + clearance, self.rules.cell));
+        let (lo, hi) = (
+            cell_of(b.min - clearance, self.rules.cell),
+            cell_of(b.max + clearance, self.rules.cell),
+        );
         let verts = self.mesh.face(face);
         for gx in lo.0..=hi.0 {
             for gy in lo.1..=hi.1 {
@@ -175,8 +178,7 @@ impl<'m> Patches<'m> {
                 for &k in bucket {
                     let other = patch.faces[k as usize];
                     let other_points = &patch.points[k as usize];
-                    let shares_vertex =
-                        self.mesh.face(other).iter().any(|v| verts.contains(v));
+                    let shares_vertex = self.mesh.face(other).iter().any(|v| verts.contains(v));
                     let gap = if shares_vertex { -TOUCH_TOLERANCE } else { clearance };
                     if !convex_separated_by(points, other_points, gap) {
                         return true;
