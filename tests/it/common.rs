@@ -57,3 +57,70 @@ pub fn build_shapes(mut project: Project, shapes: &[(&str, Shape)]) -> Build {
     }
     pipeline::finish(&project, models, warnings, &quiet).unwrap_or_else(|e| panic!("{e:?}"))
 }
+
+/// The example projects' manifests, sorted.
+pub fn example_manifests() -> Vec<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("projects");
+    let mut manifests: Vec<PathBuf> = std::fs::read_dir(dir)
+        .expect("projects/ exists")
+        .map(|e| e.expect("readable entry").path().join("twofold.toml"))
+        .filter(|p| p.is_file())
+        .collect();
+    manifests.sort();
+    manifests
+}
+
+/// The output of one run of the `twofold` binary.
+pub struct Run {
+    /// Exit code (`None` when killed by a signal).
+    pub code: Option<i32>,
+    /// Standard error, as text.
+    pub stderr: String,
+    /// Standard output, as text.
+    pub stdout: String,
+}
+
+/// Runs the `twofold` binary with `args` in `dir`.
+pub fn twofold(dir: &std::path::Path, args: &[&str]) -> Run {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_twofold"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("the binary runs");
+    Run {
+        code: output.status.code(),
+        stderr: String::from_utf8_lossy(&output.stderr).into_owned(),
+        stdout: String::from_utf8_lossy(&output.stdout).into_owned(),
+    }
+}
+
+/// Copies an example project into a fresh temporary directory.
+pub fn copy_example(name: &str) -> tempfile::TempDir {
+    let source = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("projects").join(name);
+    let dir = tempfile::tempdir().expect("temporary directory");
+    for entry in std::fs::read_dir(source).expect("example exists") {
+        let path = entry.expect("entry").path();
+        if path.is_file() {
+            std::fs::copy(&path, dir.path().join(path.file_name().expect("file name"))).expect("copy");
+        }
+    }
+    dir
+}
+
+/// Every file below `dir` with its bytes, by relative path.
+pub fn snapshot(dir: &std::path::Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = std::collections::BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).expect("readable directory") {
+            let path = entry.expect("entry").path();
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let relative = path.strip_prefix(dir).expect("below dir").to_path_buf();
+                files.insert(relative, std::fs::read(&path).expect("readable file"));
+            }
+        }
+    }
+    files
+}

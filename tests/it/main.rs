@@ -1,6 +1,12 @@
 //! twofold's integration tests, one binary (faster to link, one place to look). Modules:
 //!
-//! - `common`: fixtures (a hand-made project, running the pipeline on a procedural shape).
+//! - `common`: fixtures (a hand-made project, running the pipeline on a procedural shape, running
+//!   the `twofold` binary).
 //! - `shapes_build`: procedural shapes through every stage, checked by `verify`.
+//! - `examples`: every project in `projects/` built by the binary, its outputs read back.
+//! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
+//!   reproducible bytes.
+mod cli;
 mod common;
+mod examples;
 mod shapes_build;

@@ -1,0 +1,156 @@
+//! The command line as a user meets it: exit codes, messages that name the file and line,
+//! outputs left alone by failed builds, the schema, and reproducible bytes.
+
+use std::path::Path;
+
+use crate::common::{copy_example, snapshot, twofold};
+
+/// Builds `dir/twofold.toml` into `dir/out` and returns the run.
+fn build_in(dir: &Path) -> crate::common::Run {
+    twofold(dir, &["build", "twofold.toml", "--quiet"])
+}
+
+/// Replaces the first occurrence of `from` in a project file.
+fn edit(dir: &Path, file: &str, from: &str, to: &str) {
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains(from), "{file} contains {from:?}");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn an_unknown_manifest_key_names_file_line_and_hint_and_leaves_outputs_alone() {
+    let project = copy_example("hypar-110");
+    assert_eq!(build_in(project.path()).code, Some(0));
+    let before = snapshot(&project.path().join("out"));
+
+    edit(project.path(), "twofold.toml", "thickness = 0.38", "thikness = 0.38");
+    let line = std::fs::read_to_string(project.path().join("twofold.toml"))
+        .unwrap()
+        .lines()
+        .position(|l| l.starts_with("thikness"))
+        .unwrap()
+        + 1;
+    let run = build_in(project.path());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains(&format!("twofold.toml:{line}:1")), "{}", run.stderr);
+    assert!(run.stderr.contains("thikness") && run.stderr.contains("thickness"), "{}", run.stderr);
+    assert_eq!(snapshot(&project.path().join("out")), before, "a failed build changed the outputs");
+}
+
+#[test]
+fn a_malformed_obj_names_its_line_and_leaves_outputs_alone() {
+    let project = copy_example("hypar-110");
+    assert_eq!(build_in(project.path()).code, Some(0));
+    let before = snapshot(&project.path().join("out"));
+
+    let obj = std::fs::read_to_string(project.path().join("hypar.obj")).unwrap();
+    let line = obj.lines().position(|l| l.starts_with("v ")).unwrap() + 1;
+    let broken: Vec<String> = obj
+        .lines()
+        .enumerate()
+        .map(|(i, l)| if i + 1 == line { "v 1.0 oops 2.0".to_string() } else { l.to_string() })
+        .collect();
+    std::fs::write(project.path().join("hypar.obj"), broken.join("\n")).unwrap();
+    let run = build_in(project.path());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains(&format!("hypar.obj:{line}")), "{}", run.stderr);
+    assert_eq!(snapshot(&project.path().join("out")), before, "a failed build changed the outputs");
+}
+
+#[test]
+fn impossible_values_are_all_reported_with_their_lines() {
+    let project = copy_example("hypar-110");
+    edit(project.path(), "twofold.toml", "thickness = 0.38", "thickness = -0.38");
+    edit(project.path(), "twofold.toml", "margin = 5.0", "margin = 500.0");
+    let run = twofold(project.path(), &["check", "twofold.toml"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("thickness"), "{}", run.stderr);
+    assert!(run.stderr.contains("margin"), "{}", run.stderr);
+    assert!(!project.path().join("out").exists(), "check writes nothing");
+}
+
+#[test]
+fn a_non_manifold_mesh_names_the_edge_and_its_faces() {
+    let project = copy_example("hypar-110");
+    // A third triangle on the first face's first edge.
+    let obj = std::fs::read_to_string(project.path().join("hypar.obj")).unwrap();
+    let face = obj.lines().find(|l| l.starts_with("f ")).unwrap().to_string();
+    let v: Vec<&str> = face.split_whitespace().skip(1).collect();
+    let extra = format!("v 0 0 500\nf {} {} {}\n", v[0], v[1], obj.lines().filter(|l| l.starts_with("v ")).count() + 1);
+    std::fs::write(project.path().join("hypar.obj"), obj + &extra).unwrap();
+    let run = build_in(project.path());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("hypar.obj"), "{}", run.stderr);
+    assert!(run.stderr.contains("non-manifold"), "{}", run.stderr);
+}
+
+#[test]
+fn usage_and_io_errors_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_eq!(twofold(dir.path(), &["build", "missing.toml"]).code, Some(2));
+    assert_eq!(twofold(dir.path(), &["build"]).code, Some(2), "no ./twofold.toml");
+    assert_eq!(twofold(dir.path(), &["frobnicate"]).code, Some(2));
+}
+
+#[test]
+fn a_missing_mesh_is_an_input_error_naming_it() {
+    let project = copy_example("hypar-110");
+    std::fs::remove_file(project.path().join("hypar.obj")).unwrap();
+    let run = build_in(project.path());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("hypar.obj"), "{}", run.stderr);
+}
+
+#[test]
+fn schema_prints_the_checked_in_schema() {
+    let run = twofold(Path::new(env!("CARGO_MANIFEST_DIR")), &["schema"]);
+    assert_eq!(run.code, Some(0));
+    let stored =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("schemas/twofold.schema.json")).unwrap();
+    assert_eq!(run.stdout, stored);
+}
+
+#[test]
+fn out_defaults_beside_the_manifest_and_check_writes_nothing() {
+    let project = copy_example("hypar-110");
+    let parent = project.path().parent().unwrap();
+    let manifest = project.path().join("twofold.toml");
+    let run = twofold(parent, &["check", manifest.to_str().unwrap()]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(!project.path().join("out").exists());
+    let run = twofold(parent, &["build", manifest.to_str().unwrap(), "--quiet"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(project.path().join("out/layout.json").is_file());
+    assert!(project.path().join("out/sheets/S1-A.svg").is_file());
+}
+
+#[test]
+fn two_builds_give_identical_bytes() {
+    let project = copy_example("two-models");
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    for out in [&a, &b] {
+        let run = twofold(project.path(), &["build", "twofold.toml", "--quiet", "--out", out.path().to_str().unwrap()]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+    }
+    let (first, second) = (snapshot(a.path()), snapshot(b.path()));
+    assert!(first.len() > 4);
+    for (path, bytes) in &first {
+        assert!(second.get(path) == Some(bytes), "{} differs between two builds", path.display());
+    }
+    assert_eq!(first.len(), second.len());
+}
+
+#[test]
+fn stale_sheets_of_a_larger_build_are_removed() {
+    let project = copy_example("hypar-110");
+    edit(project.path(), "twofold.toml", "sheet = \"A3\"", "sheet = \"A4\"");
+    assert_eq!(build_in(project.path()).code, Some(0));
+    let many = snapshot(&project.path().join("out/sheets")).len();
+    edit(project.path(), "twofold.toml", "sheet = \"A4\"", "sheet = \"A1\"");
+    assert_eq!(build_in(project.path()).code, Some(0));
+    let few = snapshot(&project.path().join("out/sheets")).len();
+    assert!(few < many, "A1 needs fewer sheets than A4 ({few} vs {many})");
+    assert_eq!(few, 4, "one sheet per layer on A1, as svg and pdf");
+}

@@ -1,0 +1,78 @@
+//! Every example project is an end-to-end test: built by the binary, its outputs read back and
+//! checked (layout by `verify`, sheets as XML in millimetres, PDFs loaded, report figures).
+
+use std::path::Path;
+
+use twofold::output::Layout;
+
+use crate::common::{example_manifests, twofold};
+
+/// Builds one example into a temporary directory and checks everything it wrote.
+fn check_example(manifest: &Path) {
+    let name = manifest.parent().and_then(|p| p.file_name()).unwrap().to_string_lossy();
+    let text = std::fs::read_to_string(manifest).unwrap();
+    let project = twofold::manifest::load_manifest(manifest, &text).expect("example manifests are valid");
+    let out = tempfile::tempdir().unwrap();
+    let run = twofold(
+        Path::new(env!("CARGO_MANIFEST_DIR")),
+        &["build", manifest.to_str().unwrap(), "--out", out.path().to_str().unwrap(), "--quiet"],
+    );
+    assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+
+    let layout: Layout =
+        serde_json::from_slice(&std::fs::read(out.path().join("layout.json")).unwrap()).unwrap();
+    let problems = twofold::verify::check_layout(&layout, project.paper.spacing);
+    assert!(problems.is_empty(), "{name}: {problems:#?}");
+    assert_eq!(layout.models.len(), project.models.len());
+
+    for sheet in &layout.sheets {
+        let svg = std::fs::read_to_string(out.path().join(&sheet.svg)).unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name} {}: {e}", sheet.svg));
+        let root = doc.root_element();
+        assert_eq!(root.attribute("width"), Some(format!("{}mm", sheet.width.0).as_str()));
+        assert_eq!(root.attribute("height"), Some(format!("{}mm", sheet.height.0).as_str()));
+        assert_eq!(root.attribute("viewBox"), Some(format!("0 0 {} {}", sheet.width.0, sheet.height.0).as_str()));
+        let cut = doc.descendants().find(|n| n.attribute("id") == Some("cut")).expect("a cut layer");
+        assert!(cut.descendants().filter(|n| n.has_tag_name("path")).count() >= sheet.pieces.len());
+
+        let pdf = lopdf::Document::load_mem(&std::fs::read(out.path().join(&sheet.pdf)).unwrap())
+            .unwrap_or_else(|e| panic!("{name} {}: {e}", sheet.pdf));
+        assert_eq!(pdf.get_pages().len(), 1);
+    }
+    for file in ["assembly.svg", "assembly.pdf", "report.json"] {
+        assert!(out.path().join(file).is_file(), "{name}: {file} missing");
+    }
+    roxmltree::Document::parse(&std::fs::read_to_string(out.path().join("assembly.svg")).unwrap()).unwrap();
+
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.path().join("report.json")).unwrap()).unwrap();
+    for (m, model) in layout.models.iter().enumerate() {
+        let figures = &report["models"][m];
+        assert_eq!(figures["faces"], model.faces.len());
+        let strips_a = model.layers.a.strips.len();
+        assert_eq!(figures["strips"]["A"], strips_a);
+        assert_eq!(figures["unconnected"], model.unconnected.len());
+        let connections = figures["connections"].as_u64().unwrap() as f64;
+        let coverage = (connections - model.unconnected.len() as f64) / connections;
+        assert!((figures["coverage"].as_f64().unwrap() - coverage).abs() < 1e-6);
+    }
+    assert_eq!(report["build"]["sheets"], layout.sheets.len());
+}
+
+#[test]
+fn every_example_project_builds_and_verifies() {
+    let manifests = example_manifests();
+    assert!(manifests.len() >= 6, "the examples are there: {manifests:?}");
+    for manifest in manifests {
+        check_example(&manifest);
+    }
+}
+
+#[test]
+fn table_1_hypars_have_the_papers_face_counts() {
+    for (dir, faces) in [("hypar-110", 110), ("hypar-342", 342), ("hypar-930", 930)] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("projects").join(dir).join("hypar.obj");
+        let text = std::fs::read_to_string(path).unwrap();
+        assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), faces, "{dir}");
+    }
+}
