@@ -7,7 +7,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use twofold::pipeline::{self, Files};
 
 fn project(name: &str) -> twofold::manifest::Project {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("projects").join(name).join("twofold.toml");
+    let manifest =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("projects").join(name).join("twofold.toml");
     let text = std::fs::read_to_string(&manifest).expect("example manifest");
     twofold::manifest::load_manifest(&manifest, &text).expect("valid manifest")
 }

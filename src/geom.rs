@@ -47,6 +47,21 @@ fn has_separating_edge(p: &[DVec2], q: &[DVec2]) -> bool {
     })
 }
 
+/// How far, in mm, two faces of one net that share a mesh vertex may reach into each other before
+/// they count as overlapping. Such faces can be placed along different fold paths of their
+/// strip, so their common points agree only up to rounding (a few 1e-13 mm).
+pub const NET_TOLERANCE: f64 = 1e-6;
+
+/// Whether two faces of one net overlap. Faces sharing no mesh vertex are tested exactly;
+/// faces sharing one only when one reaches more than [`NET_TOLERANCE`] into the other.
+pub fn net_faces_overlap(p: &[DVec2], q: &[DVec2], share_vertex: bool) -> bool {
+    if share_vertex {
+        !convex_separated_by(p, q, -NET_TOLERANCE)
+    } else {
+        convex_interiors_overlap(p, q)
+    }
+}
+
 /// True when two convex, counter-clockwise polygons are at least `gap` apart along one of their
 /// edge normals (a sufficient test for a clearance of `gap`; conservative near corners).
 pub fn convex_separated_by(p: &[DVec2], q: &[DVec2], gap: f64) -> bool {
@@ -152,10 +167,13 @@ impl Bounds {
     }
 }
 
+/// Half the number of extra directions [`fit_rotation`] tries (they span a half turn).
+const FAN: i32 = 24;
+
 /// Picks the rotation of a piece (given by its convex hull) that fits a `width` × `height` box
 /// with the smallest bounding rectangle, trying the piece's own frame and every hull edge
-/// direction (the minimum-area rectangle is always aligned with a hull edge), each also turned a
-/// quarter. Returns the rotation and the rotated bounding box, or `None` when no candidate fits.
+/// direction (the minimum-area rectangle is always aligned with a hull edge) and a fan of 49
+/// directions over the half turn, each also turned a quarter. Returns the rotation and the rotated bounding box, or `None` when no candidate fits.
 pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation, Bounds)> {
     let mut best: Option<(Rotation, Bounds, f64)> = None;
     let mut consider = |rotation: Rotation| {
@@ -175,6 +193,13 @@ pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation
         if d.length_squared() > 0.0 {
             candidates.push(Rotation::aligning(d));
         }
+    }
+    // Pieces that only fit turned at an angle no hull edge has: a fan of directions over the
+    // half turn, exact rational points of the unit circle ((1 - t², 2t) / (1 + t²)), no trig.
+    for k in -FAN..=FAN {
+        let t = k as f64 / FAN as f64;
+        candidates
+            .push(Rotation { cos: (1.0 - t * t) / (1.0 + t * t), sin: 2.0 * t / (1.0 + t * t) });
     }
     for r in candidates {
         consider(r);
@@ -233,5 +258,23 @@ mod tests {
         assert!((rotation.cos * rotation.cos + rotation.sin * rotation.sin - 1.0).abs() < 1e-12);
         assert!(fit_rotation(&convex_hull(&bar), 90.0, 90.0).is_some());
         assert!(fit_rotation(&convex_hull(&bar), 60.0, 60.0).is_none());
+    }
+
+    #[test]
+    fn a_bar_longer_than_the_box_fits_across_its_diagonal() {
+        // 100 x 4 along x: no hull edge direction fits an 80 x 80 box, 45 degrees does.
+        let bar =
+            [DVec2::ZERO, DVec2::new(100.0, 0.0), DVec2::new(100.0, 4.0), DVec2::new(0.0, 4.0)];
+        let (_, bounds) = fit_rotation(&convex_hull(&bar), 80.0, 80.0).unwrap();
+        assert!(bounds.size().x <= 80.0 && bounds.size().y <= 80.0);
+    }
+
+    #[test]
+    fn faces_sharing_a_vertex_may_touch_up_to_rounding() {
+        let a = square(0.0, 0.0, 1.0);
+        let b = square(1.0 - 1e-9, 0.0, 1.0);
+        assert!(!net_faces_overlap(&a, &b, true));
+        assert!(net_faces_overlap(&a, &b, false));
+        assert!(net_faces_overlap(&a, &square(0.9, 0.0, 1.0), true));
     }
 }

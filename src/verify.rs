@@ -10,13 +10,14 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::geom::{
-    Bounds, DVec2, DVec3, convex_interiors_overlap, convex_separated_by, signed_area,
-};
+use crate::geom::{Bounds, DVec2, DVec3, convex_separated_by, net_faces_overlap, signed_area};
 use crate::output::Layout;
 
 /// A strip's faces and folds, by (model, strip id).
 type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
+
+/// A placed face: its piece, its mesh vertices, its points.
+type SheetFace = (usize, Vec<u32>, Vec<DVec2>);
 
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
@@ -128,7 +129,7 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
     let mut placed: BTreeMap<(String, String), usize> = BTreeMap::new();
     for sheet in &layout.sheets {
         let (w, h, m) = (sheet.width.0, sheet.height.0, sheet.margin.0);
-        let mut polygons: Vec<(usize, Vec<DVec2>)> = Vec::new();
+        let mut polygons: Vec<SheetFace> = Vec::new();
         for (pi, piece) in sheet.pieces.iter().enumerate() {
             let key = (piece.model.clone(), piece.strip.clone());
             *placed.entry(key.clone()).or_default() += 1;
@@ -197,7 +198,7 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                 for (i, &v) in fv.iter().enumerate() {
                     at.insert((pf.face, v), pts[i]);
                 }
-                polygons.push((pi, pts));
+                polygons.push((pi, fv.clone(), pts));
             }
             if let Some((sfaces, folds)) = strip_faces.get(&key) {
                 let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
@@ -251,7 +252,7 @@ fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
 /// Faces on one sheet must not overlap; faces of different pieces must keep `spacing`.
 fn check_sheet_overlaps(
     sheet: &str,
-    polygons: &[(usize, Vec<DVec2>)],
+    polygons: &[SheetFace],
     spacing: f64,
     errors: &mut Vec<String>,
 ) {
@@ -259,7 +260,7 @@ fn check_sheet_overlaps(
     let ccw: Vec<Vec<DVec2>> = polygons
         .iter()
         .map(
-            |(_, p)| {
+            |(_, _, p)| {
                 if signed_area(p) < 0.0 { p.iter().rev().copied().collect() } else { p.clone() }
             },
         )
@@ -278,7 +279,11 @@ fn check_sheet_overlaps(
                 continue;
             }
             let different_pieces = polygons[i].0 != polygons[j].0;
-            let bad = if convex_interiors_overlap(&ccw[i], &ccw[j]) {
+            // Faces of one piece sharing a mesh vertex may be placed along different fold paths
+            // and so touch only up to rounding; every other pair is tested exactly.
+            let share =
+                !different_pieces && polygons[i].1.iter().any(|v| polygons[j].1.contains(v));
+            let bad = if net_faces_overlap(&ccw[i], &ccw[j], share) {
                 Some("overlap")
             } else if different_pieces
                 && spacing > 0.0

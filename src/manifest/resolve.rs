@@ -374,7 +374,9 @@ impl Report<'_> {
         let thickness =
             self.number(&raw.thickness, "thickness", Bound::Positive, Some(MAX_THICKNESS));
         let compensation = match &raw.compensation {
-            Some(value) => self.number(value, "compensation", Bound::NonNegative, None),
+            Some(value) => {
+                self.number(value, "compensation", Bound::NonNegative, Some(MAX_THICKNESS))
+            }
             None => thickness,
         };
         let sheet = self.sheet(&raw.sheet);

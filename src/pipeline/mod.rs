@@ -145,14 +145,15 @@ pub fn model_stages(
     };
     let strips =
         strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
-    warnings.extend(strips.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
 
     progress(&format!("unfolding {}", spec.name));
     let offsets =
         offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
-    let nets = unfold::unfold(&mesh, &dual, &strips, &offsets)
-        .map_err(|d| d.in_file(&spec.mesh_display))?;
+    let unfold::Unfolded { strips, nets, warnings: cuts } =
+        unfold::unfold(&mesh, &dual, &strips, &offsets);
+    warnings
+        .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
     let labels = Layer::BOTH.map(|layer| {
         (1..=strips.layer(layer).len())
             .map(|k| {
@@ -214,7 +215,12 @@ pub fn finish(
         .collect();
     let plan = assembly::plan(&project.name, &inputs);
     let layout = layout(&models, &nesting);
-    let problems = crate::verify::check_layout(&layout, paper.spacing);
+    // Check the file as written, not the values before they were rounded and serialised.
+    let layout_text = output::to_json(&layout, false);
+    let problems = match serde_json::from_str::<Layout>(&layout_text) {
+        Ok(written) => crate::verify::check_layout(&written, paper.spacing),
+        Err(e) => vec![format!("layout.json does not read back: {e}")],
+    };
     if !problems.is_empty() {
         return Err(BuildError::Internal(format!(
             "the finished layout failed twofold's own check (a bug, please report it):\n  {}",
@@ -240,10 +246,7 @@ pub fn finish(
         bytes: render::assembly_svg(&plan).into_bytes(),
     });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: render::assembly_pdf(&plan) });
-    outputs.push(OutputFile {
-        path: "layout.json".into(),
-        bytes: output::to_json(&layout, false).into_bytes(),
-    });
+    outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
     outputs.push(OutputFile {
         path: "report.json".into(),
         bytes: output::to_json(&report, true).into_bytes(),
@@ -388,6 +391,19 @@ fn report(
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
         },
-        warnings: warnings.iter().map(|w| w.to_string()).collect(),
+        // Paths relative to the manifest, so the report does not depend on where twofold ran.
+        warnings: warnings
+            .iter()
+            .map(|w| {
+                let base = project.manifest_path.parent().unwrap_or(std::path::Path::new(""));
+                let mut w = w.clone();
+                if let Some(file) = &w.file
+                    && let Ok(relative) = file.strip_prefix(base)
+                {
+                    w.file = Some(relative.to_path_buf());
+                }
+                w.to_string()
+            })
+            .collect(),
     }
 }

@@ -2,7 +2,6 @@
 //! edge lengths, and checked for self-overlap with robust predicates.
 
 use crate::geom::DVec2;
-use crate::mesh::FaceId;
 
 /// A face laid flat.
 #[derive(Clone, Debug, PartialEq)]
@@ -42,8 +41,8 @@ pub struct Net {
 
 use crate::diagnostic::Diagnostic;
 use crate::flat;
-use crate::geom::{Bounds, DVec3, convex_interiors_overlap};
-use crate::mesh::Mesh;
+use crate::geom::{Bounds, DVec3, net_faces_overlap};
+use crate::mesh::{FaceId, Mesh};
 use crate::stage::Layer;
 use crate::stage::dual::{ConnectionId, DualGraph};
 use crate::stage::offset::OffsetMeshes;
@@ -59,56 +58,174 @@ pub struct Nets {
     pub layers: [Vec<Net>; 2],
 }
 
-/// Unfolds every strip from its layer's offset mesh and checks each net for self-overlap with
-/// exact predicates. Fails if a net overlaps itself (strip selection leaves a clearance, so that
-/// means the thickness offset distorted the strip more than expected).
+/// The unfold stage's result: the nets and the strips they were made from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unfolded {
+    /// The strips, as selected, except where a net overlapped itself: that strip was cut where
+    /// it overlaps, its first part keeping its index and the others appended to its layer.
+    pub strips: StripSets,
+    /// One net per strip.
+    pub nets: Nets,
+    /// Strips that had to be cut.
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Unfolds every strip from its layer's offset mesh and checks each net for self-overlap.
+///
+/// Strip selection keeps a clearance so that the thickness offset cannot make a strip overlap
+/// itself, but a strongly irregular mesh can beat it; such a strip is cut at the faces where
+/// its net overlaps (the cut connections stay folded by the other layer where it folds them),
+/// so the nets are always valid.
 pub fn unfold(
     mesh: &Mesh,
     dual: &DualGraph,
     strips: &StripSets,
     offsets: &OffsetMeshes,
-) -> Result<Nets, Diagnostic> {
+) -> Unfolded {
     let mut layers: [Vec<Net>; 2] = [Vec::new(), Vec::new()];
+    let mut final_strips = strips.layers.clone();
+    let mut warnings = Vec::new();
     for layer in Layer::BOTH {
         let points = &offsets.layers[layer.index()];
+        let strips = &mut final_strips[layer.index()];
         let mut fold_neighbours: Vec<Vec<ConnectionId>> = vec![Vec::new(); mesh.face_count()];
-        for strip in strips.layer(layer) {
+        for strip in strips.iter() {
             for &c in &strip.folds {
                 let [f, g] = dual.connection(c).faces;
                 fold_neighbours[f.index()].push(c);
                 fold_neighbours[g.index()].push(c);
             }
         }
-        for (k, strip) in strips.layer(layer).iter().enumerate() {
-            let net = unfold_strip(mesh, dual, points, strip, &fold_neighbours);
-            if let Some((f, g)) = first_overlap(&net) {
-                return Err(Diagnostic::error(format!(
-                    "strip {}{} overlaps itself after thickness compensation (faces {} and {})",
-                    layer.letter(),
-                    k + 1,
-                    f.0,
-                    g.0
-                ))
-                .with_help(
-                    "try a smaller `compensation`; this is a limit of twofold, please report it",
-                ));
+        let nets = &mut layers[layer.index()];
+        let mut k = 0;
+        while k < strips.len() {
+            let (net, parents) = unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours);
+            if first_overlap(mesh, &net).is_none() {
+                debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
+                nets.push(net);
+                k += 1;
+                continue;
             }
-            debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
-            layers[layer.index()].push(net);
+            // Cut the strip where it overlaps and unfold its first part again.
+            let (parts, cut) = split(mesh, &net, &parents);
+            for c in &cut {
+                let [f, g] = dual.connection(*c).faces;
+                fold_neighbours[f.index()].retain(|x| x != c);
+                fold_neighbours[g.index()].retain(|x| x != c);
+            }
+            warnings.push(Diagnostic::warning(format!(
+                "strip {}{} overlapped itself after thickness compensation and was cut in {} \
+                 (new strips {}{} to {}{})",
+                layer.letter(),
+                k + 1,
+                parts.len(),
+                layer.letter(),
+                strips.len() + 1,
+                layer.letter(),
+                strips.len() + parts.len() - 1,
+            )));
+            let mut parts = parts.into_iter();
+            strips[k] = parts.next().expect("a split keeps the root's part");
+            strips.extend(parts);
         }
     }
-    Ok(Nets { layers })
+    let mut folded = vec![false; dual.connections.len()];
+    for strip in final_strips.iter().flatten() {
+        for c in &strip.folds {
+            folded[c.index()] = true;
+        }
+    }
+    let unconnected: Vec<ConnectionId> = folded
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| !**f)
+        .map(|(id, _)| ConnectionId(id as u32))
+        .collect();
+    let mut strip_warnings = strips.warnings.clone();
+    if unconnected.len() > strips.unconnected.len() {
+        strip_warnings.push(Diagnostic::warning(format!(
+            "{} more connections are folded in neither layer after those cuts",
+            unconnected.len() - strips.unconnected.len()
+        )));
+    }
+    let strips = StripSets { layers: final_strips, unconnected, warnings: strip_warnings };
+    debug_assert!(crate::stage::strips::invariants::hold(mesh, dual, &strips));
+    Unfolded { strips, nets: Nets { layers }, warnings }
 }
 
+/// Cuts a strip whose net overlaps into parts that do not: faces in unfolding order join their
+/// parent's part unless they overlap a face already in it. Returns the parts (the root's first)
+/// and the connections cut.
+fn split(
+    mesh: &Mesh,
+    net: &Net,
+    parents: &[Option<(usize, ConnectionId)>],
+) -> (Vec<Strip>, Vec<ConnectionId>) {
+    let boxes: Vec<Bounds> =
+        net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
+    let mut part_of = vec![0usize; net.faces.len()];
+    let mut parts: Vec<Vec<usize>> = vec![vec![0]];
+    let mut cut = Vec::new();
+    for slot in 1..net.faces.len() {
+        let Some((parent, c)) = parents[slot] else { continue };
+        let candidate = part_of[parent];
+        let overlaps = parts[candidate].iter().any(|&other| {
+            boxes_touch(&boxes[slot], &boxes[other])
+                && net_faces_overlap(
+                    &net.faces[slot].points,
+                    &net.faces[other].points,
+                    shares_vertex(mesh, net.faces[slot].face, net.faces[other].face),
+                )
+        });
+        if overlaps {
+            part_of[slot] = parts.len();
+            parts.push(vec![slot]);
+            cut.push(c);
+        } else {
+            part_of[slot] = candidate;
+            parts[candidate].push(slot);
+        }
+    }
+    let strips = parts
+        .iter()
+        .map(|slots| {
+            let mut faces: Vec<FaceId> = slots.iter().map(|&s| net.faces[s].face).collect();
+            faces.sort_unstable();
+            let mut folds: Vec<ConnectionId> = slots
+                .iter()
+                .filter_map(|&s| {
+                    parents[s].filter(|(p, _)| part_of[*p] == part_of[s]).map(|(_, c)| c)
+                })
+                .collect();
+            folds.sort_unstable();
+            Strip { faces, folds }
+        })
+        .collect();
+    cut.sort_unstable();
+    (strips, cut)
+}
+
+fn boxes_touch(a: &Bounds, b: &Bounds) -> bool {
+    a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y
+}
+
+fn shares_vertex(mesh: &Mesh, f: FaceId, g: FaceId) -> bool {
+    let other = mesh.face(g);
+    mesh.face(f).iter().any(|v| other.contains(v))
+}
+
+/// Lays a strip flat, depth-first from its smallest face. Also returns, per net face, the slot
+/// of its parent and the fold between them.
 fn unfold_strip(
     mesh: &Mesh,
     dual: &DualGraph,
     points: &[DVec3],
     strip: &Strip,
     fold_neighbours: &[Vec<ConnectionId>],
-) -> Net {
+) -> (Net, Vec<Option<(usize, ConnectionId)>>) {
     let root = strip.faces[0];
     let mut faces = vec![NetFace { face: root, points: flat::place_root(mesh, points, root) }];
+    let mut parents = vec![None];
     // Depth-first, children in connection order: a deterministic tree walk.
     let mut stack = vec![(0usize, None::<ConnectionId>)];
     while let Some((slot, via)) = stack.pop() {
@@ -128,6 +245,7 @@ fn unfold_strip(
             };
             let placed = flat::place_across(mesh, points, g, (a, pa), (b, pb));
             faces.push(NetFace { face: g, points: placed });
+            parents.push(Some((slot, c)));
             stack.push((faces.len() - 1, Some(c)));
         }
     }
@@ -156,7 +274,7 @@ fn unfold_strip(
         }
     }
     let tag = tag_anchor(&faces);
-    Net { faces, cuts, folds, tag }
+    (Net { faces, cuts, folds, tag }, parents)
 }
 
 /// The tag goes in the face with the largest inscribed circle, along its longest edge.
@@ -205,7 +323,7 @@ fn tag_anchor(faces: &[NetFace]) -> TagAnchor {
 }
 
 /// The first pair of faces of a net whose interiors overlap (exact predicates).
-fn first_overlap(net: &Net) -> Option<(crate::mesh::FaceId, crate::mesh::FaceId)> {
+fn first_overlap(mesh: &Mesh, net: &Net) -> Option<(FaceId, FaceId)> {
     let boxes: Vec<Bounds> =
         net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
     // Sweep over x: sort by min x, compare with the faces whose x-range is still open.
@@ -216,7 +334,9 @@ fn first_overlap(net: &Net) -> Option<(crate::mesh::FaceId, crate::mesh::FaceId)
         open.retain(|&j| boxes[j].max.x > boxes[i].min.x);
         for &j in &open {
             let overlap_y = boxes[j].max.y > boxes[i].min.y && boxes[i].max.y > boxes[j].min.y;
-            if overlap_y && convex_interiors_overlap(&net.faces[i].points, &net.faces[j].points) {
+            let (fi, fj) = (net.faces[i].face, net.faces[j].face);
+            let share = shares_vertex(mesh, fi, fj);
+            if overlap_y && net_faces_overlap(&net.faces[i].points, &net.faces[j].points, share) {
                 return Some((
                     net.faces[i].face.min(net.faces[j].face),
                     net.faces[i].face.max(net.faces[j].face),
@@ -247,7 +367,7 @@ pub mod invariants {
     }
 
     /// No two faces of the net overlap.
-    pub fn net_has_no_overlap(net: &Net) -> bool {
-        first_overlap(net).is_none()
+    pub fn net_has_no_overlap(mesh: &Mesh, net: &Net) -> bool {
+        first_overlap(mesh, net).is_none()
     }
 }

@@ -77,7 +77,12 @@ fn a_non_manifold_mesh_names_the_edge_and_its_faces() {
     let obj = std::fs::read_to_string(project.path().join("hypar.obj")).unwrap();
     let face = obj.lines().find(|l| l.starts_with("f ")).unwrap().to_string();
     let v: Vec<&str> = face.split_whitespace().skip(1).collect();
-    let extra = format!("v 0 0 500\nf {} {} {}\n", v[0], v[1], obj.lines().filter(|l| l.starts_with("v ")).count() + 1);
+    let extra = format!(
+        "v 0 0 500\nf {} {} {}\n",
+        v[0],
+        v[1],
+        obj.lines().filter(|l| l.starts_with("v ")).count() + 1
+    );
     std::fs::write(project.path().join("hypar.obj"), obj + &extra).unwrap();
     let run = build_in(project.path());
     assert_eq!(run.code, Some(1), "{}", run.stderr);
@@ -106,8 +111,10 @@ fn a_missing_mesh_is_an_input_error_naming_it() {
 fn schema_prints_the_checked_in_schema() {
     let run = twofold(Path::new(env!("CARGO_MANIFEST_DIR")), &["schema"]);
     assert_eq!(run.code, Some(0));
-    let stored =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("schemas/twofold.schema.json")).unwrap();
+    let stored = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("schemas/twofold.schema.json"),
+    )
+    .unwrap();
     assert_eq!(run.stdout, stored);
 }
 
@@ -131,7 +138,10 @@ fn two_builds_give_identical_bytes() {
     let a = tempfile::tempdir().unwrap();
     let b = tempfile::tempdir().unwrap();
     for out in [&a, &b] {
-        let run = twofold(project.path(), &["build", "twofold.toml", "--quiet", "--out", out.path().to_str().unwrap()]);
+        let run = twofold(
+            project.path(),
+            &["build", "twofold.toml", "--quiet", "--out", out.path().to_str().unwrap()],
+        );
         assert_eq!(run.code, Some(0), "{}", run.stderr);
     }
     let (first, second) = (snapshot(a.path()), snapshot(b.path()));

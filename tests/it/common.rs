@@ -101,7 +101,8 @@ pub fn copy_example(name: &str) -> tempfile::TempDir {
     for entry in std::fs::read_dir(source).expect("example exists") {
         let path = entry.expect("entry").path();
         if path.is_file() {
-            std::fs::copy(&path, dir.path().join(path.file_name().expect("file name"))).expect("copy");
+            std::fs::copy(&path, dir.path().join(path.file_name().expect("file name")))
+                .expect("copy");
         }
     }
     dir

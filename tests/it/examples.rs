@@ -11,7 +11,8 @@ use crate::common::{example_manifests, twofold};
 fn check_example(manifest: &Path) {
     let name = manifest.parent().and_then(|p| p.file_name()).unwrap().to_string_lossy();
     let text = std::fs::read_to_string(manifest).unwrap();
-    let project = twofold::manifest::load_manifest(manifest, &text).expect("example manifests are valid");
+    let project =
+        twofold::manifest::load_manifest(manifest, &text).expect("example manifests are valid");
     let out = tempfile::tempdir().unwrap();
     let run = twofold(
         Path::new(env!("CARGO_MANIFEST_DIR")),
@@ -27,12 +28,17 @@ fn check_example(manifest: &Path) {
 
     for sheet in &layout.sheets {
         let svg = std::fs::read_to_string(out.path().join(&sheet.svg)).unwrap();
-        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name} {}: {e}", sheet.svg));
+        let doc = roxmltree::Document::parse(&svg)
+            .unwrap_or_else(|e| panic!("{name} {}: {e}", sheet.svg));
         let root = doc.root_element();
         assert_eq!(root.attribute("width"), Some(format!("{}mm", sheet.width.0).as_str()));
         assert_eq!(root.attribute("height"), Some(format!("{}mm", sheet.height.0).as_str()));
-        assert_eq!(root.attribute("viewBox"), Some(format!("0 0 {} {}", sheet.width.0, sheet.height.0).as_str()));
-        let cut = doc.descendants().find(|n| n.attribute("id") == Some("cut")).expect("a cut layer");
+        assert_eq!(
+            root.attribute("viewBox"),
+            Some(format!("0 0 {} {}", sheet.width.0, sheet.height.0).as_str())
+        );
+        let cut =
+            doc.descendants().find(|n| n.attribute("id") == Some("cut")).expect("a cut layer");
         assert!(cut.descendants().filter(|n| n.has_tag_name("path")).count() >= sheet.pieces.len());
 
         let pdf = lopdf::Document::load_mem(&std::fs::read(out.path().join(&sheet.pdf)).unwrap())
@@ -42,7 +48,8 @@ fn check_example(manifest: &Path) {
     for file in ["assembly.svg", "assembly.pdf", "report.json"] {
         assert!(out.path().join(file).is_file(), "{name}: {file} missing");
     }
-    roxmltree::Document::parse(&std::fs::read_to_string(out.path().join("assembly.svg")).unwrap()).unwrap();
+    roxmltree::Document::parse(&std::fs::read_to_string(out.path().join("assembly.svg")).unwrap())
+        .unwrap();
 
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.path().join("report.json")).unwrap()).unwrap();
@@ -71,7 +78,8 @@ fn every_example_project_builds_and_verifies() {
 #[test]
 fn table_1_hypars_have_the_papers_face_counts() {
     for (dir, faces) in [("hypar-110", 110), ("hypar-342", 342), ("hypar-930", 930)] {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("projects").join(dir).join("hypar.obj");
+        let path =
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("projects").join(dir).join("hypar.obj");
         let text = std::fs::read_to_string(path).unwrap();
         assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), faces, "{dir}");
     }

@@ -6,6 +6,9 @@
 //! - `examples`: every project in `projects/` built by the binary, its outputs read back.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
+// Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
+#![allow(clippy::unwrap_used)]
+
 mod cli;
 mod common;
 mod examples;

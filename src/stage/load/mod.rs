@@ -129,6 +129,13 @@ mod tests {
     }
 
     #[test]
+    fn obj_byte_order_mark_is_not_part_of_the_first_vertex() {
+        let loaded =
+            load_as(MeshFormat::Obj, b"\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert_eq!(loaded.mesh.vertex_count(), 3);
+    }
+
+    #[test]
     fn obj_errors_name_their_line() {
         let obj = MeshFormat::Obj;
         check_error(obj, b"v 0 0 0\nv 1 x 0\n", "malformed number `x`", Some(2));

@@ -15,6 +15,9 @@ use crate::diagnostic::Diagnostic;
 
 /// Parses OBJ bytes. Invalid UTF-8 is tolerated outside numbers (comments, names).
 pub(super) fn parse(bytes: &[u8]) -> Result<RawMesh, Diagnostic> {
+    // Editors on Windows may start the file with a byte-order mark; it is not part of the
+    // first statement.
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     let text = String::from_utf8_lossy(bytes);
     let mut reader = Reader {
         mesh: RawMesh {

@@ -32,7 +32,7 @@ pub const FIT_SLACK: f64 = 0.02;
 /// Absolute part of the sheet-fit slack, mm.
 pub const FIT_SLACK_MM: f64 = 1.0;
 /// Faces of one strip that share no mesh vertex stay this far apart in the trial unfolding, mm,
-/// so the thickness offset cannot make them overlap.
+/// so the thickness offset cannot make them overlap (at most 5 % of the mean edge length).
 pub const CLEARANCE_MM: f64 = 0.05;
 
 /// What strip selection reads from the project.
@@ -84,14 +84,22 @@ pub fn select(
     let rules = PatchRules {
         width: shrink(options.printable_width),
         height: shrink(options.printable_height),
-        clearance: CLEARANCE_MM,
-        cell: (2.0 * mesh.average_edge_length()).max(1e-3),
+        // Tiny meshes (wrong units, say) keep a clearance in proportion to their faces.
+        clearance: CLEARANCE_MM.min(0.05 * mesh.average_edge_length()),
+        cell: collision_cell(mesh),
     };
     let singletons = |mesh| {
         Patches::singletons(mesh, dual, rules).map_err(|(face, size)| {
             Diagnostic::error(format!(
-                "face {} ({:.1} × {:.1} mm) is larger than the sheet's printable area",
-                face.0, size.x, size.y
+                "face {} ({:.1} × {:.1} mm) does not fit the sheet's printable area ({:.1} × {:.1} mm, \
+                 less {:.0} % and {} mm kept for the thickness offset)",
+                face.0,
+                size.x,
+                size.y,
+                options.printable_width,
+                options.printable_height,
+                FIT_SLACK * 100.0,
+                FIT_SLACK_MM
             ))
             .with_help("use a larger sheet, smaller margins, or a smaller `scale`")
         })
@@ -152,6 +160,27 @@ pub fn select(
     let sets = StripSets { layers, unconnected, warnings };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
     Ok(sets)
+}
+
+/// The broad-phase grid cell: twice the mean edge, but coarse enough that the largest face
+/// covers at most 16 × 16 cells (a mesh mixing huge and tiny faces would otherwise fill
+/// memory with grid entries).
+fn collision_cell(mesh: &Mesh) -> f64 {
+    let largest = mesh
+        .face_ids()
+        .map(|f| {
+            let points = mesh.face(f).iter().map(|&v| mesh.position(v));
+            let (lo, hi) = points.fold(
+                (
+                    crate::geom::DVec3::splat(f64::INFINITY),
+                    crate::geom::DVec3::splat(f64::NEG_INFINITY),
+                ),
+                |(lo, hi), p| (lo.min(p), hi.max(p)),
+            );
+            (hi - lo).max_element()
+        })
+        .fold(0.0, f64::max);
+    (2.0 * mesh.average_edge_length()).max(largest / 16.0).max(1e-3)
 }
 
 fn strips_of(patches: &Patches<'_>, dual: &DualGraph, folded: &[bool]) -> Vec<Strip> {
