@@ -7,6 +7,8 @@ pub mod write;
 
 use std::path::PathBuf;
 
+use rayon::prelude::*;
+
 use crate::diagnostic::Diagnostic;
 use crate::manifest::{ModelSpec, Project};
 use crate::mesh::{FaceId, Mesh};
@@ -230,22 +232,34 @@ pub fn finish(
     let report = report(project, &models, &nesting, &warnings);
 
     let mut outputs = Vec::new();
-    for sheet in &nesting.sheets {
-        let stem = sheet.file_stem();
-        outputs.push(OutputFile {
-            path: PathBuf::from(format!("sheets/{stem}.svg")),
-            bytes: render::sheet_svg(sheet, &project.cutter, &project.tags).into_bytes(),
-        });
-        outputs.push(OutputFile {
-            path: PathBuf::from(format!("sheets/{stem}.pdf")),
-            bytes: render::sheet_pdf(sheet, &project.cutter, &project.tags),
-        });
-    }
-    outputs.push(OutputFile {
-        path: "assembly.svg".into(),
-        bytes: render::assembly_svg(&plan).into_bytes(),
-    });
-    outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: render::assembly_pdf(&plan) });
+    // Sheets and the assembly sheet render independently; `collect` keeps the sheets' order,
+    // so the output is the same whatever the number of threads.
+    let render_sheets = || -> Vec<[OutputFile; 2]> {
+        nesting
+            .sheets
+            .par_iter()
+            .map(|sheet| {
+                let stem = sheet.file_stem();
+                [
+                    OutputFile {
+                        path: PathBuf::from(format!("sheets/{stem}.svg")),
+                        bytes: render::sheet_svg(sheet, &project.cutter, &project.tags)
+                            .into_bytes(),
+                    },
+                    OutputFile {
+                        path: PathBuf::from(format!("sheets/{stem}.pdf")),
+                        bytes: render::sheet_pdf(sheet, &project.cutter, &project.tags),
+                    },
+                ]
+            })
+            .collect()
+    };
+    let render_assembly =
+        || rayon::join(|| render::assembly_svg(&plan).into_bytes(), || render::assembly_pdf(&plan));
+    let (sheets, (assembly_svg, assembly_pdf)) = rayon::join(render_sheets, render_assembly);
+    outputs.extend(sheets.into_iter().flatten());
+    outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly_svg });
+    outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly_pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
     outputs.push(OutputFile {
         path: "report.json".into(),

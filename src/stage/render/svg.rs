@@ -102,18 +102,25 @@ fn indent(out: &mut String, depth: usize) {
 
 /// A number with at most three decimals, trailing zeros and a negative zero removed.
 pub(super) fn number(value: f64) -> String {
-    if !value.is_finite() {
+    // Integer arithmetic instead of `format!("{:.3}")`: the same digits for every value the
+    // sheets hold, several times faster (sheets are mostly numbers).
+    let thousandths = (value * 1000.0).round();
+    if !thousandths.is_finite() {
         return "0".to_owned();
     }
-    let mut text = format!("{value:.3}");
-    while text.ends_with('0') {
-        text.pop();
+    if thousandths.abs() >= 1e15 {
+        return format!("{}", thousandths / 1000.0);
     }
-    if text.ends_with('.') {
-        text.pop();
+    let n = thousandths as i64;
+    let (whole, fraction) = (n.unsigned_abs() / 1000, n.unsigned_abs() % 1000);
+    let mut text = String::with_capacity(12);
+    if n < 0 {
+        text.push('-');
     }
-    if text == "-0" {
-        text = "0".to_owned();
+    text.push_str(&whole.to_string());
+    if fraction != 0 {
+        let digits = format!(".{fraction:03}");
+        text.push_str(digits.trim_end_matches('0'));
     }
     text
 }
@@ -152,6 +159,10 @@ mod tests {
             (1.23456, "1.235"),
             (1.0004, "1"),
             (f64::NAN, "0"),
+            (0.0005, "0.001"),
+            (-1.02, "-1.02"),
+            (812.0, "812"),
+            (3.100, "3.1"),
         ] {
             assert_eq!(number(value), text, "{value}");
         }
