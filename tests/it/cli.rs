@@ -164,3 +164,89 @@ fn stale_sheets_of_a_larger_build_are_removed() {
     assert!(few < many, "A1 needs fewer sheets than A4 ({few} vs {many})");
     assert_eq!(few, 4, "one sheet per layer on A1, as svg and pdf");
 }
+
+#[test]
+fn stl_and_gltf_meshes_build_end_to_end() {
+    let shape = twofold::shapes::icosphere(2, 40.0);
+    let dir = tempfile::tempdir().unwrap();
+    // ASCII STL: one facet per triangle, vertices repeated (twofold welds them).
+    let mut stl = String::from("solid sphere\n");
+    for f in &shape.faces {
+        stl.push_str("facet normal 0 0 0\nouter loop\n");
+        for &v in f {
+            let p = shape.vertices[v as usize];
+            stl.push_str(&format!("vertex {} {} {}\n", p.x, p.y, p.z));
+        }
+        stl.push_str("endloop\nendfacet\n");
+    }
+    stl.push_str("endsolid sphere\n");
+    std::fs::write(dir.path().join("sphere.stl"), stl).unwrap();
+
+    // glTF with the buffer in a separate .bin file, positions in metres.
+    let mut bin = Vec::new();
+    for p in &shape.vertices {
+        for c in [p.x, p.y, p.z] {
+            bin.extend_from_slice(&((c / 1000.0) as f32).to_le_bytes());
+        }
+    }
+    let positions = bin.len();
+    for f in &shape.faces {
+        for &v in f {
+            bin.extend_from_slice(&(v as u16).to_le_bytes());
+        }
+    }
+    std::fs::write(dir.path().join("sphere.bin"), &bin).unwrap();
+    let (lo, hi) = shape.vertices.iter().fold(([f64::MAX; 3], [f64::MIN; 3]), |(lo, hi), p| {
+        (
+            [lo[0].min(p.x), lo[1].min(p.y), lo[2].min(p.z)],
+            [hi[0].max(p.x), hi[1].max(p.y), hi[2].max(p.z)],
+        )
+    });
+    let gltf = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+        "buffers":[{{"uri":"sphere.bin","byteLength":{len}}}],
+        "bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{positions}}},
+                       {{"buffer":0,"byteOffset":{positions},"byteLength":{index_bytes}}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":{nv},"type":"VEC3",
+                       "min":[{l0},{l1},{l2}],"max":[{h0},{h1},{h2}]}},
+                     {{"bufferView":1,"componentType":5123,"count":{ni},"type":"SCALAR"}}]}}"#,
+        len = bin.len(),
+        index_bytes = bin.len() - positions,
+        nv = shape.vertices.len(),
+        ni = shape.faces.len() * 3,
+        l0 = lo[0] / 1000.0,
+        l1 = lo[1] / 1000.0,
+        l2 = lo[2] / 1000.0,
+        h0 = hi[0] / 1000.0,
+        h1 = hi[1] / 1000.0,
+        h2 = hi[2] / 1000.0,
+    );
+    std::fs::write(dir.path().join("sphere.gltf"), gltf).unwrap();
+
+    let manifest = r#"[project]
+name = "formats"
+[paper]
+thickness = 0.3
+sheet = "A4"
+[[model]]
+name = "from-stl"
+mesh = "sphere.stl"
+[[model]]
+name = "from-gltf"
+mesh = "sphere.gltf"
+scale = 1000.0
+"#;
+    std::fs::write(dir.path().join("twofold.toml"), manifest).unwrap();
+    let run = build_in(dir.path());
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let layout: twofold::output::Layout =
+        serde_json::from_slice(&std::fs::read(dir.path().join("out/layout.json")).unwrap())
+            .unwrap();
+    assert_eq!(layout.models.len(), 2);
+    for model in &layout.models {
+        assert_eq!(model.faces.len(), 320, "{}", model.name);
+        assert_eq!(model.vertices.len(), 162, "{} is welded", model.name);
+    }
+    assert!(twofold::verify::check_layout(&layout, 2.0).is_empty());
+}
