@@ -23,6 +23,9 @@ pub(super) fn run_pipeline(
     out: Option<&Path>,
     progress: bool,
 ) -> BuildOutcome {
+    // `twofold build projects/sine-wave` means the manifest in that folder.
+    let in_folder = manifest_path.join("twofold.toml");
+    let manifest_path = if manifest_path.is_dir() { in_folder.as_path() } else { manifest_path };
     let files = Files::new();
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {

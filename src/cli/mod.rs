@@ -32,7 +32,7 @@ struct Cli {
 enum Command {
     /// Build the cut files (sheets, assembly sheet, report.json, layout.json).
     Build {
-        /// The project manifest.
+        /// The project manifest, or a folder holding a `twofold.toml`.
         #[arg(default_value = "twofold.toml")]
         manifest: PathBuf,
         /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
@@ -44,7 +44,7 @@ enum Command {
     },
     /// Check the manifest and the meshes without writing anything.
     Check {
-        /// The project manifest.
+        /// The project manifest, or a folder holding a `twofold.toml`.
         #[arg(default_value = "twofold.toml")]
         manifest: PathBuf,
     },

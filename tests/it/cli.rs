@@ -126,8 +126,9 @@ fn out_defaults_beside_the_manifest_and_check_writes_nothing() {
     let run = twofold(parent, &["check", manifest.to_str().unwrap()]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert!(!project.path().join("out").exists());
-    let run = twofold(parent, &["build", manifest.to_str().unwrap(), "--quiet"]);
-    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let folder = project.path().to_str().unwrap();
+    let run = twofold(parent, &["build", folder, "--quiet"]);
+    assert_eq!(run.code, Some(0), "a folder stands for its twofold.toml: {}", run.stderr);
     assert!(project.path().join("out/layout.json").is_file());
     assert!(project.path().join("out/sheets/S1-A.svg").is_file());
 }
