@@ -1,6 +1,6 @@
 //! The pipeline driver: the only code that knows the order of the stages. It reads input files
 //! through the recording [`files::Files`] seam, runs every stage, checks the result with
-//! [`crate::verify`], and hands back the output files in memory; [`write`] puts them on disk.
+//! [`crate::verify`], and hands back the output files in memory; [`write::write_outputs`] puts them on disk.
 
 pub mod files;
 pub mod write;
