@@ -167,16 +167,52 @@ impl Bounds {
     }
 }
 
-/// Half the number of extra directions [`fit_rotation`] tries (they span a half turn).
+/// Half the number of extra directions [`fit_rotation_any_angle`] tries (they span a half turn).
 const FAN: i32 = 24;
 
 /// Picks the rotation of a piece (given by its convex hull) that fits a `width` × `height` box
 /// with the smallest bounding rectangle, trying the piece's own frame and every hull edge
-/// direction (the minimum-area rectangle is always aligned with a hull edge) and a fan of 49
-/// directions over the half turn, each also turned a quarter. Returns the rotation and the rotated bounding box, or `None` when no candidate fits.
+/// direction (the minimum-area rectangle is always aligned with a hull edge), each also turned
+/// a quarter. Returns the rotation and the rotated bounding box, or `None` when none fits.
 pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation, Bounds)> {
+    let mut candidates = vec![Rotation::IDENTITY];
+    for i in 0..hull.len() {
+        let d = hull[(i + 1) % hull.len()] - hull[i];
+        if d.length_squared() > 0.0 {
+            candidates.push(Rotation::aligning(d));
+        }
+    }
+    smallest_fit(hull, width, height, candidates)
+}
+
+/// Like [`fit_rotation`], and when no hull edge direction fits, a fan of 49 directions over
+/// the half turn: a piece that only fits across the box's diagonal. Strip selection keeps to
+/// [`fit_rotation`] for joined strips, since a strip that only fits diagonally fills a whole
+/// sheet's bounding box; single faces and nesting may use any angle.
+pub fn fit_rotation_any_angle(
+    hull: &[DVec2],
+    width: f64,
+    height: f64,
+) -> Option<(Rotation, Bounds)> {
+    fit_rotation(hull, width, height).or_else(|| {
+        // Exact rational points of the unit circle ((1 - t², 2t) / (1 + t²)): no trig.
+        let fan = (-FAN..=FAN).map(|k| {
+            let t = k as f64 / FAN as f64;
+            Rotation { cos: (1.0 - t * t) / (1.0 + t * t), sin: 2.0 * t / (1.0 + t * t) }
+        });
+        smallest_fit(hull, width, height, fan.collect())
+    })
+}
+
+/// The candidate rotation (or its quarter turn) with the smallest fitting bounding box.
+fn smallest_fit(
+    hull: &[DVec2],
+    width: f64,
+    height: f64,
+    candidates: Vec<Rotation>,
+) -> Option<(Rotation, Bounds)> {
     let mut best: Option<(Rotation, Bounds, f64)> = None;
-    let mut consider = |rotation: Rotation| {
+    for rotation in candidates.into_iter().flat_map(|r| [r, r.quarter_turn()]) {
         let bounds = Bounds::of(hull.iter().map(|&p| rotation.apply(p)));
         let size = bounds.size();
         if size.x <= width && size.y <= height {
@@ -186,24 +222,6 @@ pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation
                 best = Some((rotation, bounds, area));
             }
         }
-    };
-    let mut candidates = vec![Rotation::IDENTITY];
-    for i in 0..hull.len() {
-        let d = hull[(i + 1) % hull.len()] - hull[i];
-        if d.length_squared() > 0.0 {
-            candidates.push(Rotation::aligning(d));
-        }
-    }
-    // Pieces that only fit turned at an angle no hull edge has: a fan of directions over the
-    // half turn, exact rational points of the unit circle ((1 - t², 2t) / (1 + t²)), no trig.
-    for k in -FAN..=FAN {
-        let t = k as f64 / FAN as f64;
-        candidates
-            .push(Rotation { cos: (1.0 - t * t) / (1.0 + t * t), sin: 2.0 * t / (1.0 + t * t) });
-    }
-    for r in candidates {
-        consider(r);
-        consider(r.quarter_turn());
     }
     best.map(|(r, b, _)| (r, b))
 }
@@ -265,7 +283,8 @@ mod tests {
         // 100 x 4 along x: no hull edge direction fits an 80 x 80 box, 45 degrees does.
         let bar =
             [DVec2::ZERO, DVec2::new(100.0, 0.0), DVec2::new(100.0, 4.0), DVec2::new(0.0, 4.0)];
-        let (_, bounds) = fit_rotation(&convex_hull(&bar), 80.0, 80.0).unwrap();
+        assert!(fit_rotation(&convex_hull(&bar), 80.0, 80.0).is_none());
+        let (_, bounds) = fit_rotation_any_angle(&convex_hull(&bar), 80.0, 80.0).unwrap();
         assert!(bounds.size().x <= 80.0 && bounds.size().y <= 80.0);
     }
 

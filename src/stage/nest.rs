@@ -61,7 +61,7 @@ pub struct Nesting {
 }
 
 use crate::diagnostic::Diagnostic;
-use crate::geom::{Rotation, convex_hull, fit_rotation};
+use crate::geom::{Rotation, convex_hull, fit_rotation_any_angle};
 use crate::stage::unfold::Net;
 
 /// Bump when placements change for the same inputs.
@@ -124,7 +124,8 @@ pub fn nest(items: &[NestItem<'_>], options: &NestOptions) -> Result<Nesting, Di
             let points: Vec<DVec2> =
                 item.net.faces.iter().flat_map(|f| f.points.iter().copied()).collect();
             let hull = convex_hull(&points);
-            let Some((rotation, bounds)) = fit_rotation(&hull, printable.x, printable.y) else {
+            let Some((rotation, bounds)) = fit_rotation_any_angle(&hull, printable.x, printable.y)
+            else {
                 let b = crate::geom::Bounds::of(points.iter().copied());
                 return Err(Diagnostic::error(format!(
                     "strip {} ({:.1} × {:.1} mm) does not fit the printable area ({:.1} × {:.1} mm)",

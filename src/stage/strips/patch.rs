@@ -11,7 +11,9 @@
 use std::collections::HashMap;
 
 use crate::flat;
-use crate::geom::{Bounds, DVec2, Rotation, convex_hull, convex_separated_by, fit_rotation};
+use crate::geom::{
+    Bounds, DVec2, Rotation, convex_hull, convex_separated_by, fit_rotation, fit_rotation_any_angle,
+};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
@@ -63,7 +65,7 @@ impl<'m> Patches<'m> {
             let points = flat::place_root(mesh, mesh.vertices(), f);
             let hull = convex_hull(&points);
             let bounds = Bounds::of(points.iter().copied());
-            if fit_rotation(&hull, rules.width, rules.height).is_none() {
+            if fit_rotation_any_angle(&hull, rules.width, rules.height).is_none() {
                 return Err((f, bounds.size()));
             }
             let mut patch =
