@@ -124,4 +124,25 @@ pub struct ModelSpec {
     pub scale: f64,
     /// Face whose vertices seed the orange peel on closed parts (default: each part's first face).
     pub seed_face: Option<u32>,
+    /// How its faces are grouped into strips.
+    pub algorithm: StripAlgorithm,
+}
+
+/// `[strips] algorithm`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StripAlgorithm {
+    /// The paper's algorithm for arbitrary topology (3.2.2).
+    Paper,
+    /// Two layers of chains covering every connection.
+    Cover,
+}
+
+impl StripAlgorithm {
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            StripAlgorithm::Paper => "paper",
+            StripAlgorithm::Cover => "cover",
+        }
+    }
 }

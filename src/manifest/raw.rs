@@ -16,7 +16,7 @@ use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde_json::Value;
 
 /// The top-level keys of a manifest, in schema order (resolution checks them one by one).
-pub const TOP_LEVEL_KEYS: [&str; 5] = ["project", "paper", "cutter", "tags", "model"];
+pub const TOP_LEVEL_KEYS: [&str; 6] = ["project", "paper", "cutter", "tags", "strips", "model"];
 
 /// A `twofold.toml` manifest: one paper model project.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
@@ -31,6 +31,8 @@ pub struct Manifest {
     pub cutter: Option<Cutter>,
     /// Identification tags on the strips. Optional; defaults to engraved tags of 4 mm.
     pub tags: Option<Tags>,
+    /// How faces are grouped into strips. Optional; defaults to `algorithm = "paper"`.
+    pub strips: Option<Strips>,
     /// The 3D models to unfold, one `[[model]]` table each. At least one is required.
     #[serde(rename = "model")]
     #[schemars(extend("minItems" = 1))]
@@ -102,6 +104,19 @@ pub struct Tags {
     pub size: Option<Located<f64>>,
 }
 
+/// `[strips]`: how the faces are grouped into strips, for every model (a `[[model]]` may
+/// choose its own `algorithm`).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Strips {
+    /// `"paper"`: the Double Shell paper's algorithm (rings of faces around the boundary for
+    /// layer A, the rest for layer B; strips may branch). `"cover"`: both layers made of chains
+    /// (strips without branches, the easiest to fold) that together fold every connection
+    /// wherever the mesh allows. Default: `"paper"`.
+    #[schemars(extend("enum" = ["paper", "cover"], "default" = "paper"))]
+    pub algorithm: Option<Located<String>>,
+}
+
 /// `[[model]]`: one 3D model to unfold.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -124,6 +139,10 @@ pub struct Model {
     /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
     /// Default: each closed part's first face.
     pub seed_face: Option<u32>,
+    /// The strip algorithm for this model: `"paper"` or `"cover"` (see `[strips]`).
+    /// Default: the `[strips]` algorithm.
+    #[schemars(extend("enum" = ["paper", "cover"]))]
+    pub algorithm: Option<Located<String>>,
 }
 
 /// The JSON schema of [`Manifest`] (what `schemas/twofold.schema.json` holds).

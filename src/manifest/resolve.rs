@@ -19,7 +19,8 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, Stroke, TagStyle, Tags,
+    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm, Stroke,
+    TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -103,7 +104,12 @@ pub fn resolve(
     let paper = report.paper(&raw.paper);
     let cutter = report.cutter(raw.cutter.as_ref());
     let tags = report.tags(raw.tags.as_ref());
-    let models = report.models(&raw.models, &dir);
+    let algorithm = raw.strips.as_ref().and_then(|s| s.algorithm.as_ref());
+    let algorithm = match algorithm {
+        Some(name) => report.algorithm(name),
+        None => Some(StripAlgorithm::Paper),
+    };
+    let models = algorithm.and_then(|algorithm| report.models(&raw.models, &dir, algorithm));
 
     match (name, out, paper, cutter, tags, models) {
         (Some(name), Some(out_dir), Some(paper), Some(cutter), Some(tags), Some(models))
@@ -253,6 +259,7 @@ impl Report<'_> {
                 "paper" => self.check_table::<raw::Paper>(value, "[paper]"),
                 "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
                 "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
+                "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
                 "model" => match value.get_ref() {
                     DeValue::Array(models) => {
                         for model in models.iter() {
@@ -496,7 +503,12 @@ impl Report<'_> {
     }
 
     /// `[[model]]` entries.
-    fn models(&mut self, raw: &[raw::Model], dir: &Path) -> Option<Vec<ModelSpec>> {
+    fn models(
+        &mut self,
+        raw: &[raw::Model],
+        dir: &Path,
+        algorithm: StripAlgorithm,
+    ) -> Option<Vec<ModelSpec>> {
         if raw.is_empty() {
             self.error(
                 0..0,
@@ -509,7 +521,7 @@ impl Report<'_> {
         let mut models = Vec::with_capacity(raw.len());
         let mut all_valid = true;
         for model in raw {
-            let spec = self.model(model, dir);
+            let spec = self.model(model, dir, algorithm);
             if let Some(spec) = &spec {
                 let span = model.name.as_ref().map_or(model.mesh.span(), Located::span);
                 if let Some(first) = first_by_name.get(&spec.name) {
@@ -535,7 +547,12 @@ impl Report<'_> {
     }
 
     /// One `[[model]]`.
-    fn model(&mut self, raw: &raw::Model, dir: &Path) -> Option<ModelSpec> {
+    fn model(
+        &mut self,
+        raw: &raw::Model,
+        dir: &Path,
+        algorithm: StripAlgorithm,
+    ) -> Option<ModelSpec> {
         let mesh = self.non_empty(&raw.mesh, "[[model]] mesh").map(|mesh| dir.join(mesh));
         let name = match &raw.name {
             Some(name) => self.non_empty(name, "[[model]] name").map(str::to_owned),
@@ -556,6 +573,10 @@ impl Report<'_> {
             Some(format) => self.format_named(format),
             None => mesh.as_ref().and_then(|mesh| self.format_of(mesh, raw.mesh.span())),
         };
+        let algorithm = match &raw.algorithm {
+            Some(name) => self.algorithm(name),
+            None => Some(algorithm),
+        };
         let mesh = mesh?;
         Some(ModelSpec {
             name: name?,
@@ -564,7 +585,28 @@ impl Report<'_> {
             format: format?,
             scale: scale?,
             seed_face: raw.seed_face,
+            algorithm: algorithm?,
         })
+    }
+
+    /// `algorithm = "..."`, in `[strips]` or a `[[model]]`.
+    fn algorithm(&mut self, name: &Located<String>) -> Option<StripAlgorithm> {
+        let found = [StripAlgorithm::Paper, StripAlgorithm::Cover]
+            .into_iter()
+            .find(|a| a.name() == name.get().as_str());
+        if found.is_none() {
+            let known = ["paper", "cover"];
+            let mut help = format!("the algorithms are {}", list(&known, "and"));
+            if let Some(close) = closest(name.get(), &known) {
+                help = format!("did you mean `{close}`? {help}");
+            }
+            self.error(
+                name.span(),
+                format!("unknown strip algorithm `{}`", name.get()),
+                Some(help),
+            );
+        }
+        found
     }
 
     /// `format = "..."`.
@@ -814,8 +856,32 @@ mesh = "m.obj"
                 format: MeshFormat::Obj,
                 scale: 1.0,
                 seed_face: Some(0),
+                algorithm: StripAlgorithm::Paper,
             }]
         );
+    }
+
+    #[test]
+    fn strip_algorithm_defaults_and_per_model_choice() {
+        assert_eq!(ok(MINIMAL).models[0].algorithm, StripAlgorithm::Paper);
+        let text = MINIMAL.replace("[[model]]", "[strips]\nalgorithm = \"cover\"\n[[model]]");
+        assert_eq!(ok(&text).models[0].algorithm, StripAlgorithm::Cover);
+        let text = format!("{MINIMAL}algorithm = \"paper\"\n");
+        let text = text.replace("[[model]]", "[strips]\nalgorithm = \"cover\"\n[[model]]");
+        assert_eq!(
+            ok(&text).models[0].algorithm,
+            StripAlgorithm::Paper,
+            "the model's own choice wins"
+        );
+    }
+
+    #[test]
+    fn unknown_strip_algorithm_lists_the_known_ones() {
+        let text = MINIMAL.replace("[[model]]", "[strips]\nalgorithm = \"cuver\"\n[[model]]");
+        let problems = check(&text).expect_err("unknown algorithm");
+        assert_eq!(problems.len(), 1);
+        assert!(problems[0].message.contains("cuver"), "{}", problems[0].message);
+        assert!(problems[0].help.as_deref().unwrap_or("").contains("`cover`"));
     }
 
     #[test]

@@ -367,7 +367,8 @@ fn report(
         project: project.name.clone(),
         models: models
             .iter()
-            .map(|m| {
+            .zip(&project.models)
+            .map(|(m, spec)| {
                 let connections = m.dual.connections.len();
                 let unconnected = m.strips.unconnected.len();
                 let edge = m.mesh.average_edge_length();
@@ -393,7 +394,7 @@ fn report(
                     } else {
                         (connections - unconnected) as f64 / connections as f64
                     }),
-                    algorithm: "paper",
+                    algorithm: spec.algorithm.name(),
                 }
             })
             .collect(),

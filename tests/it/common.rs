@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, Stroke, TagStyle, Tags,
+    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm, Stroke,
+    TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -44,6 +45,7 @@ pub fn build_shapes(mut project: Project, shapes: &[(&str, Shape)]) -> Build {
             format: MeshFormat::Obj,
             scale: 1.0,
             seed_face: None,
+            algorithm: StripAlgorithm::Paper,
         })
         .collect();
     let quiet = |_: &str| {};
