@@ -18,7 +18,7 @@ use crate::stage::dual::{self, DualGraph};
 use crate::stage::load::{self, LoadOptions};
 use crate::stage::nest::{self, NestItem, NestOptions, Nesting};
 use crate::stage::offset::{self, OffsetMeshes, OffsetOptions};
-use crate::stage::strips::{self, StripOptions, StripSets};
+use crate::stage::strips::{self, Algorithm, StripOptions, StripSets};
 use crate::stage::unfold::{self, Nets};
 use crate::stage::{Layer, render};
 pub use files::Files;
@@ -144,6 +144,8 @@ pub fn model_stages(
         printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
         printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
         seed_face,
+        // The manifest key `[strips] algorithm` is wired separately (issue 3).
+        algorithm: Algorithm::Paper,
     };
     let strips =
         strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;

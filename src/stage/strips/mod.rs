@@ -13,8 +13,14 @@
 //!    same rule, so strips split for the sheet lose as little coverage as possible.
 //!
 //! What remains folded in neither layer is reported as unconnected.
+//!
+//! [`Algorithm::Cover`] selects chains instead (`cover.rs`); both share the patches, the rings
+//! and the reporting here.
 
+mod cover;
 mod patch;
+
+pub use cover::select_cover;
 
 use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh};
@@ -44,6 +50,18 @@ pub struct StripOptions {
     pub printable_height: f64,
     /// Face whose vertices seed the orange peel on closed parts.
     pub seed_face: Option<FaceId>,
+    /// Which selection runs.
+    pub algorithm: Algorithm,
+}
+
+/// The strip selection algorithms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algorithm {
+    /// The paper's algorithm (3.2.2): orange-peel trees in A, the rest plus A's connections
+    /// added back in B.
+    Paper,
+    /// Two layers of chains covering every connection where possible ([`select_cover`]).
+    Cover,
 }
 
 /// One strip: a tree of faces in the dual graph.
@@ -74,36 +92,62 @@ impl StripSets {
     }
 }
 
-/// Selects both strip sets. Fails only when a single face does not fit the sheet.
+/// Selects both strip sets with the chosen algorithm. Fails only when a single face does not
+/// fit the sheet.
 pub fn select(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
 ) -> Result<StripSets, Diagnostic> {
+    match options.algorithm {
+        Algorithm::Paper => select_paper(mesh, dual, options),
+        Algorithm::Cover => select_cover(mesh, dual, options),
+    }
+}
+
+/// The patch rules for a mesh and sheet: the printable area less the fit slack.
+fn patch_rules(mesh: &Mesh, options: &StripOptions) -> PatchRules {
     let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
-    let rules = PatchRules {
+    PatchRules {
         width: shrink(options.printable_width),
         height: shrink(options.printable_height),
         // Tiny meshes (wrong units, say) keep a clearance in proportion to their faces.
         clearance: CLEARANCE_MM.min(0.05 * mesh.average_edge_length()),
         cell: collision_cell(mesh),
-    };
-    let singletons = |mesh| {
-        Patches::singletons(mesh, dual, rules).map_err(|(face, size)| {
-            Diagnostic::error(format!(
-                "face {} ({:.1} × {:.1} mm) does not fit the sheet's printable area ({:.1} × {:.1} mm, \
-                 less {:.0} % and {} mm kept for the thickness offset)",
-                face.0,
-                size.x,
-                size.y,
-                options.printable_width,
-                options.printable_height,
-                FIT_SLACK * 100.0,
-                FIT_SLACK_MM
-            ))
-            .with_help("use a larger sheet, smaller margins, or a smaller `scale`")
-        })
-    };
+    }
+}
+
+/// Every face its own patch, or the error naming the first face too large for the sheet.
+fn singletons<'m>(
+    mesh: &'m Mesh,
+    dual: &'m DualGraph,
+    rules: PatchRules,
+    options: &StripOptions,
+) -> Result<Patches<'m>, Diagnostic> {
+    Patches::singletons(mesh, dual, rules).map_err(|(face, size)| {
+        Diagnostic::error(format!(
+            "face {} ({:.1} × {:.1} mm) does not fit the sheet's printable area ({:.1} × {:.1} mm, \
+             less {:.0} % and {} mm kept for the thickness offset)",
+            face.0,
+            size.x,
+            size.y,
+            options.printable_width,
+            options.printable_height,
+            FIT_SLACK * 100.0,
+            FIT_SLACK_MM
+        ))
+        .with_help("use a larger sheet, smaller margins, or a smaller `scale`")
+    })
+}
+
+/// The paper's algorithm (3.2.2), as described at the top of this module.
+fn select_paper(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+) -> Result<StripSets, Diagnostic> {
+    let rules = patch_rules(mesh, options);
+    let singletons = |mesh| singletons(mesh, dual, rules, options);
 
     let rings = face_rings(mesh, dual, options.seed_face);
     let n = dual.connections.len();
@@ -141,7 +185,19 @@ pub fn select(
         }
     }
 
-    let layers = [strips_of(&a, dual, &folded[0]), strips_of(&b, dual, &folded[1])];
+    Ok(finish(mesh, dual, [&a, &b], folded))
+}
+
+/// The strip sets from both layers' patches and folds, with the unconnected connections and
+/// their warning.
+fn finish(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    [a, b]: [&Patches<'_>; 2],
+    folded: [Vec<bool>; 2],
+) -> StripSets {
+    let n = dual.connections.len();
+    let layers = [strips_of(a, dual, &folded[0]), strips_of(b, dual, &folded[1])];
     let unconnected: Vec<ConnectionId> = (0..n)
         .filter(|&id| !folded[0][id] && !folded[1][id])
         .map(|id| ConnectionId(id as u32))
@@ -159,7 +215,7 @@ pub fn select(
     }
     let sets = StripSets { layers, unconnected, warnings };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
-    Ok(sets)
+    sets
 }
 
 /// The broad-phase grid cell: twice the mean edge, but coarse enough that the largest face
@@ -356,7 +412,24 @@ pub mod invariants {
             })
     }
 
-    /// All of the above.
+    /// Whether a strip is a chain: no face has more than two folded neighbours in it.
+    pub fn is_chain(dual: &DualGraph, strip: &Strip) -> bool {
+        let mut degree = std::collections::BTreeMap::new();
+        for &c in &strip.folds {
+            for f in dual.connection(c).faces {
+                *degree.entry(f).or_insert(0u32) += 1;
+            }
+        }
+        degree.values().all(|&d| d <= 2)
+    }
+
+    /// Every strip of both layers is a chain (the `cover` algorithm's promise; the paper's
+    /// strips are trees).
+    pub fn strips_are_chains(dual: &DualGraph, sets: &StripSets) -> bool {
+        sets.layers.iter().flatten().all(|s| is_chain(dual, s))
+    }
+
+    /// All of the above but chains, which only the `cover` algorithm promises.
     pub fn hold(mesh: &Mesh, dual: &DualGraph, sets: &StripSets) -> bool {
         every_face_in_one_strip(mesh, sets)
             && strips_are_trees(mesh, dual, sets)

@@ -1,0 +1,469 @@
+//! The `cover` strip algorithm: two layers of *chains* (linear forests in G_C) that together
+//! fold every connection whenever the topology and the sheet allow, for arbitrary meshes.
+//!
+//! A graph of maximum degree 3 (the dual of a triangle mesh) always splits into two linear
+//! forests (Akiyama, Exoo, Harary 1980). The selection works in three steps:
+//!
+//! 1. **Split** (topology only): A grows as long paths, connections inside an orange-peel ring
+//!    first (long, parallel chains), then B = E_C \ E_A. Local moves repair B where it is not a
+//!    linear forest: a face left with three B connections takes one into A, pushing an A
+//!    connection of the neighbour into B (an alternating path); a cycle of B gives one of its
+//!    connections to A.
+//! 2. **Geometry**: A's connections are joined in [`Patches`] (overlap and sheet fit); one that
+//!    fails is cut, which costs nothing when B folds it instead. B then joins everything A does
+//!    not fold; what B cannot fold is offered back to A, and only then reported unconnected.
+//! 3. **Fewer strips**: from every chain end, the chain is grown across connections the other
+//!    layer already folds (both layers may fold one connection), walking to the far end of each
+//!    chain it swallows, so joins line up into long chains instead of scattered pairs.
+
+use crate::diagnostic::Diagnostic;
+use crate::mesh::{FaceId, Mesh};
+use crate::stage::dual::{ConnectionId, DualGraph};
+
+use super::patch::Patches;
+use super::{StripOptions, StripSets, face_rings, finish, patch_rules, singletons};
+
+/// Moves the topological repair may make per violating face before it gives up (the face's
+/// connections then reach the geometry step as they are, and the checks there decide).
+const REPAIR_STEPS: usize = 64;
+
+/// Rounds of moving A's cuts (each round re-folds both layers, a few milliseconds per thousand
+/// faces); one misplaced cut rarely needs more than two.
+const RETRY_ROUNDS: usize = 4;
+
+/// Selects both layers as chains that cover every connection where possible.
+pub fn select_cover(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+) -> Result<StripSets, Diagnostic> {
+    let rings = face_rings(mesh, dual, options.seed_face);
+    let n = dual.connections.len();
+
+    // Inside-ring connections first (the orange peel's long parallel chains), ring by ring.
+    let mut order: Vec<ConnectionId> = (0..n as u32).map(ConnectionId).collect();
+    order.sort_by_key(|&c| {
+        let [f, g] = dual.connection(c).faces;
+        let (rf, rg) = (rings[f.index()], rings[g.index()]);
+        (rf != rg, rf.min(rg), c)
+    });
+
+    let split = split(dual, &order);
+
+    // Geometry. A connection of the split's A that fails the checks is cut, and B must fold
+    // it; where B cannot (its face already has two B folds), the cut is in the wrong place.
+    // Those connections then go first in A's order next round, while the patches are small,
+    // so the cut moves along the chain to a face B has room at.
+    let mut first: Vec<ConnectionId> = Vec::new();
+    let mut round = 0;
+    let (mut a, mut b) = loop {
+        let (a, b) = fold_layers(mesh, dual, options, &split, &first, &order)?;
+        round += 1;
+        let mut misplaced: Vec<ConnectionId> = Vec::new();
+        for (id, connection) in dual.connections.iter().enumerate() {
+            if a.folded[id] || b.folded[id] {
+                continue;
+            }
+            for f in connection.faces {
+                misplaced.extend(
+                    dual.connections_of(f)
+                        .iter()
+                        .filter(|c| split[c.index()] && !a.folded[c.index()])
+                        .filter(|c| !first.contains(c)),
+                );
+            }
+        }
+        if misplaced.is_empty() || round == RETRY_ROUNDS {
+            break (a, b);
+        }
+        misplaced.sort_unstable();
+        misplaced.dedup();
+        first.extend(misplaced);
+    };
+
+    // Fewer strips: fold in each layer what the other folds, where the chains allow. Alternate
+    // layers until neither changes (each round only adds folds, so this ends).
+    loop {
+        let shared_b = b.share_along(&a.chains);
+        let shared_a = a.share_along(&b.chains);
+        if !shared_a && !shared_b {
+            break;
+        }
+    }
+
+    let sets = finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded]);
+    debug_assert!(super::invariants::strips_are_chains(dual, &sets), "cover strips are chains");
+    Ok(sets)
+}
+
+/// Both layers folded for a split: A joins the split's A connections (`first` before the
+/// rest, each group in `order`); B joins what A does not fold, the split's B first (B must
+/// fold all of it), then A's cuts; what B refuses is offered back to A.
+fn fold_layers<'m>(
+    mesh: &'m Mesh,
+    dual: &'m DualGraph,
+    options: &StripOptions,
+    split: &[bool],
+    first: &[ConnectionId],
+    order: &[ConnectionId],
+) -> Result<(Layer<'m>, Layer<'m>), Diagnostic> {
+    let rules = patch_rules(mesh, options);
+    let mut a = Layer::new(singletons(mesh, dual, rules, options)?, dual);
+    let mut b = Layer::new(singletons(mesh, dual, rules, options)?, dual);
+    for &c in first.iter().chain(order) {
+        if split[c.index()] {
+            a.try_fold(c);
+        }
+    }
+    let mut refused = Vec::new();
+    for in_split_a in [false, true] {
+        for &c in order {
+            if split[c.index()] == in_split_a && !a.folded[c.index()] && !b.try_fold(c) {
+                refused.push(c);
+            }
+        }
+    }
+    for c in refused {
+        a.try_fold(c);
+    }
+    Ok((a, b))
+}
+
+/// A split of the connections: `true` for A. A is a linear forest; B (the rest) is one too
+/// wherever the local repair succeeded.
+fn split(dual: &DualGraph, order: &[ConnectionId]) -> Vec<bool> {
+    let faces = dual.face_count();
+    let mut a = Chains::new(faces);
+    let mut in_a = vec![false; dual.connections.len()];
+    let mut dsu = super::Dsu::new(faces);
+    for &c in order {
+        let [f, g] = dual.connection(c).faces;
+        if a.degree(f) < 2 && a.degree(g) < 2 && dsu.union(f.index(), g.index()) {
+            a.link(c, f, g);
+            in_a[c.index()] = true;
+        }
+    }
+
+    let b_degree = |f: FaceId, in_a: &[bool]| {
+        dual.connections_of(f).iter().filter(|c| !in_a[c.index()]).count()
+    };
+    // Faces B would have to branch at: give them A connections.
+    for start in (0..faces as u32).map(FaceId) {
+        let mut v = start;
+        for step in 0..REPAIR_STEPS {
+            if b_degree(v, &in_a) <= 2 {
+                break;
+            }
+            // A free neighbour: join v to it in A (unless that closes an A cycle).
+            let free = dual.connections_of(v).iter().copied().find(|&c| {
+                let w = dual.connection(c).other(v);
+                !in_a[c.index()] && a.degree(w) < 2 && !a.same_chain(v, w)
+            });
+            if let Some(c) = free {
+                a.link(c, v, dual.connection(c).other(v));
+                in_a[c.index()] = true;
+                continue;
+            }
+            if a.degree(v) != 0 {
+                break;
+            }
+            // Every neighbour is inside an A chain: take the neighbour's connection v–w into
+            // A and push one of w's A connections w–x into B. v was alone in A, so A stays
+            // acyclic; w's only B connection was v–w, so B gains no cycle. Only x can now have
+            // too many B connections; continue from there (an alternating path). The
+            // neighbour is rotated by step so the walk cannot circle forever.
+            let choices = dual.connections_of(v);
+            let c = choices[step % choices.len()];
+            let w = dual.connection(c).other(v);
+            let w_links: Vec<ConnectionId> = a.links(w).collect();
+            let Some(&drop) = w_links
+                .iter()
+                .max_by_key(|&&d| (a.degree(dual.connection(d).other(w)), std::cmp::Reverse(d)))
+            else {
+                break;
+            };
+            let x = dual.connection(drop).other(w);
+            a.unlink(drop, w, x);
+            in_a[drop.index()] = false;
+            a.link(c, v, w);
+            in_a[c.index()] = true;
+            v = x;
+        }
+    }
+
+    // Cycles of B: give one of their connections to A.
+    let mut b_dsu = super::Dsu::new(faces);
+    for (id, connection) in dual.connections.iter().enumerate() {
+        if in_a[id] {
+            continue;
+        }
+        let [f, g] = connection.faces;
+        if !b_dsu.union(f.index(), g.index()) {
+            // This connection closes a B cycle. Prefer it, else any connection of the cycle.
+            let cycle = b_cycle_through(dual, &in_a, ConnectionId(id as u32));
+            if let Some(c) = cycle.into_iter().find(|&c| {
+                let [u, v] = dual.connection(c).faces;
+                a.degree(u) < 2 && a.degree(v) < 2 && !a.same_chain(u, v)
+            }) {
+                let [u, v] = dual.connection(c).faces;
+                a.link(c, u, v);
+                in_a[c.index()] = true;
+            }
+        }
+    }
+    in_a
+}
+
+/// The connections of the B cycle closed by `closing` (B: the connections not in A), found by
+/// walking B from one end of `closing` to the other.
+fn b_cycle_through(dual: &DualGraph, in_a: &[bool], closing: ConnectionId) -> Vec<ConnectionId> {
+    let [start, goal] = dual.connection(closing).faces;
+    let mut cycle = vec![closing];
+    let (mut at, mut came) = (start, closing);
+    // B has at most two connections per face on a cycle once degrees are repaired; follow the
+    // one we did not come by. Bounded by the face count in case degrees were not repaired.
+    for _ in 0..dual.face_count() {
+        if at == goal {
+            return cycle;
+        }
+        let Some(next) =
+            dual.connections_of(at).iter().copied().find(|&c| c != came && !in_a[c.index()])
+        else {
+            break;
+        };
+        cycle.push(next);
+        at = dual.connection(next).other(at);
+        came = next;
+    }
+    Vec::new()
+}
+
+/// Chains as adjacency: per face, up to two linked connections.
+struct Chains {
+    links: Vec<[Option<ConnectionId>; 2]>,
+    faces: Vec<[Option<FaceId>; 2]>,
+}
+
+impl Chains {
+    fn new(faces: usize) -> Self {
+        Chains { links: vec![[None; 2]; faces], faces: vec![[None; 2]; faces] }
+    }
+
+    fn degree(&self, f: FaceId) -> usize {
+        self.links[f.index()].iter().flatten().count()
+    }
+
+    fn links(&self, f: FaceId) -> impl Iterator<Item = ConnectionId> + '_ {
+        self.links[f.index()].iter().flatten().copied()
+    }
+
+    fn link(&mut self, c: ConnectionId, f: FaceId, g: FaceId) {
+        for (x, y) in [(f, g), (g, f)] {
+            let k = self.links[x.index()].iter().position(Option::is_none).expect("degree < 2");
+            self.links[x.index()][k] = Some(c);
+            self.faces[x.index()][k] = Some(y);
+        }
+    }
+
+    fn unlink(&mut self, c: ConnectionId, f: FaceId, g: FaceId) {
+        for x in [f, g] {
+            let k = self.links[x.index()].iter().position(|&l| l == Some(c)).expect("linked");
+            self.links[x.index()][k] = None;
+            self.faces[x.index()][k] = None;
+        }
+    }
+
+    /// Whether `g` lies on `f`'s chain. Walks the chain: chains are short next to the mesh.
+    fn same_chain(&self, f: FaceId, g: FaceId) -> bool {
+        self.faces[f.index()].iter().flatten().any(|&first| {
+            let (mut prev, mut at) = (f, first);
+            loop {
+                if at == g {
+                    return true;
+                }
+                let next = self.faces[at.index()].iter().flatten().copied().find(|&y| y != prev);
+                match next {
+                    Some(y) if y != f => (prev, at) = (at, y),
+                    _ => return false,
+                }
+            }
+        })
+    }
+}
+
+/// One layer under construction: its rigid patches, its folds, and its chain structure (the
+/// degree limit the patches do not know about).
+struct Layer<'m> {
+    patches: Patches<'m>,
+    dual: &'m DualGraph,
+    folded: Vec<bool>,
+    chains: Chains,
+}
+
+impl<'m> Layer<'m> {
+    fn new(patches: Patches<'m>, dual: &'m DualGraph) -> Self {
+        Layer {
+            patches,
+            dual,
+            folded: vec![false; dual.connections.len()],
+            chains: Chains::new(dual.face_count()),
+        }
+    }
+
+    /// Folds `c` if both faces are chain ends (or alone) and the joined strip passes the
+    /// overlap and fit checks. The degree is checked first: a join cannot be undone.
+    fn try_fold(&mut self, c: ConnectionId) -> bool {
+        let [f, g] = self.dual.connection(c).faces;
+        if self.folded[c.index()] || self.chains.degree(f) >= 2 || self.chains.degree(g) >= 2 {
+            return false;
+        }
+        if !self.patches.try_join(c) {
+            return false;
+        }
+        self.folded[c.index()] = true;
+        self.chains.link(c, f, g);
+        true
+    }
+
+    /// Folds, where it still can, connections the other layer folds: walking each of the
+    /// other layer's chains from one end, it offers every connection in turn. A fold joins two
+    /// of this layer's chains end to end, and this layer can only share connections the other
+    /// folds, which lie on those chains; along a path, trying each connection in order is an
+    /// optimal (degree-limited) matching, so this shares as many as the degrees allow, short of
+    /// cycles and geometry. Returns whether anything was folded.
+    fn share_along(&mut self, other: &Chains) -> bool {
+        let mut shared = false;
+        let faces = self.dual.face_count();
+        let mut visited = vec![false; faces];
+        for start in (0..faces as u32).map(FaceId) {
+            if visited[start.index()] || other.degree(start) == 2 {
+                continue;
+            }
+            let (mut prev, mut at) = (None, start);
+            loop {
+                visited[at.index()] = true;
+                let step = other.faces[at.index()]
+                    .iter()
+                    .zip(other.links[at.index()])
+                    .find_map(|(&f, c)| f.filter(|&f| Some(f) != prev).zip(c));
+                let Some((next, c)) = step else { break };
+                shared |= self.try_fold(c);
+                (prev, at) = (Some(at), next);
+            }
+        }
+        shared
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use crate::stage::dual::dual_graph;
+    use crate::stage::offset::{OffsetOptions, offset};
+    use crate::stage::strips::{Algorithm, invariants, select};
+    use crate::stage::unfold::unfold;
+
+    fn options(width: f64, height: f64, algorithm: Algorithm) -> StripOptions {
+        StripOptions {
+            printable_width: width,
+            printable_height: height,
+            seed_face: None,
+            algorithm,
+        }
+    }
+
+    /// Coverage, strips per layer and the share of chains, as the report would show them.
+    struct Figures {
+        coverage: f64,
+        strips: [usize; 2],
+        chains: f64,
+    }
+
+    fn figures(dual: &DualGraph, sets: &StripSets) -> Figures {
+        let n = dual.connections.len();
+        let total: usize = sets.layers.iter().map(Vec::len).sum();
+        let chains = sets.layers.iter().flatten().filter(|s| invariants::is_chain(dual, s)).count();
+        Figures {
+            coverage: if n == 0 { 1.0 } else { 1.0 - sets.unconnected.len() as f64 / n as f64 },
+            strips: [sets.layers[0].len(), sets.layers[1].len()],
+            chains: chains as f64 / total as f64,
+        }
+    }
+
+    /// Runs both algorithms on a shape; asserts the cover's invariants; returns the cover's
+    /// and the paper's strip totals.
+    fn check(name: &str, shape: shapes::Shape, width: f64, height: f64) -> (usize, usize) {
+        let mesh = shape.to_mesh();
+        let dual = dual_graph(&mesh);
+        let mut totals = [0; 2];
+        for (k, algorithm) in [Algorithm::Paper, Algorithm::Cover].into_iter().enumerate() {
+            let begun = std::time::Instant::now();
+            let sets = select(&mesh, &dual, &options(width, height, algorithm)).unwrap();
+            let elapsed = begun.elapsed();
+            let f = figures(&dual, &sets);
+            // Selection is meant to be stricter than the nets: count the strips the unfold
+            // stage still had to cut on the offset meshes (0.38 mm card).
+            let offsets = offset(&mesh, &OffsetOptions { compensation: 0.38 });
+            let unfolded = unfold(&mesh, &dual, &sets, &offsets);
+            let cut = unfolded.strips.layers.iter().map(Vec::len).sum::<usize>()
+                - f.strips[0]
+                - f.strips[1];
+            eprintln!(
+                "| {name} | {algorithm:?} | {:.4} | {} / {} | {:.2} | {cut} | {:.0} ms |",
+                f.coverage,
+                f.strips[0],
+                f.strips[1],
+                f.chains,
+                elapsed.as_secs_f64() * 1000.0
+            );
+            assert!(invariants::hold(&mesh, &dual, &sets), "{name} {algorithm:?}");
+            if algorithm == Algorithm::Cover {
+                assert!(invariants::strips_are_chains(&dual, &sets), "{name}: chains");
+                assert_eq!(f.coverage, 1.0, "{name}: every connection folded");
+                assert_eq!(cut, 0, "{name}: the nets keep the strips as selected");
+            }
+            totals[k] = f.strips[0] + f.strips[1];
+        }
+        (totals[1], totals[0])
+    }
+
+    #[test]
+    fn cover_folds_every_connection_in_chains_on_hypars() {
+        for n in [10, 18, 30] {
+            check(&format!("hypar {n}"), shapes::hypar_triangular(n), 410.0, 287.0);
+        }
+    }
+
+    #[test]
+    fn cover_folds_every_connection_in_chains_on_the_sine_wave() {
+        check("sine wave", shapes::sine_wave(), 802.0, 498.0);
+    }
+
+    #[test]
+    fn cover_on_closed_meshes_stays_within_1_5_times_the_paper_strips() {
+        let closed = [
+            ("icosphere 1280", shapes::icosphere(3, 80.0)),
+            ("torus 48x16", shapes::torus(48, 16, 90.0, 30.0)),
+            ("jittered sphere 1", shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 1)),
+            ("jittered sphere 2", shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 2)),
+            ("jittered sphere 3", shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 3)),
+        ];
+        for (name, shape) in closed {
+            let (cover, paper) = check(name, shape, 410.0, 287.0);
+            // The bound; measured 0.83-0.96 (see the table in the test output).
+            assert!(2 * cover <= 3 * paper, "{name}: {cover} strips against the paper's {paper}");
+        }
+    }
+
+    #[test]
+    fn cover_is_deterministic() {
+        let mesh = shapes::jitter(&shapes::icosphere(2, 60.0), 3.0, 5).to_mesh();
+        let dual = dual_graph(&mesh);
+        let options = options(410.0, 287.0, Algorithm::Cover);
+        assert_eq!(
+            select(&mesh, &dual, &options).unwrap(),
+            select(&mesh, &dual, &options).unwrap()
+        );
+    }
+}
