@@ -149,7 +149,7 @@ fn select_paper(
     let rules = patch_rules(mesh, options);
     let singletons = |mesh| singletons(mesh, dual, rules, options);
 
-    let rings = face_rings(mesh, dual, options.seed_face);
+    let rings = face_rings(mesh, dual, options.seed_face.as_slice(), true);
     let n = dual.connections.len();
     let mut folded = [vec![false; n], vec![false; n]];
 
@@ -257,8 +257,10 @@ fn strips_of(patches: &Patches<'_>, dual: &DualGraph, folded: &[bool]) -> Vec<St
 }
 
 /// Orange-peel rings: per face, the lowest breadth-first level of its vertices, counted from the
-/// boundary vertices of its part, or from a seed face's vertices when the part is closed.
-fn face_rings(mesh: &Mesh, dual: &DualGraph, seed_face: Option<FaceId>) -> Vec<u32> {
+/// boundary vertices of its part (when `from_boundary`), or from a seed face's vertices when the
+/// part is closed or `from_boundary` is off: the first of `seeds` in the part, else its first
+/// face.
+fn face_rings(mesh: &Mesh, dual: &DualGraph, seeds: &[FaceId], from_boundary: bool) -> Vec<u32> {
     let nv = mesh.vertex_count();
     // Vertex adjacency (CSR) from face edges.
     let mut pairs: Vec<(u32, u32)> = Vec::new();
@@ -296,7 +298,7 @@ fn face_rings(mesh: &Mesh, dual: &DualGraph, seed_face: Option<FaceId>) -> Vec<u
                 let e = dual.connection(c).edge;
                 (e[0] == a && e[1] == b) || (e[0] == b && e[1] == a)
             });
-            if !interior {
+            if !interior && from_boundary {
                 part_has_boundary[part.find(f.index())] = true;
                 for v in [a, b] {
                     if level[v.index()] == u32::MAX {
@@ -309,8 +311,8 @@ fn face_rings(mesh: &Mesh, dual: &DualGraph, seed_face: Option<FaceId>) -> Vec<u
     }
     // Closed parts: seed at the chosen face if it lies in the part, else the part's first face.
     let mut seeded = vec![false; mesh.face_count()];
-    let chosen = seed_face.filter(|f| f.index() < mesh.face_count());
-    let mut seeds: Vec<FaceId> = chosen.into_iter().collect();
+    let chosen = seeds.iter().copied().filter(|f| f.index() < mesh.face_count());
+    let mut seeds: Vec<FaceId> = chosen.collect();
     seeds.extend(mesh.face_ids());
     for f in seeds {
         let root = part.find(f.index());
