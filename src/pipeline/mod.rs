@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{ModelSpec, Project};
+use crate::manifest::{ModelSpec, Project, StripAlgorithm};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -144,8 +144,10 @@ pub fn model_stages(
         printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
         printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
         seed_face,
-        // The manifest key `[strips] algorithm` is wired separately (issue 3).
-        algorithm: Algorithm::Paper,
+        algorithm: match spec.algorithm {
+            StripAlgorithm::Paper => Algorithm::Paper,
+            StripAlgorithm::Cover => Algorithm::Cover,
+        },
     };
     let strips =
         strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;

@@ -84,3 +84,43 @@ fn table_1_hypars_have_the_papers_face_counts() {
         assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), faces, "{dir}");
     }
 }
+
+#[test]
+fn every_example_builds_in_chains_with_the_cover_algorithm() {
+    for manifest in example_manifests() {
+        let name =
+            manifest.parent().and_then(|p| p.file_name()).unwrap().to_string_lossy().into_owned();
+        let project = crate::common::copy_example(&name);
+        let path = project.path().join("twofold.toml");
+        let text = std::fs::read_to_string(&path).unwrap() + "\n[strips]\nalgorithm = \"cover\"\n";
+        std::fs::write(&path, text).unwrap();
+        let run = twofold(project.path(), &["build", "twofold.toml", "--quiet"]);
+        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+        let layout: Layout =
+            serde_json::from_slice(&std::fs::read(project.path().join("out/layout.json")).unwrap())
+                .unwrap();
+        assert!(twofold::verify::check_layout(&layout, 2.0).is_empty(), "{name}");
+        for model in &layout.models {
+            assert!(model.unconnected.is_empty(), "{name}/{}: {:?}", model.name, model.unconnected);
+            for layer in [&model.layers.a, &model.layers.b] {
+                for strip in &layer.strips {
+                    let mut degree = std::collections::BTreeMap::<u32, u32>::new();
+                    for &[f, g] in &strip.folds {
+                        *degree.entry(f).or_default() += 1;
+                        *degree.entry(g).or_default() += 1;
+                    }
+                    assert!(
+                        degree.values().all(|&d| d <= 2),
+                        "{name}/{}: {} branches",
+                        model.name,
+                        strip.id
+                    );
+                }
+            }
+        }
+        let report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
+                .unwrap();
+        assert_eq!(report["models"][0]["algorithm"], "cover", "{name}");
+    }
+}
