@@ -55,7 +55,7 @@ pub(super) fn write(page: &Page) -> Vec<u8> {
     if let Ok(catalog) = pdf.catalog_mut() {
         catalog.remove(b"Metadata");
     }
-    pdf.compress();
+    compress(&mut pdf);
     let mut bytes = Vec::new();
     let saved = pdf.save_to(&mut bytes);
     // Writing into memory has no IO to fail.
@@ -158,6 +158,31 @@ impl Fnv {
         for &byte in bytes {
             self.0 ^= u64::from(byte);
             self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+}
+
+/// Deflates every stream not yet filtered. lopdf's own `compress` uses the slowest level; line
+/// drawings compress almost as well at the fast one, several times sooner (this was a third of
+/// a whole build's time).
+fn compress(pdf: &mut lopdf::Document) {
+    use std::io::Write;
+    for object in pdf.objects.values_mut() {
+        if let lopdf::Object::Stream(stream) = object
+            && stream.dict.get(b"Filter").is_err()
+        {
+            let mut encoder =
+                flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::fast());
+            // Writing into memory has no IO to fail; on the impossible error, leave it plain.
+            if encoder.write_all(&stream.content).is_err() {
+                continue;
+            }
+            if let Ok(compressed) = encoder.finish()
+                && compressed.len() + 19 < stream.content.len()
+            {
+                stream.dict.set("Filter", "FlateDecode");
+                stream.set_content(compressed);
+            }
         }
     }
 }
