@@ -215,6 +215,11 @@ fn split(dual: &DualGraph, order: &[ConnectionId]) -> Vec<bool> {
             if b_degree(v, &in_a) <= 2 {
                 break;
             }
+            // A face of five or more sides can have too many B connections with both of its A
+            // places taken: nothing to do here, the geometry passes handle it.
+            if a.degree(v) >= 2 {
+                break;
+            }
             // A free neighbour: join v to it in A (unless that closes an A cycle).
             let free = dual.connections_of(v).iter().copied().find(|&c| {
                 let w = dual.connection(c).other(v);
@@ -538,6 +543,45 @@ mod tests {
             let folded = dual.connections.len() - sets.unconnected.len();
             assert_eq!(folded, optimum, "{name}: folded of {}", dual.connections.len());
         }
+    }
+
+    /// A flat honeycomb of `n` × `n` hexagons of radius 10 mm.
+    fn honeycomb(n: usize) -> Mesh {
+        let h = 3f64.sqrt() / 2.0;
+        let r = 10.0;
+        let corners = [(1.0, 0.0), (0.5, h), (-0.5, h), (-1.0, 0.0), (-0.5, -h), (0.5, -h)];
+        let mut index = std::collections::BTreeMap::new();
+        let mut vertices = Vec::new();
+        let mut faces = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let centre = (1.5 * r * i as f64, 2.0 * h * r * j as f64 + (i % 2) as f64 * h * r);
+                let face = corners
+                    .iter()
+                    .map(|&(x, y)| {
+                        let p = crate::geom::DVec3::new(centre.0 + r * x, centre.1 + r * y, 0.0);
+                        let key = ((p.x * 1e3).round() as i64, (p.y * 1e3).round() as i64);
+                        *index.entry(key).or_insert_with(|| {
+                            vertices.push(p);
+                            vertices.len() as u32 - 1
+                        })
+                    })
+                    .collect();
+                faces.push(face);
+            }
+        }
+        Mesh::new_validated(vertices, &faces)
+    }
+
+    #[test]
+    fn regression_hexagons_with_six_neighbours_do_not_overflow_a_chain() {
+        // A face of six sides can keep three B connections with both A places taken; the
+        // topology repair once linked it a third time and panicked.
+        let mesh = honeycomb(8);
+        let dual = dual_graph(&mesh);
+        let sets = select(&mesh, &dual, &options(410.0, 287.0, Algorithm::Cover)).unwrap();
+        assert!(invariants::hold(&mesh, &dual, &sets));
+        assert!(invariants::strips_are_chains(&dual, &sets));
     }
 
     #[test]
