@@ -34,8 +34,9 @@ impl FaceId {
 /// A welded, consistently oriented, manifold polygon mesh in millimetres.
 ///
 /// Faces are stored flat (`face_start[f]..face_start[f + 1]` indexes `face_vertices`) so a
-/// million-face mesh is three allocations, not a million.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// million-face mesh is three allocations, not a million. (Not `Deserialize`: only validation
+/// makes a `Mesh`.)
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Mesh {
     vertices: Vec<DVec3>,
     face_start: Vec<u32>,

@@ -210,7 +210,8 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                     ));
                 }
                 for &[a, b] in folds {
-                    for &v in &faces[a as usize] {
+                    // A fold naming a face out of range was reported above.
+                    for &v in faces.get(a as usize).map(Vec::as_slice).unwrap_or_default() {
                         if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
                             && p.distance(*q) > TOL_ABS * 10.0
                         {

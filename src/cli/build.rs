@@ -24,7 +24,7 @@ pub(super) fn run_pipeline(
     progress: bool,
 ) -> BuildOutcome {
     // `twofold build projects/sine-wave` means the manifest in that folder.
-    let in_folder = manifest_path.join("twofold.toml");
+    let in_folder = manifest_path.join(manifest::FILE_NAME);
     let manifest_path = if manifest_path.is_dir() { in_folder.as_path() } else { manifest_path };
     let files = Files::new();
     let text = match files.read(manifest_path) {

@@ -33,7 +33,7 @@ enum Command {
     /// Build the cut files (sheets, assembly sheet, report.json, layout.json).
     Build {
         /// The project manifest, or a folder holding a `twofold.toml`.
-        #[arg(default_value = "twofold.toml")]
+        #[arg(default_value = crate::manifest::FILE_NAME)]
         manifest: PathBuf,
         /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
         #[arg(long)]
@@ -45,7 +45,7 @@ enum Command {
     /// Check the manifest and the meshes without writing anything.
     Check {
         /// The project manifest, or a folder holding a `twofold.toml`.
-        #[arg(default_value = "twofold.toml")]
+        #[arg(default_value = crate::manifest::FILE_NAME)]
         manifest: PathBuf,
     },
     /// Print the manifest's JSON schema.

@@ -9,6 +9,9 @@ use std::path::PathBuf;
 
 pub use resolve::{load_manifest, resolve};
 
+/// The manifest's file name, looked for when a command is given a folder or nothing.
+pub const FILE_NAME: &str = "twofold.toml";
+
 /// A validated project: everything a build needs, nothing left to default.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Project {
@@ -116,16 +119,27 @@ pub struct ModelSpec {
     pub name: String,
     /// The mesh file, resolved against the manifest's directory.
     pub mesh: PathBuf,
-    /// The mesh file as written in the manifest (for messages).
+    /// The mesh file for messages: the manifest's directory as the user named it, joined with
+    /// the path written in the manifest (so it reads the way the user invoked twofold).
     pub mesh_display: PathBuf,
     /// File format (from the extension unless given).
     pub format: MeshFormat,
     /// Mesh units to millimetres.
     pub scale: f64,
     /// Face whose vertices seed the orange peel on closed parts (default: each part's first face).
-    pub seed_face: Option<u32>,
+    pub seed_face: Option<FaceChoice>,
     /// How its faces are grouped into strips.
     pub algorithm: StripAlgorithm,
+}
+
+/// A face the manifest names, and where: the mesh is only read later, so an index past its
+/// faces is reported then, pointing back here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FaceChoice {
+    /// Face index, from 0.
+    pub face: u32,
+    /// Where the manifest says so.
+    pub location: crate::diagnostic::Location,
 }
 
 /// `[strips] algorithm`.

@@ -138,7 +138,7 @@ pub struct Model {
     pub format: Option<Located<String>>,
     /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
     /// Default: each closed part's first face.
-    pub seed_face: Option<u32>,
+    pub seed_face: Option<Located<u32>>,
     /// The strip algorithm for this model: `"paper"` or `"cover"` (see `[strips]`).
     /// Default: the `[strips]` algorithm.
     #[schemars(extend("enum" = ["paper", "cover"]))]

@@ -19,8 +19,8 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm, Stroke,
-    TagStyle, Tags,
+    CutterProfile, FaceChoice, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm,
+    Stroke, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -584,7 +584,10 @@ impl Report<'_> {
             mesh,
             format: format?,
             scale: scale?,
-            seed_face: raw.seed_face,
+            seed_face: raw.seed_face.as_ref().map(|f| FaceChoice {
+                face: *f.get(),
+                location: location_of(&self.source, f.span().start),
+            }),
             algorithm: algorithm?,
         })
     }
@@ -855,7 +858,13 @@ mesh = "m.obj"
                 mesh_display: PathBuf::from("projects/sine/wave.obj"),
                 format: MeshFormat::Obj,
                 scale: 1.0,
-                seed_face: Some(0),
+                seed_face: Some(FaceChoice {
+                    face: 0,
+                    location: crate::diagnostic::Location {
+                        line: EXAMPLE.lines().position(|l| l.starts_with("seed_face")).unwrap() + 1,
+                        column: 13,
+                    },
+                }),
                 algorithm: StripAlgorithm::Paper,
             }]
         );

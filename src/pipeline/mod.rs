@@ -129,16 +129,18 @@ pub fn model_stages(
     progress(&format!("selecting strips of {}", spec.name));
     let dual = dual::dual_graph(&mesh);
     let seed_face = match spec.seed_face {
-        Some(f) if f as usize >= mesh.face_count() => {
+        Some(choice) if choice.face as usize >= mesh.face_count() => {
+            let f = choice.face;
             return Err(Diagnostic::error(format!(
                 "seed_face {f} of model `{}` does not exist: the mesh has {} faces",
                 spec.name,
                 mesh.face_count()
             ))
             .in_file(&project.manifest_path)
+            .at_line(choice.location.line)
             .into());
         }
-        other => other.map(FaceId),
+        other => other.map(|choice| FaceId(choice.face)),
     };
     let strip_options = StripOptions {
         printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
@@ -244,26 +246,24 @@ pub fn finish(
             .par_iter()
             .map(|sheet| {
                 let stem = sheet.file_stem();
+                let drawing = render::sheet(sheet, &project.cutter, &project.tags);
                 [
                     OutputFile {
                         path: PathBuf::from(format!("sheets/{stem}.svg")),
-                        bytes: render::sheet_svg(sheet, &project.cutter, &project.tags)
-                            .into_bytes(),
+                        bytes: drawing.svg.into_bytes(),
                     },
                     OutputFile {
                         path: PathBuf::from(format!("sheets/{stem}.pdf")),
-                        bytes: render::sheet_pdf(sheet, &project.cutter, &project.tags),
+                        bytes: drawing.pdf,
                     },
                 ]
             })
             .collect()
     };
-    let render_assembly =
-        || rayon::join(|| render::assembly_svg(&plan).into_bytes(), || render::assembly_pdf(&plan));
-    let (sheets, (assembly_svg, assembly_pdf)) = rayon::join(render_sheets, render_assembly);
+    let (sheets, assembly) = rayon::join(render_sheets, || render::assembly(&plan));
     outputs.extend(sheets.into_iter().flatten());
-    outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly_svg });
-    outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly_pdf });
+    outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
+    outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
     outputs.push(OutputFile {
         path: "report.json".into(),

@@ -251,3 +251,16 @@ scale = 1000.0
     }
     assert!(twofold::verify::check_layout(&layout, 2.0).is_empty());
 }
+
+#[test]
+fn a_seed_face_past_the_mesh_names_its_manifest_line() {
+    let project = copy_example("icosphere");
+    let path = project.path().join("twofold.toml");
+    let text = std::fs::read_to_string(&path).unwrap() + "seed_face = 99999\n";
+    let line = text.lines().count();
+    std::fs::write(&path, text).unwrap();
+    let run = build_in(project.path());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains(&format!("twofold.toml:{line}")), "{}", run.stderr);
+    assert!(run.stderr.contains("seed_face 99999"), "{}", run.stderr);
+}

@@ -21,6 +21,31 @@ use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
+/// One drawing in both formats, from the same page.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Drawing {
+    /// SVG text.
+    pub svg: String,
+    /// PDF bytes.
+    pub pdf: Vec<u8>,
+}
+
+impl Drawing {
+    fn of(page: &Page) -> Drawing {
+        Drawing { svg: svg::write(page), pdf: pdf::write(page) }
+    }
+}
+
+/// A sheet as SVG and PDF (the page is laid out once for both).
+pub fn sheet(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Drawing {
+    Drawing::of(&sheet_page(sheet, cutter, tags))
+}
+
+/// The assembly sheet as SVG and PDF.
+pub fn assembly(plan: &AssemblyPlan) -> Drawing {
+    Drawing::of(&assembly::page(plan))
+}
+
 /// The SVG of one sheet: Inkscape layers `cut`, `fold` and `engrave`, 1 user unit = 1 mm.
 pub fn sheet_svg(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
     svg::write(&sheet_page(sheet, cutter, tags))

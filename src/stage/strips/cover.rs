@@ -52,9 +52,11 @@ pub fn select_cover(
         face_rings(mesh, dual, options.seed_face.as_slice(), true),
         face_rings(mesh, dual, &peripheral_faces(dual), false),
     ];
+    // Every face laid flat once; each folding round starts from a copy.
+    let singles = singletons(mesh, dual, patch_rules(mesh, options), options)?;
     let mut best: Option<StripSets> = None;
     for rings in &peelings {
-        let sets = cover_with(mesh, dual, options, rings)?;
+        let sets = cover_with(mesh, dual, &singles, rings)?;
         let score = |s: &StripSets| (s.unconnected.len(), s.layers[0].len() + s.layers[1].len());
         if best.as_ref().is_none_or(|b| score(&sets) < score(b)) {
             best = Some(sets);
@@ -93,10 +95,10 @@ fn peripheral_faces(dual: &DualGraph) -> Vec<FaceId> {
 }
 
 /// The cover for one peeling (`rings`: per face, its orange-peel ring).
-fn cover_with(
-    mesh: &Mesh,
-    dual: &DualGraph,
-    options: &StripOptions,
+fn cover_with<'m>(
+    mesh: &'m Mesh,
+    dual: &'m DualGraph,
+    singles: &Patches<'m>,
     rings: &[u32],
 ) -> Result<StripSets, Diagnostic> {
     let n = dual.connections.len();
@@ -116,9 +118,10 @@ fn cover_with(
     // Those connections then go first in A's order next round, while the patches are small,
     // so the cut moves along the chain to a face B has room at.
     let mut first: Vec<ConnectionId> = Vec::new();
+    let mut is_first = vec![false; n];
     let mut round = 0;
     let (mut a, mut b) = loop {
-        let (a, b) = fold_layers(mesh, dual, options, &split, &first, &order)?;
+        let (a, b) = fold_layers(dual, singles, &split, &first, &order);
         round += 1;
         let mut misplaced: Vec<ConnectionId> = Vec::new();
         for (id, connection) in dual.connections.iter().enumerate() {
@@ -130,7 +133,7 @@ fn cover_with(
                     dual.connections_of(f)
                         .iter()
                         .filter(|c| split[c.index()] && !a.folded[c.index()])
-                        .filter(|c| !first.contains(c)),
+                        .filter(|c| !is_first[c.index()]),
                 );
             }
         }
@@ -139,6 +142,9 @@ fn cover_with(
         }
         misplaced.sort_unstable();
         misplaced.dedup();
+        for c in &misplaced {
+            is_first[c.index()] = true;
+        }
         first.extend(misplaced);
     };
 
@@ -161,16 +167,14 @@ fn cover_with(
 /// rest, each group in `order`); B joins what A does not fold, the split's B first (B must
 /// fold all of it), then A's cuts; what B refuses is offered back to A.
 fn fold_layers<'m>(
-    mesh: &'m Mesh,
     dual: &'m DualGraph,
-    options: &StripOptions,
+    singles: &Patches<'m>,
     split: &[bool],
     first: &[ConnectionId],
     order: &[ConnectionId],
-) -> Result<(Layer<'m>, Layer<'m>), Diagnostic> {
-    let rules = patch_rules(mesh, options);
-    let mut a = Layer::new(singletons(mesh, dual, rules, options)?, dual);
-    let mut b = Layer::new(singletons(mesh, dual, rules, options)?, dual);
+) -> (Layer<'m>, Layer<'m>) {
+    let mut a = Layer::new(singles.clone(), dual);
+    let mut b = Layer::new(singles.clone(), dual);
     for &c in first.iter().chain(order) {
         if split[c.index()] {
             a.try_fold(c);
@@ -187,7 +191,7 @@ fn fold_layers<'m>(
     for c in refused {
         a.try_fold(c);
     }
-    Ok((a, b))
+    (a, b)
 }
 
 /// A split of the connections: `true` for A. A is a linear forest; B (the rest) is one too
