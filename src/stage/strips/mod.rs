@@ -389,14 +389,17 @@ pub mod invariants {
 
     /// Each strip's folds form a spanning tree of its faces.
     pub fn strips_are_trees(mesh: &Mesh, dual: &DualGraph, sets: &StripSets) -> bool {
-        sets.layers.iter().flatten().all(|s| {
+        // Strips of one layer share no faces, so one union-find per layer serves them all.
+        sets.layers.iter().all(|strips| {
             let mut dsu = Dsu::new(mesh.face_count());
-            let inside = |f: FaceId| s.faces.binary_search(&f).is_ok();
-            s.folds.len() + 1 == s.faces.len()
-                && s.folds.iter().all(|&c| {
-                    let [f, g] = dual.connection(c).faces;
-                    inside(f) && inside(g) && dsu.union(f.index(), g.index())
-                })
+            strips.iter().all(|s| {
+                let inside = |f: FaceId| s.faces.binary_search(&f).is_ok();
+                s.folds.len() + 1 == s.faces.len()
+                    && s.folds.iter().all(|&c| {
+                        let [f, g] = dual.connection(c).faces;
+                        inside(f) && inside(g) && dsu.union(f.index(), g.index())
+                    })
+            })
         })
     }
 
