@@ -168,6 +168,8 @@ pub struct ModelReport {
     pub unconnected: usize,
     /// Share of connections folded in at least one layer.
     pub coverage: Mm,
+    /// Share of strips that are chains (no branches).
+    pub chains: Mm,
     /// Strip selection algorithm.
     pub algorithm: &'static str,
 }

@@ -75,7 +75,7 @@ pub(super) fn run_pipeline(
     }
 }
 
-pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool) -> u8 {
+pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool, compare: bool) -> u8 {
     let started = Instant::now();
     let (project, build) = match run_pipeline(manifest_path, out, !quiet) {
         BuildOutcome::Built { project, build } => (project, build),
@@ -110,5 +110,38 @@ pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool) -> u8 {
             project.out_dir.display()
         );
     }
+    if compare {
+        print!("{}", comparison_table(&project, &build));
+    }
     super::EXIT_OK
+}
+
+/// The `--compare-algorithms` table; `*` marks the algorithm the build used.
+fn comparison_table(project: &Project, build: &Build) -> String {
+    let mut text = String::from(
+        "model            algorithm  strips A/B  coverage  unconnected  chains  longest A/B\n",
+    );
+    for (comparison, spec) in
+        pipeline::compare_algorithms(project, &build.models).iter().zip(&project.models)
+    {
+        for (algorithm, figures) in &comparison.figures {
+            let used = if *algorithm == spec.algorithm { "*" } else { " " };
+            let name = format!("{}{used}", algorithm.name());
+            let row = match figures {
+                Some(f) => format!(
+                    "{:>5} / {:<4} {:>7.1} % {:>12} {:>5.0} % {:>6} / {}",
+                    f.strips[0],
+                    f.strips[1],
+                    f.coverage * 100.0,
+                    f.unconnected,
+                    f.chains * 100.0,
+                    f.longest[0],
+                    f.longest[1]
+                ),
+                None => "  (failed)".to_string(),
+            };
+            text.push_str(&format!("{:<16} {:<10} {row}\n", comparison.model, name));
+        }
+    }
+    text
 }

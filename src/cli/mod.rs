@@ -41,6 +41,9 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Also select each model's strips with every algorithm and print their figures.
+        #[arg(long)]
+        compare_algorithms: bool,
     },
     /// Check the manifest and the meshes without writing anything.
     Check {
@@ -62,7 +65,9 @@ pub fn main() -> ExitCode {
         }
     };
     let code = match cli.command {
-        Command::Build { manifest, out, quiet } => build::run(&manifest, out.as_deref(), quiet),
+        Command::Build { manifest, out, quiet, compare_algorithms } => {
+            build::run(&manifest, out.as_deref(), quiet, compare_algorithms)
+        }
         Command::Check { manifest } => check::run(&manifest),
         Command::Schema => schema::run(),
     };

@@ -152,6 +152,9 @@ pub enum StripAlgorithm {
 }
 
 impl StripAlgorithm {
+    /// Every algorithm, in the order the manifest documents them.
+    pub const ALL: [StripAlgorithm; 2] = [StripAlgorithm::Paper, StripAlgorithm::Cover];
+
     /// The manifest's name for it.
     pub fn name(self) -> &'static str {
         match self {

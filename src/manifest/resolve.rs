@@ -594,9 +594,7 @@ impl Report<'_> {
 
     /// `algorithm = "..."`, in `[strips]` or a `[[model]]`.
     fn algorithm(&mut self, name: &Located<String>) -> Option<StripAlgorithm> {
-        let found = [StripAlgorithm::Paper, StripAlgorithm::Cover]
-            .into_iter()
-            .find(|a| a.name() == name.get().as_str());
+        let found = StripAlgorithm::ALL.into_iter().find(|a| a.name() == name.get().as_str());
         if found.is_none() {
             let known = ["paper", "cover"];
             let mut help = format!("the algorithms are {}", list(&known, "and"));

@@ -142,15 +142,7 @@ pub fn model_stages(
         }
         other => other.map(|choice| FaceId(choice.face)),
     };
-    let strip_options = StripOptions {
-        printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
-        printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
-        seed_face,
-        algorithm: match spec.algorithm {
-            StripAlgorithm::Paper => Algorithm::Paper,
-            StripAlgorithm::Cover => Algorithm::Cover,
-        },
-    };
+    let strip_options = strip_options(project, seed_face, spec.algorithm);
     let strips =
         strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
 
@@ -174,6 +166,54 @@ pub fn model_stages(
         ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels },
         warnings,
     ))
+}
+
+/// What strip selection reads from the project, for one model.
+fn strip_options(
+    project: &Project,
+    seed_face: Option<FaceId>,
+    algorithm: StripAlgorithm,
+) -> StripOptions {
+    StripOptions {
+        printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
+        printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
+        seed_face,
+        algorithm: match algorithm {
+            StripAlgorithm::Paper => Algorithm::Paper,
+            StripAlgorithm::Cover => Algorithm::Cover,
+        },
+    }
+}
+
+/// One model's strip figures under every algorithm (`twofold build --compare-algorithms`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Model name.
+    pub model: String,
+    /// Per algorithm, in [`StripAlgorithm::ALL`] order; `None` where selection failed.
+    pub figures: Vec<(StripAlgorithm, Option<strips::Figures>)>,
+}
+
+/// Selects each model's strips with every algorithm, for comparison. Pure: the built models
+/// carry their meshes and dual graphs.
+pub fn compare_algorithms(project: &Project, models: &[ModelBuild]) -> Vec<Comparison> {
+    models
+        .iter()
+        .zip(&project.models)
+        .map(|(m, spec)| {
+            let seed_face =
+                spec.seed_face.map(|c| FaceId(c.face)).filter(|f| f.index() < m.mesh.face_count());
+            let figures = StripAlgorithm::ALL
+                .iter()
+                .map(|&algorithm| {
+                    let options = strip_options(project, seed_face, algorithm);
+                    let sets = strips::select(&m.mesh, &m.dual, &options).ok();
+                    (algorithm, sets.map(|s| s.figures(&m.dual)))
+                })
+                .collect();
+            Comparison { model: m.name.clone(), figures }
+        })
+        .collect()
 }
 
 /// The stages over all models: nesting, the assembly plan, rendering, the layout check.
@@ -373,31 +413,24 @@ fn report(
             .iter()
             .zip(&project.models)
             .map(|(m, spec)| {
-                let connections = m.dual.connections.len();
-                let unconnected = m.strips.unconnected.len();
+                let figures = m.strips.figures(&m.dual);
                 let edge = m.mesh.average_edge_length();
-                let longest = |layer: Layer| {
-                    m.strips.layer(layer).iter().map(|s| s.faces.len()).max().unwrap_or(0)
-                };
                 ModelReport {
                     name: m.name.clone(),
                     faces: m.mesh.face_count(),
                     vertices: m.mesh.vertex_count(),
-                    connections,
+                    connections: m.dual.connections.len(),
                     average_edge_length: Mm(edge),
                     thickness_ratio: Mm(if edge > 0.0 {
                         project.paper.thickness / edge
                     } else {
                         0.0
                     }),
-                    strips: PerLayer { a: m.strips.layers[0].len(), b: m.strips.layers[1].len() },
-                    longest_strip: PerLayer { a: longest(Layer::A), b: longest(Layer::B) },
-                    unconnected,
-                    coverage: Mm(if connections == 0 {
-                        1.0
-                    } else {
-                        (connections - unconnected) as f64 / connections as f64
-                    }),
+                    strips: PerLayer { a: figures.strips[0], b: figures.strips[1] },
+                    longest_strip: PerLayer { a: figures.longest[0], b: figures.longest[1] },
+                    unconnected: figures.unconnected,
+                    coverage: Mm(figures.coverage),
+                    chains: Mm(figures.chains),
                     algorithm: spec.algorithm.name(),
                 }
             })

@@ -264,3 +264,24 @@ fn a_seed_face_past_the_mesh_names_its_manifest_line() {
     assert!(run.stderr.contains(&format!("twofold.toml:{line}")), "{}", run.stderr);
     assert!(run.stderr.contains("seed_face 99999"), "{}", run.stderr);
 }
+
+#[test]
+fn compare_algorithms_prints_both_and_marks_the_one_used() {
+    let project = copy_example("hypar-110");
+    let run =
+        twofold(project.path(), &["build", "twofold.toml", "--quiet", "--compare-algorithms"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let rows: Vec<&str> = run.stdout.lines().filter(|l| l.starts_with("hypar")).collect();
+    assert_eq!(rows.len(), 2, "{}", run.stdout);
+    assert!(rows[0].contains("paper*"), "{}", run.stdout);
+    assert!(
+        rows[1].contains("cover ") && rows[1].contains("100 %"),
+        "cover makes chains only: {}",
+        run.stdout
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
+            .unwrap();
+    let chains = report["models"][0]["chains"].as_f64().unwrap();
+    assert!(chains > 0.0 && chains < 1.0, "the paper's strips include trees: {chains}");
+}

@@ -370,6 +370,42 @@ impl Dsu {
     }
 }
 
+/// The figures a user compares strip sets by.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Figures {
+    /// Share of connections folded in at least one layer.
+    pub coverage: f64,
+    /// Connections folded in neither layer.
+    pub unconnected: usize,
+    /// Strips per layer.
+    pub strips: [usize; 2],
+    /// Share of strips (both layers) that are chains.
+    pub chains: f64,
+    /// Faces in the longest strip per layer.
+    pub longest: [usize; 2],
+}
+
+impl StripSets {
+    /// This selection's figures.
+    pub fn figures(&self, dual: &DualGraph) -> Figures {
+        let connections = dual.connections.len();
+        let all: Vec<&Strip> = self.layers.iter().flatten().collect();
+        let chains = all.iter().filter(|s| invariants::is_chain(dual, s)).count();
+        let longest = |l: usize| self.layers[l].iter().map(|s| s.faces.len()).max().unwrap_or(0);
+        Figures {
+            coverage: if connections == 0 {
+                1.0
+            } else {
+                (connections - self.unconnected.len()) as f64 / connections as f64
+            },
+            unconnected: self.unconnected.len(),
+            strips: [self.layers[0].len(), self.layers[1].len()],
+            chains: if all.is_empty() { 1.0 } else { chains as f64 / all.len() as f64 },
+            longest: [longest(0), longest(1)],
+        }
+    }
+}
+
 /// The strip sets' invariants, as named predicates (also used by the tests).
 pub mod invariants {
     use super::*;
