@@ -155,9 +155,9 @@ pub fn model_stages(
     warnings
         .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
     let labels = Layer::BOTH.map(|layer| {
-        (1..=strips.layer(layer).len())
+        (0..strips.layer(layer).len())
             .map(|k| {
-                let id = format!("{}{k}", layer.letter());
+                let id = layer.strip_id(k);
                 if several { format!("{} {id}", spec.name) } else { id }
             })
             .collect()
@@ -285,17 +285,10 @@ pub fn finish(
             .sheets
             .par_iter()
             .map(|sheet| {
-                let stem = sheet.file_stem();
                 let drawing = render::sheet(sheet, &project.cutter, &project.tags);
                 [
-                    OutputFile {
-                        path: PathBuf::from(format!("sheets/{stem}.svg")),
-                        bytes: drawing.svg.into_bytes(),
-                    },
-                    OutputFile {
-                        path: PathBuf::from(format!("sheets/{stem}.pdf")),
-                        bytes: drawing.pdf,
-                    },
+                    OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
+                    OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
                 ]
             })
             .collect()
@@ -329,7 +322,7 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
             .iter()
             .enumerate()
             .map(|(k, s)| LayoutStrip {
-                id: format!("{}{}", layer.letter(), k + 1),
+                id: layer.strip_id(k),
                 faces: s.faces.iter().map(|f| f.0).collect(),
                 folds: s.folds.iter().map(|&c| m.dual.connection(c).faces.map(|f| f.0)).collect(),
             })
@@ -364,14 +357,14 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
                 width: Mm(sheet.width),
                 height: Mm(sheet.height),
                 margin: Mm(sheet.margin),
-                svg: format!("sheets/{}.svg", sheet.file_stem()),
-                pdf: format!("sheets/{}.pdf", sheet.file_stem()),
+                svg: sheet.svg_path(),
+                pdf: sheet.pdf_path(),
                 pieces: sheet
                     .pieces
                     .iter()
                     .map(|p| LayoutPiece {
                         model: models[p.model].name.clone(),
-                        strip: format!("{}{}", sheet.layer.letter(), p.strip + 1),
+                        strip: sheet.layer.strip_id(p.strip),
                         placed: p
                             .faces
                             .iter()

@@ -32,6 +32,11 @@ impl Layer {
         }
     }
 
+    /// The id of this layer's strip at index `k`: `A1` for the first strip of layer A.
+    pub fn strip_id(self, k: usize) -> String {
+        format!("{}{}", self.letter(), k + 1)
+    }
+
     /// 0 for A, 1 for B (index into per-layer pairs).
     pub fn index(self) -> usize {
         self as usize

@@ -51,6 +51,16 @@ impl Sheet {
     pub fn file_stem(&self) -> String {
         format!("S{}-{}", self.number, self.layer.letter())
     }
+
+    /// Its SVG file, relative to the output directory: `sheets/S3-A.svg`.
+    pub fn svg_path(&self) -> String {
+        format!("sheets/{}.svg", self.file_stem())
+    }
+
+    /// Its PDF file, relative to the output directory: `sheets/S3-A.pdf`.
+    pub fn pdf_path(&self) -> String {
+        format!("sheets/{}.pdf", self.file_stem())
+    }
 }
 
 /// All sheets of a build.

@@ -114,15 +114,12 @@ pub fn unfold(
                 fold_neighbours[g.index()].retain(|x| x != c);
             }
             warnings.push(Diagnostic::warning(format!(
-                "strip {}{} overlapped itself after thickness compensation and was cut in {} \
-                 (new strips {}{} to {}{})",
-                layer.letter(),
-                k + 1,
+                "strip {} overlapped itself after thickness compensation and was cut in {} \
+                 (new strips {} to {})",
+                layer.strip_id(k),
                 parts.len(),
-                layer.letter(),
-                strips.len() + 1,
-                layer.letter(),
-                strips.len() + parts.len() - 1,
+                layer.strip_id(strips.len()),
+                layer.strip_id(strips.len() + parts.len() - 2),
             )));
             let mut parts = parts.into_iter();
             strips[k] = parts.next().expect("a split keeps the root's part");
