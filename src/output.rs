@@ -170,8 +170,46 @@ pub struct ModelReport {
     pub coverage: Mm,
     /// Share of strips that are chains (no branches).
     pub chains: Mm,
-    /// Strip selection algorithm.
+    /// The strip selection algorithm that made the strips.
     pub algorithm: &'static str,
+    /// Every algorithm the selection tried (`auto` tries several), with its figures before
+    /// the unfold stage's cuts; the one used is among them.
+    pub algorithms_tried: Vec<TrialReport>,
+    /// The fewest connections any two layers of strips can leave unfolded on this mesh, by
+    /// counting (each layer folds at most faces − parts connections): a selection with this
+    /// many unconnected is optimal. 0 on triangle meshes, 2 on a cube of six quads.
+    pub unconnected_lower_bound: usize,
+}
+
+/// One strip selection algorithm tried, and what it gave.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TrialReport {
+    /// The algorithm.
+    pub algorithm: &'static str,
+    /// Strips per layer.
+    pub strips: PerLayer<usize>,
+    /// Faces in the longest strip per layer.
+    pub longest_strip: PerLayer<usize>,
+    /// Connections folded in neither layer.
+    pub unconnected: usize,
+    /// Share of connections folded in at least one layer.
+    pub coverage: Mm,
+    /// Share of strips that are chains.
+    pub chains: Mm,
+}
+
+impl TrialReport {
+    /// The report of one trial's figures.
+    pub fn new(algorithm: &'static str, figures: &crate::stage::strips::Figures) -> Self {
+        TrialReport {
+            algorithm,
+            strips: PerLayer { a: figures.strips[0], b: figures.strips[1] },
+            longest_strip: PerLayer { a: figures.longest[0], b: figures.longest[1] },
+            unconnected: figures.unconnected,
+            coverage: Mm(figures.coverage),
+            chains: Mm(figures.chains),
+        }
+    }
 }
 
 /// A value per layer.

@@ -121,11 +121,9 @@ fn comparison_table(project: &Project, build: &Build) -> String {
     let mut text = String::from(
         "model            algorithm  strips A/B  coverage  unconnected  chains  longest A/B\n",
     );
-    for (comparison, spec) in
-        pipeline::compare_algorithms(project, &build.models).iter().zip(&project.models)
-    {
+    for comparison in pipeline::compare_algorithms(project, &build.models) {
         for (algorithm, figures) in &comparison.figures {
-            let used = if *algorithm == spec.algorithm { "*" } else { " " };
+            let used = if *algorithm == comparison.used { "*" } else { " " };
             let name = format!("{}{used}", algorithm.name());
             let row = match figures {
                 Some(f) => format!(
@@ -138,7 +136,7 @@ fn comparison_table(project: &Project, build: &Build) -> String {
                     f.longest[0],
                     f.longest[1]
                 ),
-                None => "  (failed)".to_string(),
+                None => "    -   (not a grid)".to_string(),
             };
             text.push_str(&format!("{:<16} {:<10} {row}\n", comparison.model, name));
         }

@@ -9,6 +9,9 @@ use std::path::PathBuf;
 
 pub use resolve::{load_manifest, resolve};
 
+pub use crate::stage::assembly::Order as AssemblyOrder;
+pub use crate::stage::strips::{Algorithm as StripAlgorithm, Direction, Shape as StripShape};
+
 /// The manifest's file name, looked for when a command is given a folder or nothing.
 pub const FILE_NAME: &str = "twofold.toml";
 
@@ -28,6 +31,8 @@ pub struct Project {
     pub cutter: CutterProfile,
     /// `[tags]`.
     pub tags: Tags,
+    /// `[assembly] order`.
+    pub assembly: AssemblyOrder,
     /// `[[model]]` entries in manifest order; names are unique.
     pub models: Vec<ModelSpec>,
 }
@@ -129,7 +134,28 @@ pub struct ModelSpec {
     /// Face whose vertices seed the orange peel on closed parts (default: each part's first face).
     pub seed_face: Option<FaceChoice>,
     /// How its faces are grouped into strips.
+    pub strips: StripChoice,
+}
+
+/// `[strips]` for one model (its own keys over the project's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StripChoice {
+    /// `algorithm`.
     pub algorithm: StripAlgorithm,
+    /// `shape`.
+    pub shape: StripShape,
+    /// `direction`.
+    pub direction: Direction,
+}
+
+impl Default for StripChoice {
+    fn default() -> Self {
+        StripChoice {
+            algorithm: StripAlgorithm::Auto,
+            shape: StripShape::Chain,
+            direction: Direction::U,
+        }
+    }
 }
 
 /// A face the manifest names, and where: the mesh is only read later, so an index past its
@@ -140,26 +166,4 @@ pub struct FaceChoice {
     pub face: u32,
     /// Where the manifest says so.
     pub location: crate::diagnostic::Location,
-}
-
-/// `[strips] algorithm`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum StripAlgorithm {
-    /// The paper's algorithm for arbitrary topology (3.2.2).
-    Paper,
-    /// Two layers of chains covering every connection.
-    Cover,
-}
-
-impl StripAlgorithm {
-    /// Every algorithm, in the order the manifest documents them.
-    pub const ALL: [StripAlgorithm; 2] = [StripAlgorithm::Paper, StripAlgorithm::Cover];
-
-    /// The manifest's name for it.
-    pub fn name(self) -> &'static str {
-        match self {
-            StripAlgorithm::Paper => "paper",
-            StripAlgorithm::Cover => "cover",
-        }
-    }
 }

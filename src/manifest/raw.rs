@@ -16,7 +16,8 @@ use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde_json::Value;
 
 /// The top-level keys of a manifest, in schema order (resolution checks them one by one).
-pub const TOP_LEVEL_KEYS: [&str; 6] = ["project", "paper", "cutter", "tags", "strips", "model"];
+pub const TOP_LEVEL_KEYS: [&str; 7] =
+    ["project", "paper", "cutter", "tags", "strips", "assembly", "model"];
 
 /// A `twofold.toml` manifest: one paper model project.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
@@ -31,8 +32,10 @@ pub struct Manifest {
     pub cutter: Option<Cutter>,
     /// Identification tags on the strips. Optional; defaults to engraved tags of 4 mm.
     pub tags: Option<Tags>,
-    /// How faces are grouped into strips. Optional; defaults to `algorithm = "paper"`.
+    /// How faces are grouped into strips. Optional; defaults to `algorithm = "auto"`.
     pub strips: Option<Strips>,
+    /// The order of assembly on the assembly sheet. Optional; defaults to `order = "zigzag"`.
+    pub assembly: Option<Assembly>,
     /// The 3D models to unfold, one `[[model]]` table each. At least one is required.
     #[serde(rename = "model")]
     #[schemars(extend("minItems" = 1))]
@@ -105,16 +108,37 @@ pub struct Tags {
 }
 
 /// `[strips]`: how the faces are grouped into strips, for every model (a `[[model]]` may
-/// choose its own `algorithm`).
+/// choose its own `algorithm`, `shape` and `direction`).
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Strips {
-    /// `"paper"`: the Double Shell paper's algorithm (rings of faces around the boundary for
-    /// layer A, the rest for layer B; strips may branch). `"cover"`: both layers made of chains
-    /// (strips without branches, the easiest to fold) that together fold every connection
-    /// wherever the mesh allows. Default: `"paper"`.
-    #[schemars(extend("enum" = ["paper", "cover"], "default" = "paper"))]
+    /// `"auto"`: `"regular"` when the mesh is a grid, else `"cover"`, keeping the better result.
+    /// `"regular"`: straight zigzag rows of a grid mesh, crossed by the other layer's rows.
+    /// `"cover"`: two layers of chains for any mesh that together fold every connection
+    /// wherever the mesh allows. `"paper"`: the Double Shell paper's algorithm (rings of faces
+    /// around the boundary for layer A, the rest for layer B; strips branch). Default: `"auto"`.
+    #[schemars(extend("enum" = ["auto", "paper", "regular", "cover"], "default" = "auto"))]
     pub algorithm: Option<Located<String>>,
+    /// `"chain"`: strips without branches, the easiest to fold and align. `"tree"`: strips may
+    /// branch, which gives fewer strips. Default: `"chain"`.
+    #[schemars(extend("enum" = ["chain", "tree"], "default" = "chain"))]
+    pub shape: Option<Located<String>>,
+    /// Which grid direction layer A's strips follow (`"regular"` and `"auto"` on grids):
+    /// `"u"`, the direction with the fewest strips, or `"v"`, the other one. Default: `"u"`.
+    #[schemars(extend("enum" = ["u", "v"], "default" = "u"))]
+    pub direction: Option<Located<String>>,
+}
+
+/// `[assembly]`: how the assembly sheet orders the strips.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Assembly {
+    /// `"zigzag"`: one strip at a time from one edge of the model, alternating layers, each
+    /// glued onto strips already placed. `"pairs"`: first glue each layer-A strip to its
+    /// layer-B partner, then assemble the pairs (keeps the layers from shifting).
+    /// Default: `"zigzag"`.
+    #[schemars(extend("enum" = ["zigzag", "pairs"], "default" = "zigzag"))]
+    pub order: Option<Located<String>>,
 }
 
 /// `[[model]]`: one 3D model to unfold.
@@ -139,10 +163,17 @@ pub struct Model {
     /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
     /// Default: each closed part's first face.
     pub seed_face: Option<Located<u32>>,
-    /// The strip algorithm for this model: `"paper"` or `"cover"` (see `[strips]`).
-    /// Default: the `[strips]` algorithm.
-    #[schemars(extend("enum" = ["paper", "cover"]))]
+    /// The strip algorithm for this model (see `[strips]`). Default: the `[strips]` one.
+    #[schemars(extend("enum" = ["auto", "paper", "regular", "cover"]))]
     pub algorithm: Option<Located<String>>,
+    /// The strip shape for this model: `"chain"` or `"tree"` (see `[strips]`).
+    /// Default: the `[strips]` one.
+    #[schemars(extend("enum" = ["chain", "tree"]))]
+    pub shape: Option<Located<String>>,
+    /// The grid direction of layer A for this model: `"u"` or `"v"` (see `[strips]`).
+    /// Default: the `[strips]` one.
+    #[schemars(extend("enum" = ["u", "v"]))]
+    pub direction: Option<Located<String>>,
 }
 
 /// The JSON schema of [`Manifest`] (what `schemas/twofold.schema.json` holds).

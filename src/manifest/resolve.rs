@@ -19,8 +19,8 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    CutterProfile, FaceChoice, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm,
-    Stroke, TagStyle, Tags,
+    AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, Paper, Project,
+    SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -104,27 +104,36 @@ pub fn resolve(
     let paper = report.paper(&raw.paper);
     let cutter = report.cutter(raw.cutter.as_ref());
     let tags = report.tags(raw.tags.as_ref());
-    let algorithm = raw.strips.as_ref().and_then(|s| s.algorithm.as_ref());
-    let algorithm = match algorithm {
-        Some(name) => report.algorithm(name),
-        None => Some(StripAlgorithm::Paper),
-    };
-    let models = algorithm.and_then(|algorithm| report.models(&raw.models, &dir, algorithm));
-
-    match (name, out, paper, cutter, tags, models) {
-        (Some(name), Some(out_dir), Some(paper), Some(cutter), Some(tags), Some(models))
-            if report.diagnostics.is_empty() =>
-        {
-            Ok(Project {
-                manifest_path: path.to_owned(),
-                name: name.to_owned(),
-                out_dir,
-                paper,
-                cutter,
-                tags,
-                models,
-            })
+    let strips = raw.strips.as_ref().map_or(Some(StripChoice::default()), |s| {
+        report.strip_choice(StripChoice::default(), &s.algorithm, &s.shape, &s.direction)
+    });
+    let assembly = match raw.assembly.as_ref().and_then(|a| a.order.as_ref()) {
+        Some(order) => {
+            report.choice(order, "assembly order", &AssemblyOrder::ALL, AssemblyOrder::name)
         }
+        None => Some(AssemblyOrder::Zigzag),
+    };
+    let models = strips.and_then(|strips| report.models(&raw.models, &dir, strips));
+
+    match (name, out, paper, cutter, tags, assembly, models) {
+        (
+            Some(name),
+            Some(out_dir),
+            Some(paper),
+            Some(cutter),
+            Some(tags),
+            Some(assembly),
+            Some(models),
+        ) if report.diagnostics.is_empty() => Ok(Project {
+            manifest_path: path.to_owned(),
+            name: name.to_owned(),
+            out_dir,
+            paper,
+            cutter,
+            tags,
+            assembly,
+            models,
+        }),
         _ => Err(report.finish()),
     }
 }
@@ -260,6 +269,7 @@ impl Report<'_> {
                 "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
                 "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
                 "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
+                "assembly" => self.check_table::<raw::Assembly>(value, "[assembly]"),
                 "model" => match value.get_ref() {
                     DeValue::Array(models) => {
                         for model in models.iter() {
@@ -507,7 +517,7 @@ impl Report<'_> {
         &mut self,
         raw: &[raw::Model],
         dir: &Path,
-        algorithm: StripAlgorithm,
+        strips: StripChoice,
     ) -> Option<Vec<ModelSpec>> {
         if raw.is_empty() {
             self.error(
@@ -521,7 +531,7 @@ impl Report<'_> {
         let mut models = Vec::with_capacity(raw.len());
         let mut all_valid = true;
         for model in raw {
-            let spec = self.model(model, dir, algorithm);
+            let spec = self.model(model, dir, strips);
             if let Some(spec) = &spec {
                 let span = model.name.as_ref().map_or(model.mesh.span(), Located::span);
                 if let Some(first) = first_by_name.get(&spec.name) {
@@ -547,12 +557,7 @@ impl Report<'_> {
     }
 
     /// One `[[model]]`.
-    fn model(
-        &mut self,
-        raw: &raw::Model,
-        dir: &Path,
-        algorithm: StripAlgorithm,
-    ) -> Option<ModelSpec> {
+    fn model(&mut self, raw: &raw::Model, dir: &Path, strips: StripChoice) -> Option<ModelSpec> {
         let mesh = self.non_empty(&raw.mesh, "[[model]] mesh").map(|mesh| dir.join(mesh));
         let name = match &raw.name {
             Some(name) => self.non_empty(name, "[[model]] name").map(str::to_owned),
@@ -573,10 +578,7 @@ impl Report<'_> {
             Some(format) => self.format_named(format),
             None => mesh.as_ref().and_then(|mesh| self.format_of(mesh, raw.mesh.span())),
         };
-        let algorithm = match &raw.algorithm {
-            Some(name) => self.algorithm(name),
-            None => Some(algorithm),
-        };
+        let strips = self.strip_choice(strips, &raw.algorithm, &raw.shape, &raw.direction);
         let mesh = mesh?;
         Some(ModelSpec {
             name: name?,
@@ -588,24 +590,51 @@ impl Report<'_> {
                 face: *f.get(),
                 location: location_of(&self.source, f.span().start),
             }),
-            algorithm: algorithm?,
+            strips: strips?,
         })
     }
 
-    /// `algorithm = "..."`, in `[strips]` or a `[[model]]`.
-    fn algorithm(&mut self, name: &Located<String>) -> Option<StripAlgorithm> {
-        let found = StripAlgorithm::ALL.into_iter().find(|a| a.name() == name.get().as_str());
+    /// `algorithm`, `shape` and `direction`, in `[strips]` or a `[[model]]`, over `inherited`.
+    fn strip_choice(
+        &mut self,
+        inherited: StripChoice,
+        algorithm: &Option<Located<String>>,
+        shape: &Option<Located<String>>,
+        direction: &Option<Located<String>>,
+    ) -> Option<StripChoice> {
+        let algorithm = match algorithm {
+            Some(name) => {
+                self.choice(name, "strip algorithm", &StripAlgorithm::ALL, StripAlgorithm::name)
+            }
+            None => Some(inherited.algorithm),
+        };
+        let shape = match shape {
+            Some(name) => self.choice(name, "strip shape", &StripShape::ALL, StripShape::name),
+            None => Some(inherited.shape),
+        };
+        let direction = match direction {
+            Some(name) => self.choice(name, "grid direction", &Direction::ALL, Direction::name),
+            None => Some(inherited.direction),
+        };
+        Some(StripChoice { algorithm: algorithm?, shape: shape?, direction: direction? })
+    }
+
+    /// One of a fixed set of names (`what` for the message), or the error listing them.
+    fn choice<T: Copy>(
+        &mut self,
+        value: &Located<String>,
+        what: &str,
+        all: &[T],
+        name: fn(T) -> &'static str,
+    ) -> Option<T> {
+        let found = all.iter().copied().find(|&t| name(t) == value.get().as_str());
         if found.is_none() {
-            let known = ["paper", "cover"];
-            let mut help = format!("the algorithms are {}", list(&known, "and"));
-            if let Some(close) = closest(name.get(), &known) {
+            let known: Vec<&str> = all.iter().map(|&t| name(t)).collect();
+            let mut help = format!("the choices are {}", list(&known, "and"));
+            if let Some(close) = closest(value.get(), &known) {
                 help = format!("did you mean `{close}`? {help}");
             }
-            self.error(
-                name.span(),
-                format!("unknown strip algorithm `{}`", name.get()),
-                Some(help),
-            );
+            self.error(value.span(), format!("unknown {what} `{}`", value.get()), Some(help));
         }
         found
     }
@@ -863,22 +892,45 @@ mesh = "m.obj"
                         column: 13,
                     },
                 }),
-                algorithm: StripAlgorithm::Paper,
+                strips: StripChoice::default(),
             }]
         );
     }
 
     #[test]
     fn strip_algorithm_defaults_and_per_model_choice() {
-        assert_eq!(ok(MINIMAL).models[0].algorithm, StripAlgorithm::Paper);
-        let text = MINIMAL.replace("[[model]]", "[strips]\nalgorithm = \"cover\"\n[[model]]");
-        assert_eq!(ok(&text).models[0].algorithm, StripAlgorithm::Cover);
-        let text = format!("{MINIMAL}algorithm = \"paper\"\n");
-        let text = text.replace("[[model]]", "[strips]\nalgorithm = \"cover\"\n[[model]]");
+        let project = ok(MINIMAL);
+        assert_eq!(project.models[0].strips, StripChoice::default());
+        assert_eq!(project.models[0].strips.algorithm, StripAlgorithm::Auto);
+        assert_eq!(project.assembly, AssemblyOrder::Zigzag);
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[strips]\nalgorithm = \"cover\"\nshape = \"tree\"\ndirection = \"v\"\n\
+             [assembly]\norder = \"pairs\"\n[[model]]",
+        );
+        let project = ok(&text);
         assert_eq!(
-            ok(&text).models[0].algorithm,
-            StripAlgorithm::Paper,
-            "the model's own choice wins"
+            project.models[0].strips,
+            StripChoice {
+                algorithm: StripAlgorithm::Cover,
+                shape: StripShape::Tree,
+                direction: Direction::V
+            }
+        );
+        assert_eq!(project.assembly, AssemblyOrder::Pairs);
+        let text = format!("{MINIMAL}algorithm = \"paper\"\nshape = \"chain\"\n");
+        let text = text.replace(
+            "[[model]]",
+            "[strips]\nalgorithm = \"cover\"\nshape = \"tree\"\ndirection = \"v\"\n[[model]]",
+        );
+        assert_eq!(
+            ok(&text).models[0].strips,
+            StripChoice {
+                algorithm: StripAlgorithm::Paper,
+                shape: StripShape::Chain,
+                direction: Direction::V
+            },
+            "the model's own keys win, the rest is inherited"
         );
     }
 
@@ -889,6 +941,20 @@ mesh = "m.obj"
         assert_eq!(problems.len(), 1);
         assert!(problems[0].message.contains("cuver"), "{}", problems[0].message);
         assert!(problems[0].help.as_deref().unwrap_or("").contains("`cover`"));
+    }
+
+    #[test]
+    fn unknown_shape_direction_and_order_are_all_reported() {
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[strips]\nshape = \"tee\"\ndirection = \"w\"\n[assembly]\norder = \"pair\"\n[[model]]",
+        );
+        let problems = check(&text).expect_err("three unknown names");
+        assert_eq!(problems.len(), 3, "{problems:#?}");
+        assert!(problems.iter().any(|p| p.message.contains("strip shape `tee`")));
+        assert!(problems.iter().any(|p| p.message.contains("grid direction `w`")));
+        let order = problems.iter().find(|p| p.message.contains("assembly order `pair`"));
+        assert!(order.and_then(|p| p.help.as_deref()).unwrap_or("").contains("`pairs`"));
     }
 
     #[test]

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{ModelSpec, Project, StripAlgorithm};
+use crate::manifest::{ModelSpec, Project, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -18,7 +18,7 @@ use crate::stage::dual::{self, DualGraph};
 use crate::stage::load::{self, LoadOptions};
 use crate::stage::nest::{self, NestItem, NestOptions, Nesting};
 use crate::stage::offset::{self, OffsetMeshes, OffsetOptions};
-use crate::stage::strips::{self, Algorithm, StripOptions, StripSets};
+use crate::stage::strips::{self, StripOptions, StripSets};
 use crate::stage::unfold::{self, Nets};
 use crate::stage::{Layer, render};
 pub use files::Files;
@@ -142,7 +142,7 @@ pub fn model_stages(
         }
         other => other.map(|choice| FaceId(choice.face)),
     };
-    let strip_options = strip_options(project, seed_face, spec.algorithm);
+    let strip_options = strip_options(project, seed_face, spec.strips);
     let strips =
         strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
 
@@ -172,16 +172,15 @@ pub fn model_stages(
 fn strip_options(
     project: &Project,
     seed_face: Option<FaceId>,
-    algorithm: StripAlgorithm,
+    choice: StripChoice,
 ) -> StripOptions {
     StripOptions {
         printable_width: project.paper.sheet.width - 2.0 * project.paper.margin,
         printable_height: project.paper.sheet.height - 2.0 * project.paper.margin,
         seed_face,
-        algorithm: match algorithm {
-            StripAlgorithm::Paper => Algorithm::Paper,
-            StripAlgorithm::Cover => Algorithm::Cover,
-        },
+        algorithm: choice.algorithm,
+        shape: choice.shape,
+        direction: choice.direction,
     }
 }
 
@@ -190,7 +189,10 @@ fn strip_options(
 pub struct Comparison {
     /// Model name.
     pub model: String,
-    /// Per algorithm, in [`StripAlgorithm::ALL`] order; `None` where selection failed.
+    /// The algorithm its build used.
+    pub used: StripAlgorithm,
+    /// Per algorithm, in [`StripAlgorithm::CONCRETE`] order; `None` where it does not apply
+    /// (`regular` on a mesh that is not a grid) or selection failed.
     pub figures: Vec<(StripAlgorithm, Option<strips::Figures>)>,
 }
 
@@ -203,15 +205,17 @@ pub fn compare_algorithms(project: &Project, models: &[ModelBuild]) -> Vec<Compa
         .map(|(m, spec)| {
             let seed_face =
                 spec.seed_face.map(|c| FaceId(c.face)).filter(|f| f.index() < m.mesh.face_count());
-            let figures = StripAlgorithm::ALL
+            let figures = StripAlgorithm::CONCRETE
                 .iter()
                 .map(|&algorithm| {
-                    let options = strip_options(project, seed_face, algorithm);
+                    let choice = StripChoice { algorithm, ..spec.strips };
+                    let options = strip_options(project, seed_face, choice);
                     let sets = strips::select(&m.mesh, &m.dual, &options).ok();
+                    let sets = sets.filter(|s| s.algorithm == algorithm);
                     (algorithm, sets.map(|s| s.figures(&m.dual)))
                 })
                 .collect();
-            Comparison { model: m.name.clone(), figures }
+            Comparison { model: m.name.clone(), used: m.strips.algorithm, figures }
         })
         .collect()
 }
@@ -261,7 +265,7 @@ pub fn finish(
             labels: [&m.labels[0], &m.labels[1]],
         })
         .collect();
-    let plan = assembly::plan(&project.name, &inputs);
+    let plan = assembly::plan(&project.name, &inputs, project.assembly);
     let layout = layout(&models, &nesting);
     // Check the file as written, not the values before they were rounded and serialised.
     let layout_text = output::to_json(&layout, false);
@@ -387,7 +391,7 @@ fn report(
     nesting: &Nesting,
     warnings: &[Diagnostic],
 ) -> Report {
-    use output::{BuildReport, ModelReport, PerLayer};
+    use output::{BuildReport, ModelReport, PerLayer, TrialReport};
     let length = |segments: &mut dyn Iterator<Item = &[crate::geom::DVec2; 2]>| -> f64 {
         segments.map(|s| s[0].distance(s[1])).sum()
     };
@@ -404,8 +408,7 @@ fn report(
         project: project.name.clone(),
         models: models
             .iter()
-            .zip(&project.models)
-            .map(|(m, spec)| {
+            .map(|m| {
                 let figures = m.strips.figures(&m.dual);
                 let edge = m.mesh.average_edge_length();
                 ModelReport {
@@ -424,7 +427,14 @@ fn report(
                     unconnected: figures.unconnected,
                     coverage: Mm(figures.coverage),
                     chains: Mm(figures.chains),
-                    algorithm: spec.algorithm.name(),
+                    algorithm: m.strips.algorithm.name(),
+                    algorithms_tried: m
+                        .strips
+                        .trials
+                        .iter()
+                        .map(|t| TrialReport::new(t.algorithm.name(), &t.figures))
+                        .collect(),
+                    unconnected_lower_bound: strips::unconnected_lower_bound(&m.dual),
                 }
             })
             .collect(),

@@ -41,11 +41,35 @@ pub struct ModelAssembly {
     pub unconnected: Vec<[DVec2; 2]>,
 }
 
+/// The order of assembly (`[assembly] order`, paper 3.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order {
+    /// One strip at a time from one edge of the model, each glued onto strips already placed.
+    Zigzag,
+    /// First each layer-A strip glued to its layer-B partner, then the pairs assembled.
+    Pairs,
+}
+
+impl Order {
+    /// Both orders, in the order the manifest documents them.
+    pub const ALL: [Order; 2] = [Order::Zigzag, Order::Pairs];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Order::Zigzag => "zigzag",
+            Order::Pairs => "pairs",
+        }
+    }
+}
+
 /// Assembly instructions for the whole build.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AssemblyPlan {
     /// Project name.
     pub project: String,
+    /// The order the steps follow.
+    pub order: Order,
     /// Per model, in manifest order.
     pub models: Vec<ModelAssembly>,
 }
@@ -81,8 +105,12 @@ pub struct ModelInput<'a> {
 /// furthest along the model's longest axis, negative end) and keep adding the strip that shares
 /// the most faces with the strips of the other layer already placed, so every strip is glued onto
 /// ones already there and the work progresses across the surface, alternating layers.
-pub fn plan(project: &str, models: &[ModelInput<'_>]) -> AssemblyPlan {
-    AssemblyPlan { project: project.to_string(), models: models.iter().map(plan_model).collect() }
+pub fn plan(project: &str, models: &[ModelInput<'_>], order: Order) -> AssemblyPlan {
+    AssemblyPlan {
+        project: project.to_string(),
+        order,
+        models: models.iter().map(plan_model).collect(),
+    }
 }
 
 fn plan_model(input: &ModelInput<'_>) -> ModelAssembly {

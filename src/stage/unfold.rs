@@ -145,7 +145,13 @@ pub fn unfold(
             unconnected.len() - strips.unconnected.len()
         )));
     }
-    let strips = StripSets { layers: final_strips, unconnected, warnings: strip_warnings };
+    let strips = StripSets {
+        layers: final_strips,
+        unconnected,
+        warnings: strip_warnings,
+        algorithm: strips.algorithm,
+        trials: strips.trials.clone(),
+    };
     debug_assert!(crate::stage::strips::invariants::hold(mesh, dual, &strips));
     Unfolded { strips, nets: Nets { layers }, warnings }
 }

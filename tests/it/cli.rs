@@ -268,14 +268,18 @@ fn a_seed_face_past_the_mesh_names_its_manifest_line() {
 #[test]
 fn compare_algorithms_prints_both_and_marks_the_one_used() {
     let project = copy_example("hypar-110");
+    let path = project.path().join("twofold.toml");
+    let text = std::fs::read_to_string(&path).unwrap() + "\n[strips]\nalgorithm = \"paper\"\n";
+    std::fs::write(&path, text).unwrap();
     let run =
         twofold(project.path(), &["build", "twofold.toml", "--quiet", "--compare-algorithms"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let rows: Vec<&str> = run.stdout.lines().filter(|l| l.starts_with("hypar")).collect();
-    assert_eq!(rows.len(), 2, "{}", run.stdout);
+    assert_eq!(rows.len(), 3, "{}", run.stdout);
     assert!(rows[0].contains("paper*"), "{}", run.stdout);
+    assert!(rows[1].contains("regular ") && rows[1].contains("100 %"), "{}", run.stdout);
     assert!(
-        rows[1].contains("cover ") && rows[1].contains("100 %"),
+        rows[2].contains("cover ") && rows[2].contains("100 %"),
         "cover makes chains only: {}",
         run.stdout
     );

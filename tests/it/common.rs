@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripAlgorithm, Stroke,
-    TagStyle, Tags,
+    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, Paper, Project, SheetSize, StripChoice,
+    Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -30,6 +30,7 @@ pub fn project(width: f64, height: f64) -> Project {
             fold_dash: None,
         },
         tags: Tags { style: TagStyle::Engrave, size: 4.0 },
+        assembly: AssemblyOrder::Zigzag,
         models: Vec::new(),
     }
 }
@@ -45,7 +46,7 @@ pub fn build_shapes(mut project: Project, shapes: &[(&str, Shape)]) -> Build {
             format: MeshFormat::Obj,
             scale: 1.0,
             seed_face: None,
-            algorithm: StripAlgorithm::Paper,
+            strips: StripChoice::default(),
         })
         .collect();
     let quiet = |_: &str| {};

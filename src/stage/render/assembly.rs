@@ -376,6 +376,7 @@ mod tests {
         let b = view([v(40.0, 0.0), v(0.0, 30.0)], &[("B1", v(12.0, 8.0)), ("B2", v(28.0, 22.0))]);
         AssemblyPlan {
             project: "demo".to_owned(),
+            order: crate::stage::assembly::Order::Zigzag,
             models: vec![ModelAssembly {
                 name: "cube".to_owned(),
                 steps,

@@ -27,7 +27,7 @@ use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::patch::Patches;
-use super::{StripOptions, StripSets, face_rings, finish, patch_rules, singletons};
+use super::{Algorithm, StripOptions, StripSets, face_rings, finish, patch_rules, singletons};
 
 /// Moves the topological repair may make per violating face before it gives up (the face's
 /// connections then reach the geometry step as they are, and the checks there decide).
@@ -158,7 +158,7 @@ fn cover_with<'m>(
         }
     }
 
-    let sets = finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded]);
+    let sets = finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded], Algorithm::Cover);
     debug_assert!(super::invariants::strips_are_chains(dual, &sets), "cover strips are chains");
     Ok(sets)
 }
@@ -435,12 +435,7 @@ mod tests {
     use crate::stage::unfold::unfold;
 
     fn options(width: f64, height: f64, algorithm: Algorithm) -> StripOptions {
-        StripOptions {
-            printable_width: width,
-            printable_height: height,
-            seed_face: None,
-            algorithm,
-        }
+        StripOptions::new(width, height, algorithm)
     }
 
     /// Coverage, strips per layer and the share of chains, as the report would show them.

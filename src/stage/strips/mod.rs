@@ -19,6 +19,7 @@
 
 mod cover;
 mod patch;
+mod regular;
 
 pub use cover::select_cover;
 
@@ -52,16 +53,102 @@ pub struct StripOptions {
     pub seed_face: Option<FaceId>,
     /// Which selection runs.
     pub algorithm: Algorithm,
+    /// Chains only, or branching strips allowed.
+    pub shape: Shape,
+    /// The grid direction layer A follows ([`Algorithm::Regular`]).
+    pub direction: Direction,
 }
 
-/// The strip selection algorithms.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+impl StripOptions {
+    /// Options for a printable area and algorithm, everything else at the manifest's defaults
+    /// (chains, direction `u`, no seed face).
+    pub fn new(printable_width: f64, printable_height: f64, algorithm: Algorithm) -> Self {
+        StripOptions {
+            printable_width,
+            printable_height,
+            seed_face: None,
+            algorithm,
+            shape: Shape::Chain,
+            direction: Direction::U,
+        }
+    }
+}
+
+/// The strip selection algorithms (`[strips] algorithm`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Algorithm {
+    /// Regular when the mesh is a grid, else cover; the best result of those tried.
+    Auto,
     /// The paper's algorithm (3.2.2): orange-peel trees in A, the rest plus A's connections
     /// added back in B.
     Paper,
+    /// The zigzag rows of a grid mesh (Figure 5), joined end to end where they fit.
+    Regular,
     /// Two layers of chains covering every connection where possible ([`select_cover`]).
     Cover,
+}
+
+impl Algorithm {
+    /// Every algorithm, in the order the manifest documents them.
+    pub const ALL: [Algorithm; 4] =
+        [Algorithm::Auto, Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+
+    /// The algorithms that select strips themselves (all but `auto`).
+    pub const CONCRETE: [Algorithm; 3] = [Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Auto => "auto",
+            Algorithm::Paper => "paper",
+            Algorithm::Regular => "regular",
+            Algorithm::Cover => "cover",
+        }
+    }
+}
+
+/// The shape of strips (`[strips] shape`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// No face with more than two folded neighbours: the easiest strips to fold and align.
+    Chain,
+    /// Strips may branch, for fewer of them.
+    Tree,
+}
+
+impl Shape {
+    /// Every shape, in the order the manifest documents them.
+    pub const ALL: [Shape; 2] = [Shape::Chain, Shape::Tree];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Chain => "chain",
+            Shape::Tree => "tree",
+        }
+    }
+}
+
+/// Which of a grid's two strip directions layer A follows (`[strips] direction`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Layer A along the grid's first direction: the one whose rows are the fewest strips.
+    U,
+    /// Layer A along the other direction (layer B then takes the first).
+    V,
+}
+
+impl Direction {
+    /// Both directions, in the order the manifest documents them.
+    pub const ALL: [Direction; 2] = [Direction::U, Direction::V];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Direction::U => "u",
+            Direction::V => "v",
+        }
+    }
 }
 
 /// One strip: a tree of faces in the dual graph.
@@ -83,6 +170,20 @@ pub struct StripSets {
     pub unconnected: Vec<ConnectionId>,
     /// Non-fatal findings (unconnected connections).
     pub warnings: Vec<Diagnostic>,
+    /// The algorithm that made these strips (never [`Algorithm::Auto`]).
+    pub algorithm: Algorithm,
+    /// Every algorithm tried for this selection and its figures, the chosen one included, in
+    /// the order tried (one entry unless `auto` chose).
+    pub trials: Vec<Trial>,
+}
+
+/// One algorithm tried by a selection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trial {
+    /// The algorithm.
+    pub algorithm: Algorithm,
+    /// What it gave.
+    pub figures: Figures,
 }
 
 impl StripSets {
@@ -92,17 +193,121 @@ impl StripSets {
     }
 }
 
-/// Selects both strip sets with the chosen algorithm. Fails only when a single face does not
-/// fit the sheet.
+/// Selects both strip sets with the chosen algorithm; `auto` tries `regular` (when the mesh is
+/// a grid) and `cover` and keeps the better (fewer unconnected connections, then fewer strips
+/// that branch when chains were asked for, then fewer strips). With [`Shape::Tree`], each
+/// result's strips are then joined into trees wherever a join still unfolds and fits. Fails only
+/// when a single face does not fit the sheet.
 pub fn select(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
 ) -> Result<StripSets, Diagnostic> {
-    match options.algorithm {
-        Algorithm::Paper => select_paper(mesh, dual, options),
-        Algorithm::Cover => select_cover(mesh, dual, options),
+    let candidates: &[Algorithm] = match options.algorithm {
+        Algorithm::Auto => &[Algorithm::Regular, Algorithm::Cover],
+        Algorithm::Paper => &[Algorithm::Paper],
+        Algorithm::Regular => &[Algorithm::Regular],
+        Algorithm::Cover => &[Algorithm::Cover],
+    };
+    let score = |s: &StripSets| {
+        let branching = match options.shape {
+            Shape::Chain => {
+                s.layers.iter().flatten().filter(|t| !invariants::is_chain(dual, t)).count()
+            }
+            Shape::Tree => 0,
+        };
+        (s.unconnected.len(), branching, s.layers[0].len() + s.layers[1].len())
+    };
+    let mut trials = Vec::new();
+    let mut best: Option<StripSets> = None;
+    let mut notes = Vec::new();
+    for &algorithm in candidates {
+        let sets = match algorithm {
+            Algorithm::Paper => select_paper(mesh, dual, options)?,
+            Algorithm::Cover => select_cover(mesh, dual, options)?,
+            _ => match regular::select_regular(mesh, dual, options)? {
+                Ok(sets) => sets,
+                Err(why) => {
+                    if options.algorithm == Algorithm::Regular {
+                        // Asked for by name: say why, and still give the user strips.
+                        notes.push(
+                            Diagnostic::warning(format!(
+                                "the mesh is not a regular grid ({why}); used the `cover` \
+                                 algorithm instead"
+                            ))
+                            .with_help("`algorithm = \"auto\"` makes this choice silently"),
+                        );
+                        select_cover(mesh, dual, options)?
+                    } else {
+                        continue;
+                    }
+                }
+            },
+        };
+        let sets = match options.shape {
+            Shape::Chain => sets,
+            Shape::Tree => grow_trees(mesh, dual, options, sets)?,
+        };
+        trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
+        if best.as_ref().is_none_or(|b| score(&sets) < score(b)) {
+            best = Some(sets);
+        }
     }
+    let mut best = best.expect("cover always runs or is the fallback");
+    best.warnings.extend(notes);
+    best.trials = trials;
+    Ok(best)
+}
+
+/// The fewest connections any two forests can leave unfolded, by counting: each layer folds
+/// at most (faces − parts) connections. Zero for triangle meshes (whose chains reach it), two
+/// for a cube of six quads (Figure 7). A selection that reaches it is provably optimal.
+pub fn unconnected_lower_bound(dual: &DualGraph) -> usize {
+    let mut dsu = Dsu::new(dual.face_count());
+    let mut parts = dual.face_count();
+    for c in &dual.connections {
+        if dsu.union(c.faces[0].index(), c.faces[1].index()) {
+            parts -= 1;
+        }
+    }
+    dual.connections.len().saturating_sub(2 * (dual.face_count() - parts))
+}
+
+/// Joins each layer's strips into trees across connections between two of its strips, in
+/// connection order, wherever the joined strip still unfolds without overlap and fits; only
+/// adds folds, so coverage never drops.
+fn grow_trees(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+    sets: StripSets,
+) -> Result<StripSets, Diagnostic> {
+    let rules = patch_rules(mesh, options);
+    let n = dual.connections.len();
+    let mut folded = [vec![false; n], vec![false; n]];
+    let mut layers = Vec::with_capacity(2);
+    for (l, strips) in sets.layers.iter().enumerate() {
+        let mut patches = singletons(mesh, dual, rules, options)?;
+        for strip in strips {
+            for &c in &strip.folds {
+                // The same joins in another order give the same rigid layout; should rounding
+                // refuse one, the layer stays as it was.
+                if !patches.try_join(c) {
+                    return Ok(sets);
+                }
+                folded[l][c.index()] = true;
+            }
+        }
+        for c in 0..n {
+            if !folded[l][c] && patches.try_join(ConnectionId(c as u32)) {
+                folded[l][c] = true;
+            }
+        }
+        layers.push(patches);
+    }
+    let mut grown = finish(mesh, dual, [&layers[0], &layers[1]], folded, sets.algorithm);
+    grown.warnings = sets.warnings;
+    Ok(grown)
 }
 
 /// The patch rules for a mesh and sheet: the printable area less the fit slack.
@@ -185,7 +390,7 @@ fn select_paper(
         }
     }
 
-    Ok(finish(mesh, dual, [&a, &b], folded))
+    Ok(finish(mesh, dual, [&a, &b], folded, Algorithm::Paper))
 }
 
 /// The strip sets from both layers' patches and folds, with the unconnected connections and
@@ -195,6 +400,7 @@ fn finish(
     dual: &DualGraph,
     [a, b]: [&Patches<'_>; 2],
     folded: [Vec<bool>; 2],
+    algorithm: Algorithm,
 ) -> StripSets {
     let n = dual.connections.len();
     let layers = [strips_of(a, dual, &folded[0]), strips_of(b, dual, &folded[1])];
@@ -213,7 +419,7 @@ fn finish(
             .with_help("the assembly sheet marks them; a larger sheet can help"),
         );
     }
-    let sets = StripSets { layers, unconnected, warnings };
+    let sets = StripSets { layers, unconnected, warnings, algorithm, trials: Vec::new() };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
     sets
 }
