@@ -85,42 +85,75 @@ fn table_1_hypars_have_the_papers_face_counts() {
     }
 }
 
+/// Builds a copy of an example with `extra` appended to its manifest; checks the layout, that
+/// every connection is folded and every strip is a chain; returns the report.
+fn build_in_chains(name: &str, extra: &str) -> serde_json::Value {
+    let project = crate::common::copy_example(name);
+    let path = project.path().join("twofold.toml");
+    let text = std::fs::read_to_string(&path).unwrap() + extra;
+    std::fs::write(&path, text).unwrap();
+    let run = twofold(project.path(), &["build", "twofold.toml", "--quiet"]);
+    assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
+    let layout: Layout =
+        serde_json::from_slice(&std::fs::read(project.path().join("out/layout.json")).unwrap())
+            .unwrap();
+    assert!(twofold::verify::check_layout(&layout, 2.0).is_empty(), "{name}");
+    for model in &layout.models {
+        assert!(model.unconnected.is_empty(), "{name}/{}: {:?}", model.name, model.unconnected);
+        for layer in [&model.layers.a, &model.layers.b] {
+            for strip in &layer.strips {
+                let mut degree = std::collections::BTreeMap::<u32, u32>::new();
+                for &[f, g] in &strip.folds {
+                    *degree.entry(f).or_default() += 1;
+                    *degree.entry(g).or_default() += 1;
+                }
+                assert!(
+                    degree.values().all(|&d| d <= 2),
+                    "{name}/{}: {} branches",
+                    model.name,
+                    strip.id
+                );
+            }
+        }
+    }
+    serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
+        .unwrap()
+}
+
 #[test]
 fn every_example_builds_in_chains_with_the_cover_algorithm() {
     for manifest in example_manifests() {
         let name =
             manifest.parent().and_then(|p| p.file_name()).unwrap().to_string_lossy().into_owned();
-        let project = crate::common::copy_example(&name);
-        let path = project.path().join("twofold.toml");
-        let text = std::fs::read_to_string(&path).unwrap() + "\n[strips]\nalgorithm = \"cover\"\n";
-        std::fs::write(&path, text).unwrap();
-        let run = twofold(project.path(), &["build", "twofold.toml", "--quiet"]);
-        assert_eq!(run.code, Some(0), "{name}: {}", run.stderr);
-        let layout: Layout =
-            serde_json::from_slice(&std::fs::read(project.path().join("out/layout.json")).unwrap())
-                .unwrap();
-        assert!(twofold::verify::check_layout(&layout, 2.0).is_empty(), "{name}");
-        for model in &layout.models {
-            assert!(model.unconnected.is_empty(), "{name}/{}: {:?}", model.name, model.unconnected);
-            for layer in [&model.layers.a, &model.layers.b] {
-                for strip in &layer.strips {
-                    let mut degree = std::collections::BTreeMap::<u32, u32>::new();
-                    for &[f, g] in &strip.folds {
-                        *degree.entry(f).or_default() += 1;
-                        *degree.entry(g).or_default() += 1;
-                    }
-                    assert!(
-                        degree.values().all(|&d| d <= 2),
-                        "{name}/{}: {} branches",
-                        model.name,
-                        strip.id
-                    );
-                }
-            }
-        }
-        let report: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
-                .unwrap();
+        let report = build_in_chains(&name, "\n[strips]\nalgorithm = \"cover\"\n");
         assert_eq!(report["models"][0]["algorithm"], "cover", "{name}");
+    }
+}
+
+#[test]
+fn by_default_grids_get_regular_rows_and_the_rest_a_cover() {
+    // (example, algorithm per model, most strips per layer): the Table 1 hypars on A3 in at
+    // most n strips per layer, the sine wave on its 812 x 508 bed in at most 30.
+    let expected: [(&str, &[&str], usize); 6] = [
+        ("hypar-110", &["regular"], 10),
+        ("hypar-342", &["regular"], 18),
+        ("hypar-930", &["regular"], 30),
+        ("sine-wave", &["regular"], 30),
+        ("icosphere", &["cover"], usize::MAX),
+        ("two-models", &["regular", "cover"], usize::MAX),
+    ];
+    for (name, algorithms, most) in expected {
+        let report = build_in_chains(name, "");
+        for (m, algorithm) in algorithms.iter().enumerate() {
+            let model = &report["models"][m];
+            assert_eq!(model["algorithm"], *algorithm, "{name}");
+            for layer in ["A", "B"] {
+                let strips = model["strips"][layer].as_u64().unwrap() as usize;
+                assert!(strips <= most, "{name} layer {layer}: {strips} strips");
+            }
+            let tried = model["algorithms_tried"].as_array().unwrap();
+            assert!(tried.iter().any(|t| t["algorithm"] == *algorithm), "{name}: {tried:?}");
+            assert_eq!(model["unconnected_lower_bound"], 0, "{name}");
+        }
     }
 }

@@ -18,6 +18,7 @@
 //! and the reporting here.
 
 mod cover;
+mod layer;
 mod patch;
 mod regular;
 
@@ -244,9 +245,12 @@ pub fn select(
                 }
             },
         };
+        // The paper's strips are trees already, as the paper makes them.
         let sets = match options.shape {
-            Shape::Chain => sets,
-            Shape::Tree => grow_trees(mesh, dual, options, sets)?,
+            Shape::Tree if sets.algorithm != Algorithm::Paper => {
+                grow_trees(mesh, dual, options, sets)?
+            }
+            _ => sets,
         };
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         if best.as_ref().is_none_or(|b| score(&sets) < score(b)) {
@@ -276,6 +280,10 @@ pub fn unconnected_lower_bound(dual: &DualGraph) -> usize {
 /// Joins each layer's strips into trees across connections between two of its strips, in
 /// connection order, wherever the joined strip still unfolds without overlap and fits; only
 /// adds folds, so coverage never drops.
+///
+/// Each strip is first laid flat again, fold by fold outward from one end. The sheet-fit test
+/// tries the rotations of the hull's edges, so a part of a strip that fits is not always found
+/// to fit; should that refuse a fold, the layer keeps its strips as they were.
 fn grow_trees(
     mesh: &Mesh,
     dual: &DualGraph,
@@ -288,26 +296,51 @@ fn grow_trees(
     let mut layers = Vec::with_capacity(2);
     for (l, strips) in sets.layers.iter().enumerate() {
         let mut patches = singletons(mesh, dual, rules, options)?;
-        for strip in strips {
-            for &c in &strip.folds {
-                // The same joins in another order give the same rigid layout; should rounding
-                // refuse one, the layer stays as it was.
-                if !patches.try_join(c) {
-                    return Ok(sets);
+        let laid = strips.iter().all(|strip| {
+            outward(dual, strip).into_iter().all(|c| {
+                folded[l][c.index()] = true;
+                patches.try_join(c)
+            })
+        });
+        if laid {
+            for (c, folds) in folded[l].iter_mut().enumerate() {
+                if !*folds && patches.try_join(ConnectionId(c as u32)) {
+                    *folds = true;
                 }
+            }
+            layers.push(strips_of(&patches, dual, &folded[l]));
+        } else {
+            folded[l].fill(false);
+            for c in strips.iter().flat_map(|s| &s.folds) {
                 folded[l][c.index()] = true;
             }
+            layers.push(strips.clone());
         }
-        for c in 0..n {
-            if !folded[l][c] && patches.try_join(ConnectionId(c as u32)) {
-                folded[l][c] = true;
+    }
+    let [a, b]: [Vec<Strip>; 2] = layers.try_into().expect("two layers");
+    Ok(assemble(mesh, dual, [a, b], folded, sets.algorithm))
+}
+
+/// A strip's folds in breadth-first order from its first face of fewest folds (an end).
+fn outward(dual: &DualGraph, strip: &Strip) -> Vec<ConnectionId> {
+    let inside = |c: &ConnectionId| strip.folds.binary_search(c).is_ok();
+    let degree = |f: FaceId| dual.connections_of(f).iter().filter(|c| inside(c)).count();
+    let Some(&start) = strip.faces.iter().min_by_key(|&&f| degree(f)) else {
+        return Vec::new();
+    };
+    let mut order = Vec::with_capacity(strip.folds.len());
+    let mut seen = std::collections::BTreeSet::from([start]);
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(f) = queue.pop_front() {
+        for &c in dual.connections_of(f).iter().filter(|c| inside(c)) {
+            let g = dual.connection(c).other(f);
+            if seen.insert(g) {
+                order.push(c);
+                queue.push_back(g);
             }
         }
-        layers.push(patches);
     }
-    let mut grown = finish(mesh, dual, [&layers[0], &layers[1]], folded, sets.algorithm);
-    grown.warnings = sets.warnings;
-    Ok(grown)
+    order
 }
 
 /// The patch rules for a mesh and sheet: the printable area less the fit slack.
@@ -402,8 +435,20 @@ fn finish(
     folded: [Vec<bool>; 2],
     algorithm: Algorithm,
 ) -> StripSets {
-    let n = dual.connections.len();
     let layers = [strips_of(a, dual, &folded[0]), strips_of(b, dual, &folded[1])];
+    assemble(mesh, dual, layers, folded, algorithm)
+}
+
+/// The strip sets from both layers' strips and folds, with the unconnected connections and
+/// their warning.
+fn assemble(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    layers: [Vec<Strip>; 2],
+    folded: [Vec<bool>; 2],
+    algorithm: Algorithm,
+) -> StripSets {
+    let n = dual.connections.len();
     let unconnected: Vec<ConnectionId> = (0..n)
         .filter(|&id| !folded[0][id] && !folded[1][id])
         .map(|id| ConnectionId(id as u32))
@@ -681,5 +726,91 @@ pub mod invariants {
         every_face_in_one_strip(mesh, sets)
             && strips_are_trees(mesh, dual, sets)
             && coverage_is_accounted(dual, sets)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use crate::stage::dual::dual_graph;
+
+    fn run(shape: &shapes::Shape, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
+        let mesh = shape.to_mesh();
+        let dual = dual_graph(&mesh);
+        let mut options = StripOptions::new(410.0, 287.0, algorithm);
+        options.shape = shape_of_strips;
+        let sets = select(&mesh, &dual, &options).expect("selects");
+        assert!(invariants::hold(&mesh, &dual, &sets));
+        sets
+    }
+
+    fn total(sets: &StripSets) -> usize {
+        sets.layers[0].len() + sets.layers[1].len()
+    }
+
+    #[test]
+    fn trees_take_fewer_strips_than_the_paper_on_closed_meshes() {
+        for (name, shape) in [
+            ("icosphere 1280", shapes::icosphere(3, 80.0)),
+            ("torus", shapes::torus(48, 16, 90.0, 30.0)),
+            ("jittered sphere", shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 2)),
+        ] {
+            let paper = run(&shape, Algorithm::Paper, Shape::Chain);
+            let trees = run(&shape, Algorithm::Auto, Shape::Tree);
+            let chains = run(&shape, Algorithm::Auto, Shape::Chain);
+            assert!(trees.unconnected.is_empty(), "{name}");
+            assert!(
+                total(&trees) < total(&paper),
+                "{name}: {} vs {}",
+                total(&trees),
+                total(&paper)
+            );
+            // Trees only add folds to the chains they grow from.
+            assert!(total(&trees) <= total(&chains), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_paper_algorithm_ignores_the_shape() {
+        let shape = shapes::icosphere(2, 60.0);
+        assert_eq!(
+            run(&shape, Algorithm::Paper, Shape::Tree).layers,
+            run(&shape, Algorithm::Paper, Shape::Chain).layers
+        );
+    }
+
+    #[test]
+    fn auto_reports_every_candidate_and_keeps_the_best() {
+        let sets = run(&shapes::hypar_triangular(10), Algorithm::Auto, Shape::Chain);
+        let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
+        assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover]);
+        let chosen = sets.trials.iter().find(|t| t.algorithm == sets.algorithm).expect("chosen");
+        for t in &sets.trials {
+            let key = |f: &Figures| (f.unconnected, f.strips[0] + f.strips[1]);
+            assert!(key(&chosen.figures) <= key(&t.figures), "{:?}", sets.trials);
+        }
+        // Not a grid: only cover is tried.
+        let sets = run(&shapes::icosphere(2, 60.0), Algorithm::Auto, Shape::Chain);
+        assert_eq!(sets.trials.len(), 1);
+        assert_eq!(sets.algorithm, Algorithm::Cover);
+    }
+
+    #[test]
+    fn the_lower_bound_counts_what_two_forests_can_fold() {
+        let bound = |shape: shapes::Shape| unconnected_lower_bound(&dual_graph(&shape.to_mesh()));
+        // 12 connections, 6 faces: each layer folds at most 5 (Figure 7).
+        assert_eq!(bound(shapes::cube(40.0)), 2);
+        assert_eq!(bound(shapes::icosphere(2, 60.0)), 0);
+        assert_eq!(bound(shapes::quad_grid(5, 4, 10.0)), 0);
+        // A torus of quads: 2 connections per face, 2 (faces − 1) foldable.
+        let torus_quads = {
+            let t = shapes::torus(8, 6, 50.0, 20.0);
+            // Merge each pair of triangles (a, b, c), (a, c, d) back into its quad.
+            let faces =
+                t.faces.chunks(2).map(|p| vec![p[0][0], p[0][1], p[0][2], p[1][2]]).collect();
+            shapes::Shape { vertices: t.vertices, faces }
+        };
+        assert_eq!(bound(torus_quads), 2);
     }
 }
