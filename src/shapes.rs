@@ -344,6 +344,35 @@ pub fn cube(size: f64) -> Shape {
     Shape { vertices, faces }
 }
 
+/// `shape` with a hole: the faces whose centroid lies within `radius` of `centre` removed, and
+/// the vertices no face uses any more dropped (the rest keep their order).
+pub fn punch_hole(shape: &Shape, centre: DVec3, radius: f64) -> Shape {
+    let centroid = |face: &[u32]| {
+        face.iter().map(|&v| shape.vertices[v as usize]).sum::<DVec3>() / face.len() as f64
+    };
+    let kept: Vec<&Vec<u32>> =
+        shape.faces.iter().filter(|f| centroid(f).distance(centre) > radius).collect();
+    let mut index = vec![u32::MAX; shape.vertices.len()];
+    let mut vertices = Vec::new();
+    for face in &kept {
+        for &v in face.iter() {
+            if index[v as usize] == u32::MAX {
+                index[v as usize] = vertices.len() as u32;
+                vertices.push(v);
+            }
+        }
+    }
+    // Keep the original vertex order.
+    vertices.sort_unstable();
+    for (k, &v) in vertices.iter().enumerate() {
+        index[v as usize] = k as u32;
+    }
+    Shape {
+        vertices: vertices.iter().map(|&v| shape.vertices[v as usize]).collect(),
+        faces: kept.iter().map(|f| f.iter().map(|&v| index[v as usize]).collect()).collect(),
+    }
+}
+
 /// `shape` with every vertex moved by a deterministic pseudo-random offset, each coordinate
 /// uniform in [−`amplitude`, `amplitude`], from `seed` (splitmix64, so no RNG crate and the same
 /// result everywhere). Faces are unchanged; quads generally stop being planar, so jitter

@@ -116,8 +116,7 @@ fn build_in_chains(name: &str, extra: &str) -> serde_json::Value {
             }
         }
     }
-    serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
-        .unwrap()
+    serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap()).unwrap()
 }
 
 #[test]

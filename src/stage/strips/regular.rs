@@ -536,6 +536,53 @@ mod tests {
     }
 
     #[test]
+    fn meshes_with_holes_keep_chains_and_full_coverage() {
+        use crate::geom::DVec3;
+        // A grid with a hole is still a grid where it is not cut; closed meshes with holes
+        // go to the cover. Either way: chains, every connection folded, nets uncut.
+        for (name, shape, width, height) in [
+            (
+                "sine wave with a hole",
+                shapes::punch_hole(&shapes::sine_wave(), DVec3::new(200.0, 400.0, 75.0), 90.0),
+                802.0,
+                498.0,
+            ),
+            (
+                "hypar with a hole",
+                shapes::punch_hole(&shapes::hypar_triangular(18), DVec3::ZERO, 45.0),
+                410.0,
+                287.0,
+            ),
+            (
+                "sphere with two holes",
+                shapes::punch_hole(
+                    &shapes::punch_hole(
+                        &shapes::icosphere(3, 80.0),
+                        DVec3::new(0.0, 0.0, 80.0),
+                        30.0,
+                    ),
+                    DVec3::new(80.0, 0.0, 0.0),
+                    25.0,
+                ),
+                410.0,
+                287.0,
+            ),
+        ] {
+            let mesh = shape.to_mesh();
+            let dual = dual_graph(&mesh);
+            assert!(!dual.boundary_edges.is_empty(), "{name} has a hole");
+            let sets = select(&mesh, &dual, &StripOptions::new(width, height, Algorithm::Auto))
+                .expect("selects");
+            assert!(invariants::hold(&mesh, &dual, &sets), "{name}");
+            assert!(invariants::strips_are_chains(&dual, &sets), "{name}: chains");
+            assert!(sets.unconnected.is_empty(), "{name}: {:?}", sets.figures(&dual));
+            let offsets = offset(&mesh, &OffsetOptions { compensation: 0.38 });
+            let unfolded = unfold(&mesh, &dual, &sets, &offsets);
+            assert!(unfolded.strips.unconnected.is_empty(), "{name}: after the nets");
+        }
+    }
+
+    #[test]
     fn regular_is_deterministic() {
         let mesh = shapes::hypar_triangular(18).to_mesh();
         let dual = dual_graph(&mesh);
