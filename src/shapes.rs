@@ -322,6 +322,45 @@ pub fn quad_grid(nx: usize, ny: usize, size: f64) -> Shape {
     Shape { vertices, faces }
 }
 
+/// A cube with edge `size` centred at the origin, each side split into `n` × `n` square quads
+/// (6 n² faces), outward counter-clockwise: a closed mesh of quadrilaterals.
+pub fn quad_sphere(n: u32, size: f64) -> Shape {
+    let h = size / 2.0;
+    let mut vertices: Vec<DVec3> = Vec::new();
+    let mut index = std::collections::BTreeMap::new();
+    let mut faces = Vec::with_capacity(6 * (n * n) as usize);
+    // Each side: its outward axis w and two in-plane axes u, v with u × v = w.
+    let sides = [
+        (DVec3::X, DVec3::Y, DVec3::Z),
+        (DVec3::Y, DVec3::Z, DVec3::X),
+        (DVec3::Z, DVec3::X, DVec3::Y),
+    ];
+    for (u, v, w) in sides {
+        for sign in [1.0, -1.0] {
+            // On the negative side, u flips so the quads still wind around the outward normal.
+            let point = |a: u32, b: u32| {
+                let s = |k: u32| -h + size * f64::from(k) / f64::from(n);
+                w * (h * sign) + u * (s(a) * sign) + v * s(b)
+            };
+            let mut at = |a: u32, b: u32| {
+                // Grid coordinates on the cube as integers, so shared edge vertices weld.
+                let p = point(a, b);
+                let key = [p.x, p.y, p.z].map(|c| ((c + h) / size * f64::from(n)).round() as i64);
+                *index.entry(key).or_insert_with(|| {
+                    vertices.push(p);
+                    vertices.len() as u32 - 1
+                })
+            };
+            for a in 0..n {
+                for b in 0..n {
+                    faces.push(vec![at(a, b), at(a + 1, b), at(a + 1, b + 1), at(a, b + 1)]);
+                }
+            }
+        }
+    }
+    Shape { vertices, faces }
+}
+
 /// An axis-aligned cube with edge `size` centred at the origin: six quads, outward
 /// counter-clockwise.
 pub fn cube(size: f64) -> Shape {
@@ -542,6 +581,13 @@ mod tests {
         let volume = signed_volume(&shape);
         // Inscribed polygons lose a few per cent of the volume at this resolution.
         assert!((volume / expected - 1.0).abs() < 0.1, "volume {volume} vs {expected}");
+    }
+
+    #[test]
+    fn quad_sphere_is_closed() {
+        let shape = quad_sphere(4, 100.0);
+        assert_eq!(shape.vertices.len(), 6 * 16 + 2);
+        check_closed(&shape, 96);
     }
 
     #[test]

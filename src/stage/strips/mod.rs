@@ -18,6 +18,7 @@
 //! and the reporting here.
 
 mod cover;
+mod forests;
 mod layer;
 mod patch;
 mod regular;
@@ -284,6 +285,10 @@ pub fn unconnected_lower_bound(dual: &DualGraph) -> usize {
 /// Each strip is first laid flat again, fold by fold outward from one end. The sheet-fit test
 /// tries the rotations of the hull's edges, so a part of a strip that fits is not always found
 /// to fit; should that refuse a fold, the layer keeps its strips as they were.
+///
+/// Where connections stay unfolded beyond the counting bound (quadrilateral and n-gon meshes),
+/// two forests that fold as many as any two can ([`forests::maximise`]) are laid flat as well,
+/// and the better of the two results kept.
 fn grow_trees(
     mesh: &Mesh,
     dual: &DualGraph,
@@ -318,7 +323,72 @@ fn grow_trees(
         }
     }
     let [a, b]: [Vec<Strip>; 2] = layers.try_into().expect("two layers");
-    Ok(assemble(mesh, dual, [a, b], folded, sets.algorithm))
+    let grown = assemble(mesh, dual, [a, b], folded, sets.algorithm);
+    if grown.unconnected.len() <= unconnected_lower_bound(dual) {
+        return Ok(grown);
+    }
+
+    // The most two forests can fold, from the grown layers (disjoint: shared folds stay in A).
+    let mut forests = [vec![false; n], vec![false; n]];
+    for (l, strips) in grown.layers.iter().enumerate() {
+        for c in strips.iter().flat_map(|s| &s.folds) {
+            forests[l][c.index()] = l == 0 || !forests[0][c.index()];
+        }
+    }
+    forests::maximise(dual, &mut forests);
+    let mut patches =
+        [singletons(mesh, dual, rules, options)?, singletons(mesh, dual, rules, options)?];
+    let mut folded = [vec![false; n], vec![false; n]];
+    for l in 0..2 {
+        for c in forest_order(dual, &forests[l]) {
+            folded[l][c.index()] = patches[l].try_join(c);
+        }
+    }
+    // What geometry kept out, then everything else both can still fold.
+    for c in (0..n as u32).map(ConnectionId) {
+        if !folded[0][c.index()] && !folded[1][c.index()] {
+            for l in 0..2 {
+                if !folded[0][c.index()] && !folded[1][c.index()] && patches[l].try_join(c) {
+                    folded[l][c.index()] = true;
+                }
+            }
+        }
+    }
+    for l in 0..2 {
+        for (c, folds) in folded[l].iter_mut().enumerate() {
+            if !*folds && patches[l].try_join(ConnectionId(c as u32)) {
+                *folds = true;
+            }
+        }
+    }
+    let optimal = finish(mesh, dual, [&patches[0], &patches[1]], folded, sets.algorithm);
+    let score = |s: &StripSets| (s.unconnected.len(), s.layers[0].len() + s.layers[1].len());
+    Ok(if score(&optimal) < score(&grown) { optimal } else { grown })
+}
+
+/// A forest's connections tree by tree, each breadth-first from its first face.
+fn forest_order(dual: &DualGraph, forest: &[bool]) -> Vec<ConnectionId> {
+    let mut seen = vec![false; dual.face_count()];
+    let mut order = Vec::new();
+    let mut queue = std::collections::VecDeque::new();
+    for start in 0..dual.face_count() {
+        if seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        queue.push_back(FaceId(start as u32));
+        while let Some(f) = queue.pop_front() {
+            for &c in dual.connections_of(f) {
+                let g = dual.connection(c).other(f);
+                if forest[c.index()] && !seen[g.index()] {
+                    seen[g.index()] = true;
+                    order.push(c);
+                    queue.push_back(g);
+                }
+            }
+        }
+    }
+    order
 }
 
 /// A strip's folds in breadth-first order from its first face of fewest folds (an end).
@@ -769,6 +839,22 @@ mod tests {
             // Trees only add folds to the chains they grow from.
             assert!(total(&trees) <= total(&chains), "{name}");
         }
+    }
+
+    #[test]
+    fn trees_fold_more_of_a_quad_mesh_than_chains() {
+        // Chains fold at most four of a quad's connections in both layers together; two forests
+        // can fold all but two of a closed quad mesh's (the bound), geometry permitting.
+        let shape = shapes::quad_sphere(8, 200.0);
+        let chains = run(&shape, Algorithm::Auto, Shape::Chain);
+        let trees = run(&shape, Algorithm::Auto, Shape::Tree);
+        assert!(
+            2 * trees.unconnected.len() <= chains.unconnected.len(),
+            "{} against {}",
+            trees.unconnected.len(),
+            chains.unconnected.len()
+        );
+        assert!(total(&trees) < total(&chains));
     }
 
     #[test]
