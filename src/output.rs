@@ -175,10 +175,13 @@ pub struct ModelReport {
     /// Every algorithm the selection tried (`auto` tries several), with its figures before
     /// the unfold stage's cuts; the one used is among them.
     pub algorithms_tried: Vec<TrialReport>,
-    /// The fewest connections any two layers of strips can leave unfolded on this mesh, by
-    /// counting (each layer folds at most faces − parts connections): a selection with this
-    /// many unconnected is optimal. 0 on triangle meshes, 2 on a cube of six quads.
-    pub unconnected_lower_bound: usize,
+    /// The fewest connections any two layers of strips can leave unfolded on this mesh,
+    /// geometry aside: 0 on triangle meshes, 2 on a cube of six quads (Figure 7); what
+    /// `unconnected` is measured against.
+    pub unconnected_optimum: usize,
+    /// Whether `unconnected_optimum` is proven (a theorem for triangle meshes, the exact union
+    /// of two forests otherwise); when `false` it is a counting bound, perhaps below the optimum.
+    pub unconnected_optimum_proven: bool,
 }
 
 /// One strip selection algorithm tried, and what it gave.

@@ -410,6 +410,7 @@ fn report(
             .iter()
             .map(|m| {
                 let figures = m.strips.figures(&m.dual);
+                let optimum = strips::optimum(&m.dual);
                 let edge = m.mesh.average_edge_length();
                 ModelReport {
                     name: m.name.clone(),
@@ -434,7 +435,8 @@ fn report(
                         .iter()
                         .map(|t| TrialReport::new(t.algorithm.name(), &t.figures))
                         .collect(),
-                    unconnected_lower_bound: strips::unconnected_lower_bound(&m.dual),
+                    unconnected_optimum: optimum.unconnected,
+                    unconnected_optimum_proven: optimum.proven,
                 }
             })
             .collect(),

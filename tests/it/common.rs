@@ -35,8 +35,17 @@ pub fn project(width: f64, height: f64) -> Project {
     }
 }
 
-/// Runs every stage after loading on the given shapes (one model each).
-pub fn build_shapes(mut project: Project, shapes: &[(&str, Shape)]) -> Build {
+/// Runs every stage after loading on the given shapes (one model each), default strips.
+pub fn build_shapes(project: Project, shapes: &[(&str, Shape)]) -> Build {
+    build_shapes_with(project, shapes, StripChoice::default())
+}
+
+/// Runs every stage after loading on the given shapes (one model each) with these strips.
+pub fn build_shapes_with(
+    mut project: Project,
+    shapes: &[(&str, Shape)],
+    strips: StripChoice,
+) -> Build {
     project.models = shapes
         .iter()
         .map(|(name, _)| ModelSpec {
@@ -46,7 +55,7 @@ pub fn build_shapes(mut project: Project, shapes: &[(&str, Shape)]) -> Build {
             format: MeshFormat::Obj,
             scale: 1.0,
             seed_face: None,
-            strips: StripChoice::default(),
+            strips,
         })
         .collect();
     let quiet = |_: &str| {};

@@ -152,7 +152,8 @@ fn by_default_grids_get_regular_rows_and_the_rest_a_cover() {
             }
             let tried = model["algorithms_tried"].as_array().unwrap();
             assert!(tried.iter().any(|t| t["algorithm"] == *algorithm), "{name}: {tried:?}");
-            assert_eq!(model["unconnected_lower_bound"], 0, "{name}");
+            assert_eq!(model["unconnected_optimum"], 0, "{name}");
+            assert_eq!(model["unconnected_optimum_proven"], true, "{name}");
         }
     }
 }

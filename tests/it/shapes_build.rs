@@ -3,30 +3,55 @@
 
 use twofold::shapes;
 
-use crate::common::{build_shapes, project};
+use twofold::manifest::{StripAlgorithm, StripChoice};
+use twofold::output::ModelReport;
+
+use crate::common::{build_shapes, build_shapes_with, project};
+
+/// Full coverage in chains, as `report.json` tells it.
+fn assert_chains_and_full_coverage(m: &ModelReport) {
+    assert_eq!(m.unconnected, 0, "{}: {m:?}", m.name);
+    assert_eq!(m.coverage.0, 1.0, "{}", m.name);
+    assert_eq!(m.chains.0, 1.0, "{}: every strip a chain", m.name);
+}
 
 #[test]
-fn hypar_110_builds_on_a3_with_full_coverage() {
+fn hypar_110_builds_on_a3_in_ten_rows_per_layer() {
     let build = build_shapes(project(420.0, 297.0), &[("hypar", shapes::hypar_triangular(10))]);
     let m = &build.report.models[0];
     assert_eq!(m.faces, 110);
-    eprintln!("{m:?} sheets {}", build.report.build.sheets);
-    assert!(m.coverage.0 > 0.9, "coverage {}", m.coverage.0);
+    assert_chains_and_full_coverage(m);
+    assert_eq!(m.algorithm, "regular");
+    assert!(m.strips.a <= 10 && m.strips.b <= 10, "{:?}", m.strips);
 }
 
 #[test]
-fn sine_wave_builds_on_its_bed() {
+fn sine_wave_builds_on_its_bed_in_at_most_30_strips_per_layer() {
     let build = build_shapes(project(812.0, 508.0), &[("wave", shapes::sine_wave())]);
     let m = &build.report.models[0];
     assert_eq!(m.faces, 1380);
-    eprintln!("{m:?} sheets {}", build.report.build.sheets);
+    assert_chains_and_full_coverage(m);
+    assert!(m.strips.a <= 30 && m.strips.b <= 30, "{:?}", m.strips);
 }
 
 #[test]
-fn icosphere_builds_on_a3() {
+fn icosphere_builds_on_a3_in_chains() {
     let build = build_shapes(project(420.0, 297.0), &[("sphere", shapes::icosphere(3, 80.0))]);
+    assert_chains_and_full_coverage(&build.report.models[0]);
+}
+
+#[test]
+fn a_six_quad_cube_leaves_the_optimal_two_connections_unfolded() {
+    // Figure 7: each layer folds at most five of the cube's twelve connections. The paper's
+    // algorithm leaves four.
+    let cube = [("cube", shapes::cube(40.0))];
+    let build = build_shapes(project(297.0, 210.0), &cube);
     let m = &build.report.models[0];
-    eprintln!("{m:?} sheets {}", build.report.build.sheets);
+    assert_eq!(m.unconnected, 2);
+    assert_eq!((m.unconnected_optimum, m.unconnected_optimum_proven), (2, true));
+    let paper = StripChoice { algorithm: StripAlgorithm::Paper, ..StripChoice::default() };
+    let build = build_shapes_with(project(297.0, 210.0), &cube, paper);
+    assert_eq!(build.report.models[0].unconnected, 4);
 }
 
 /// Splits every quad of a shape along its first diagonal.
@@ -56,10 +81,9 @@ fn regression_jittered_closed_meshes_build_and_verify() {
     for seed in 1..=3 {
         let sphere = shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, seed);
         let build = build_shapes(project(420.0, 297.0), &[("sphere", sphere)]);
-        let m = &build.report.models[0];
-        assert!(m.coverage.0 > 0.98, "seed {seed}: coverage {}", m.coverage.0);
+        assert_chains_and_full_coverage(&build.report.models[0]);
     }
     let torus = shapes::jitter(&shapes::torus(48, 16, 90.0, 30.0), 2.0, 7);
     let build = build_shapes(project(420.0, 297.0), &[("torus", torus)]);
-    assert!(build.report.models[0].coverage.0 > 0.98);
+    assert_chains_and_full_coverage(&build.report.models[0]);
 }

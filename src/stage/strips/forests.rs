@@ -70,8 +70,9 @@ impl Rooted {
 }
 
 /// Grows two disjoint forests (`forests[l][c]`: connection `c` in forest `l`) by augmenting
-/// paths until no connection outside both can be brought in (or the budget runs out).
-pub(super) fn maximise(dual: &DualGraph, forests: &mut [Vec<bool>; 2]) {
+/// paths until no connection outside both can be brought in; returns `false` when the budget
+/// ran out first (the forests are then valid but perhaps not the most).
+pub(super) fn maximise(dual: &DualGraph, forests: &mut [Vec<bool>; 2]) -> bool {
     let n = dual.connections.len();
     let mut tried = 0;
     for start in (0..n as u32).map(ConnectionId) {
@@ -79,7 +80,7 @@ pub(super) fn maximise(dual: &DualGraph, forests: &mut [Vec<bool>; 2]) {
             continue;
         }
         if tried == MAX_AUGMENTATIONS {
-            break;
+            return false;
         }
         tried += 1;
         let rooted = [Rooted::new(dual, &forests[0]), Rooted::new(dual, &forests[1])];
@@ -122,6 +123,7 @@ pub(super) fn maximise(dual: &DualGraph, forests: &mut [Vec<bool>; 2]) {
             }
         }
     }
+    true
 }
 
 #[cfg(test)]
@@ -151,7 +153,7 @@ mod tests {
             let dual = dual_graph(&shape.to_mesh());
             let n = dual.connections.len();
             let mut forests = [vec![false; n], vec![false; n]];
-            maximise(&dual, &mut forests);
+            assert!(maximise(&dual, &mut forests), "{name}: within the budget");
             assert!(forests.iter().all(|f| is_forest(&dual, f)), "{name}");
             assert!((0..n).all(|c| !(forests[0][c] && forests[1][c])), "{name}: disjoint");
             let left = (0..n).filter(|&c| !forests[0][c] && !forests[1][c]).count();

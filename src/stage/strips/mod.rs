@@ -278,6 +278,38 @@ pub fn unconnected_lower_bound(dual: &DualGraph) -> usize {
     dual.connections.len().saturating_sub(2 * (dual.face_count() - parts))
 }
 
+/// The fewest connections two layers of strips can leave unfolded on a mesh, geometry aside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Optimum {
+    /// That many connections.
+    pub unconnected: usize,
+    /// Whether it is proven: always on triangle meshes (every graph of maximum degree 3 splits
+    /// into two linear forests, Akiyama, Exoo and Harary 1980), and where the two-forest union
+    /// was computed in full; otherwise it is the counting bound, which may be below the optimum.
+    pub proven: bool,
+}
+
+/// Connections above which [`optimum`] settles for the counting bound on meshes that are not
+/// all triangles (the exact union costs a pass over the graph per unfolded connection).
+const OPTIMUM_MAX_CONNECTIONS: usize = 50_000;
+
+/// The fewest connections two forests can leave unfolded ([`Optimum`]).
+pub fn optimum(dual: &DualGraph) -> Optimum {
+    let bound = unconnected_lower_bound(dual);
+    let subcubic = (0..dual.face_count()).all(|f| dual.connections_of(FaceId(f as u32)).len() <= 3);
+    if subcubic || bound == dual.connections.len() {
+        return Optimum { unconnected: bound, proven: true };
+    }
+    if dual.connections.len() > OPTIMUM_MAX_CONNECTIONS {
+        return Optimum { unconnected: bound, proven: false };
+    }
+    let n = dual.connections.len();
+    let mut forests = [vec![false; n], vec![false; n]];
+    let proven = forests::maximise(dual, &mut forests);
+    let unconnected = (0..n).filter(|&c| !forests[0][c] && !forests[1][c]).count();
+    Optimum { unconnected: if proven { unconnected } else { bound }, proven }
+}
+
 /// Joins each layer's strips into trees across connections between two of its strips, in
 /// connection order, wherever the joined strip still unfolds without overlap and fits; only
 /// adds folds, so coverage never drops.
@@ -897,6 +929,11 @@ mod tests {
                 t.faces.chunks(2).map(|p| vec![p[0][0], p[0][1], p[0][2], p[1][2]]).collect();
             shapes::Shape { vertices: t.vertices, faces }
         };
-        assert_eq!(bound(torus_quads), 2);
+        assert_eq!(bound(torus_quads.clone()), 2);
+        // The union of two forests proves these exactly.
+        let exact = |shape: shapes::Shape| optimum(&dual_graph(&shape.to_mesh()));
+        assert_eq!(exact(shapes::cube(40.0)), Optimum { unconnected: 2, proven: true });
+        assert_eq!(exact(torus_quads), Optimum { unconnected: 2, proven: true });
+        assert_eq!(exact(shapes::icosphere(2, 60.0)), Optimum { unconnected: 0, proven: true });
     }
 }
