@@ -4,11 +4,13 @@
 //!   the `twofold` binary).
 //! - `shapes_build`: procedural shapes through every stage, checked by `verify`.
 //! - `examples`: every project in `projects/` built by the binary, its outputs read back.
+//! - `assembly_order`: the assembly plan in zigzag and pairs order on procedural shapes.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
 #![allow(clippy::unwrap_used)]
 
+mod assembly_order;
 mod cli;
 mod common;
 mod examples;

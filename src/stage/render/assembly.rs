@@ -1,10 +1,11 @@
 //! The assembly sheet of the render stage: one page (A3 landscape, taller when needed) with a
-//! title line and, per model, a heading, the numbered steps in columns and the drawings of
-//! layer A and layer B side by side, all text in the stroke font.
+//! title line, a line saying which order the steps follow and, per model, a heading, in pairs
+//! order the pairs to make first, the numbered steps in columns and the drawings of layer A and
+//! layer B side by side, all text in the stroke font.
 
 use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, text};
 use crate::geom::DVec2;
-use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Step};
+use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Order, Piece, Step};
 
 /// Page width (A3 landscape), mm.
 const PAGE_WIDTH: f64 = 420.0;
@@ -20,6 +21,9 @@ const CAPTION_HEIGHT: f64 = 3.5;
 const LABEL_HEIGHT: f64 = 3.0;
 /// Distance between step lines, mm.
 const STEP_PITCH: f64 = 4.2;
+/// Most pieces a step names as those it is glued onto; a model whose strips cross many others
+/// would otherwise fill the page with names.
+const MAX_ONTO: usize = 6;
 /// Step columns across the page and the gap between them, mm.
 const STEP_COLUMNS: usize = 4;
 const COLUMN_GAP: f64 = 6.0;
@@ -42,9 +46,12 @@ pub(super) fn page(plan: &AssemblyPlan) -> Page {
     let mut y = MARGIN;
     let title = format!("{} assembly order", plan.project);
     nodes.push(class("title", vec![text_path(&title, TITLE_HEIGHT, DVec2::new(MARGIN, y))]));
-    y += TITLE_HEIGHT + GAP * 1.5;
+    y += TITLE_HEIGHT + GAP;
+    let order = order_text(plan.order);
+    nodes.push(class("order", vec![text_path(order, CAPTION_HEIGHT, DVec2::new(MARGIN, y))]));
+    y += CAPTION_HEIGHT + GAP * 1.5;
     for model in &plan.models {
-        let (node, bottom) = model_section(model, y);
+        let (node, bottom) = model_section(model, plan.order, y);
         nodes.push(node);
         y = bottom + GAP * 2.0;
     }
@@ -63,8 +70,22 @@ pub(super) fn page(plan: &AssemblyPlan) -> Page {
     }
 }
 
+/// The line under the title saying how the steps go.
+fn order_text(order: Order) -> &'static str {
+    match order {
+        Order::Zigzag => {
+            "Assembly order: zigzag from one edge - glue each strip onto the strips of the other \
+             layer already placed, A and B in turn"
+        }
+        Order::Pairs => {
+            "Assembly order: pairs - first glue each pair (its A strip onto its B strip), then \
+             the pairs in order, each onto those already placed"
+        }
+    }
+}
+
 /// One model's block starting at `top`; returns it and its bottom edge.
-fn model_section(model: &ModelAssembly, top: f64) -> (Node, f64) {
+fn model_section(model: &ModelAssembly, order: Order, top: f64) -> (Node, f64) {
     let mut nodes = Vec::new();
     let mut y = top;
     nodes.push(class(
@@ -73,8 +94,25 @@ fn model_section(model: &ModelAssembly, top: f64) -> (Node, f64) {
     ));
     y += HEADING_HEIGHT + GAP;
 
-    let (steps, steps_bottom) = step_list(&model.steps, y);
-    nodes.extend(steps);
+    let steps: Vec<String> =
+        model.steps.iter().enumerate().map(|(i, s)| step_text(i + 1, s)).collect();
+    if order == Order::Pairs {
+        let pairs: Vec<String> = model.pairs().filter_map(pair_text).collect();
+        if !pairs.is_empty() {
+            let caption =
+                "First make the pairs: stick each A strip onto its B strip, faces aligned:";
+            nodes.push(class("note", vec![text_path(caption, STEP_HEIGHT, DVec2::new(MARGIN, y))]));
+            y += STEP_PITCH + GAP * 0.5;
+            let (list, bottom) = text_columns(&pairs, "pair", y);
+            nodes.extend(list);
+            y = bottom + GAP;
+        }
+        let caption = "Then place the pieces in this order, each onto the pieces already placed:";
+        nodes.push(class("note", vec![text_path(caption, STEP_HEIGHT, DVec2::new(MARGIN, y))]));
+        y += STEP_PITCH + GAP * 0.5;
+    }
+    let (list, steps_bottom) = text_columns(&steps, "step", y);
+    nodes.extend(list);
     y = steps_bottom + GAP;
 
     let (views, views_bottom) = drawings(model, y);
@@ -82,24 +120,52 @@ fn model_section(model: &ModelAssembly, top: f64) -> (Node, f64) {
     (class("model", nodes), views_bottom)
 }
 
-/// The text of one step.
+/// The text of step `number` (from 1).
 fn step_text(number: usize, step: &Step) -> String {
-    let layer = step.layer.letter();
-    if step.glued_to.is_empty() {
-        format!("{number}. {}, layer {layer} (first strip)", step.label)
-    } else {
-        format!("{number}. {}, layer {layer} - glue onto {}", step.label, step.glued_to.join(", "))
+    let what = match &step.piece {
+        Piece::Strip(strip) => format!("{}, layer {}", strip.label, strip.layer.letter()),
+        pair @ Piece::Pair { .. } => format!("pair {}", pair.name()),
+    };
+    let single = match &step.piece {
+        Piece::Strip(_) => "strip",
+        Piece::Pair { .. } => "pair",
+    };
+    match (step.onto.is_empty(), number) {
+        (true, 1) => format!("{number}. {what} (first {single})"),
+        (true, _) => format!("{number}. {what} (starts a separate part)"),
+        (false, _) => format!("{number}. {what} - glue onto {}", onto_text(&step.onto)),
     }
 }
 
-/// The numbered steps in columns from `top`, each a `step` group; returns them and the bottom
+/// The pieces a step is glued onto: all of them, or when there are more than [`MAX_ONTO`] the
+/// last placed (those along the edge being worked on) and how many earlier ones.
+fn onto_text(onto: &[String]) -> String {
+    let shown = onto.len().min(MAX_ONTO);
+    let (earlier, last) = onto.split_at(onto.len() - shown);
+    match earlier.len() {
+        0 => last.join(", "),
+        n => format!("{} and {n} earlier", last.join(", ")),
+    }
+}
+
+/// The text of a pair to make, `None` for a single strip.
+fn pair_text(piece: &Piece) -> Option<String> {
+    match piece {
+        Piece::Strip(_) => None,
+        Piece::Pair { a, b, shared } => {
+            let faces = if *shared == 1 { "face" } else { "faces" };
+            Some(format!("{} onto {} ({shared} {faces})", a.label, b.label))
+        }
+    }
+}
+
+/// Entries in columns from `top`, each a group of class `name`; returns them and the bottom
 /// edge of the longest column.
-fn step_list(steps: &[Step], top: f64) -> (Vec<Node>, f64) {
+fn text_columns(entries: &[String], name: &'static str, top: f64) -> (Vec<Node>, f64) {
     let usable = PAGE_WIDTH - 2.0 * MARGIN;
     let column_width = (usable - COLUMN_GAP * (STEP_COLUMNS - 1) as f64) / STEP_COLUMNS as f64;
     let max_chars = characters_within(column_width, STEP_HEIGHT);
-    let wrapped: Vec<Vec<String>> =
-        steps.iter().enumerate().map(|(i, s)| wrap(&step_text(i + 1, s), max_chars)).collect();
+    let wrapped: Vec<Vec<String>> = entries.iter().map(|e| wrap(e, max_chars)).collect();
     let columns = columns(&wrapped.iter().map(Vec::len).collect::<Vec<_>>(), STEP_COLUMNS);
 
     let mut nodes = Vec::new();
@@ -113,7 +179,7 @@ fn step_list(steps: &[Step], top: f64) -> (Vec<Node>, f64) {
             lines.extend(polylines.into_iter().map(Polyline::open));
             bottom = bottom.max(baseline);
         }
-        nodes.push(class("step", vec![Node::Path(Path { pen: text_pen(STEP_HEIGHT), lines })]));
+        nodes.push(class(name, vec![Node::Path(Path { pen: text_pen(STEP_HEIGHT), lines })]));
     }
     (nodes, bottom)
 }
@@ -347,17 +413,27 @@ fn class(name: &'static str, nodes: Vec<Node>) -> Node {
 mod tests {
     use super::*;
     use crate::stage::Layer;
+    use crate::stage::assembly::StripRef;
 
     fn v(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
     }
 
-    fn step(label: &str, layer: Layer, glued_to: &[&str]) -> Step {
+    fn strip(label: &str, layer: Layer) -> StripRef {
+        StripRef { label: label.to_owned(), layer, faces: 2 }
+    }
+
+    fn step(label: &str, layer: Layer, onto: &[&str]) -> Step {
         Step {
-            label: label.to_owned(),
-            layer,
-            glued_to: glued_to.iter().map(|s| (*s).to_owned()).collect(),
-            faces: 2,
+            piece: Piece::Strip(strip(label, layer)),
+            onto: onto.iter().map(|s| (*s).to_owned()).collect(),
+        }
+    }
+
+    fn pair_step(a: &str, b: &str, shared: usize, onto: &[&str]) -> Step {
+        Step {
+            piece: Piece::Pair { a: strip(a, Layer::A), b: strip(b, Layer::B), shared },
+            onto: onto.iter().map(|s| (*s).to_owned()).collect(),
         }
     }
 
@@ -372,11 +448,15 @@ mod tests {
     }
 
     fn plan(steps: Vec<Step>, unconnected: Vec<[DVec2; 2]>) -> AssemblyPlan {
+        plan_in(Order::Zigzag, steps, unconnected)
+    }
+
+    fn plan_in(order: Order, steps: Vec<Step>, unconnected: Vec<[DVec2; 2]>) -> AssemblyPlan {
         let a = view([v(0.0, 0.0), v(40.0, 30.0)], &[("A1", v(28.0, 8.0)), ("A2", v(12.0, 22.0))]);
         let b = view([v(40.0, 0.0), v(0.0, 30.0)], &[("B1", v(12.0, 8.0)), ("B2", v(28.0, 22.0))]);
         AssemblyPlan {
             project: "demo".to_owned(),
-            order: crate::stage::assembly::Order::Zigzag,
+            order,
             models: vec![ModelAssembly {
                 name: "cube".to_owned(),
                 steps,
@@ -391,7 +471,7 @@ mod tests {
             step("A1", Layer::A, &[]),
             step("B1", Layer::B, &["A1"]),
             step("A2", Layer::A, &["B1"]),
-            step("B2", Layer::B, &["A1", "A2", "B1"]),
+            step("B2", Layer::B, &["A1", "A2"]),
         ]
     }
 
@@ -415,6 +495,9 @@ mod tests {
         assert_eq!(groups(&document, "title"), 1);
         assert_eq!(groups(&document, "heading"), 1);
         assert_eq!(groups(&document, "legend"), 0);
+        assert_eq!(groups(&document, "order"), 1);
+        assert_eq!(groups(&document, "pair"), 0);
+        assert_eq!(groups(&document, "note"), 0);
         let title = root.children().find(|n| n.has_tag_name("title")).unwrap();
         assert_eq!(title.text(), Some("demo assembly order"));
     }
@@ -435,6 +518,66 @@ mod tests {
             step_text(4, &step("B2", Layer::B, &["A1", "A2"])),
             "4. B2, layer B - glue onto A1, A2"
         );
+    }
+
+    #[test]
+    fn step_texts_of_first_pieces_new_parts_and_pairs() {
+        assert_eq!(step_text(1, &pair_step("A1", "B1", 3, &[])), "1. pair A1+B1 (first pair)");
+        assert_eq!(
+            step_text(2, &pair_step("A2", "B2", 4, &["A1+B1", "B3"])),
+            "2. pair A2+B2 - glue onto A1+B1, B3"
+        );
+        assert_eq!(
+            step_text(7, &step("B9", Layer::B, &[])),
+            "7. B9, layer B (starts a separate part)"
+        );
+        assert_eq!(
+            pair_text(&pair_step("A3", "B2", 12, &[]).piece).as_deref(),
+            Some("A3 onto B2 (12 faces)")
+        );
+        assert_eq!(
+            pair_text(&pair_step("A3", "B2", 1, &[]).piece).as_deref(),
+            Some("A3 onto B2 (1 face)")
+        );
+        assert_eq!(pair_text(&step("B3", Layer::B, &[]).piece), None);
+    }
+
+    #[test]
+    fn long_onto_lists_name_the_last_placed() {
+        let onto: Vec<String> = (1..=9).map(|i| format!("B{i}")).collect();
+        assert_eq!(onto_text(&onto), "B4, B5, B6, B7, B8, B9 and 3 earlier");
+        assert_eq!(onto_text(&onto[..6]), "B1, B2, B3, B4, B5, B6");
+        assert_eq!(onto_text(&onto[..1]), "B1");
+    }
+
+    #[test]
+    fn order_line_names_the_order() {
+        assert!(order_text(Order::Zigzag).starts_with("Assembly order: zigzag from one edge"));
+        assert!(
+            order_text(Order::Pairs).starts_with("Assembly order: pairs - first glue each pair")
+        );
+    }
+
+    #[test]
+    fn pairs_sheet_lists_the_pairs_then_the_steps() {
+        let steps = vec![
+            pair_step("A1", "B1", 1, &[]),
+            pair_step("A2", "B2", 1, &["A1+B1"]),
+            step("B3", Layer::B, &["A2+B2"]),
+        ];
+        let svg = super::super::assembly_svg(&plan_in(Order::Pairs, steps, vec![]));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        assert_eq!(groups(&document, "pair"), 2);
+        assert_eq!(groups(&document, "step"), 3);
+        assert_eq!(groups(&document, "note"), 2);
+        assert_eq!(groups(&document, "order"), 1);
+        // The pair list comes before the steps.
+        let order: Vec<&str> = document
+            .descendants()
+            .filter_map(|n| n.attribute("class"))
+            .filter(|c| ["pair", "step"].contains(c))
+            .collect();
+        assert_eq!(order, ["pair", "pair", "step", "step", "step"]);
     }
 
     #[test]
