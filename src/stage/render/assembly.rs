@@ -107,7 +107,8 @@ fn model_section(model: &ModelAssembly, order: Order, top: f64) -> (Node, f64) {
             nodes.extend(list);
             y = bottom + GAP;
         }
-        let caption = "Then place the pieces in this order, each onto the pieces already placed:";
+        let caption =
+            "Then place the pairs and single strips in this order, each onto those already placed:";
         nodes.push(class("note", vec![text_path(caption, STEP_HEIGHT, DVec2::new(MARGIN, y))]));
         y += STEP_PITCH + GAP * 0.5;
     }
