@@ -4,6 +4,8 @@
 //!   the `twofold` binary).
 //! - `shapes_build`: procedural shapes through every stage, checked by `verify`.
 //! - `examples`: every project in `projects/` built by the binary, its outputs read back.
+//! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
+//!   sheets, every algorithm and shape.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
@@ -13,3 +15,4 @@ mod cli;
 mod common;
 mod examples;
 mod shapes_build;
+mod strip_properties;
