@@ -317,15 +317,6 @@ fn chain(dual: &DualGraph, strip: &Strip) -> bool {
     degree.values().all(|&d| d <= 2)
 }
 
-/// The folded connections of one layer.
-fn folds_of(strips: &[Strip], n: usize) -> Vec<bool> {
-    let mut folded = vec![false; n];
-    for c in strips.iter().flat_map(|s| &s.folds) {
-        folded[c.index()] = true;
-    }
-    folded
-}
-
 /// Every face in exactly one strip per layer; each strip's folds a spanning tree of its faces;
 /// the unconnected connections exactly those neither layer folds; the figures those counts.
 /// Recomputed here, then compared with the crate's own predicates.
@@ -580,7 +571,9 @@ fn check(generator: &Generator, sheet: Sheet, built: usize) -> Result<(), TestCa
             prop_assert!(invariants::strips_are_chains(&dual, &sets), "{what}: crate says");
         }
 
-        // Trees only add folds to the chains the same algorithm selects.
+        // Trees never do worse than the chains the same algorithm selects: no more
+        // unconnected, and at equal coverage no more strips (they add folds to the chains, or
+        // replace them by two forests of more folds).
         match shape {
             Shape::Chain => chains_of.push((algorithm, sets.clone())),
             Shape::Tree if algorithm != Algorithm::Auto => {
@@ -588,15 +581,11 @@ fn check(generator: &Generator, sheet: Sheet, built: usize) -> Result<(), TestCa
                     .iter()
                     .find(|(a, _)| *a == algorithm)
                     .expect("chains run before trees");
-                let n = dual.connections.len();
-                for l in 0..2 {
-                    let (before, after) =
-                        (folds_of(&chains.layers[l], n), folds_of(&sets.layers[l], n));
-                    prop_assert!(
-                        before.iter().zip(&after).all(|(&b, &a)| !b || a),
-                        "{what}: layer {l} lost folds its chains had"
-                    );
-                    prop_assert!(sets.layers[l].len() <= chains.layers[l].len());
+                let total = |s: &StripSets| s.layers[0].len() + s.layers[1].len();
+                let (before, after) = (chains.unconnected.len(), sets.unconnected.len());
+                prop_assert!(after <= before, "{what}: {after} unconnected, chains {before}");
+                if after == before {
+                    prop_assert!(total(&sets) <= total(chains), "{what}: more strips than chains");
                 }
             }
             Shape::Tree => {}

@@ -311,8 +311,8 @@ pub fn optimum(dual: &DualGraph) -> Optimum {
 }
 
 /// Joins each layer's strips into trees across connections between two of its strips, in
-/// connection order, wherever the joined strip still unfolds without overlap and fits; only
-/// adds folds, so coverage never drops.
+/// connection order, wherever the joined strip still unfolds without overlap and fits. This
+/// only adds folds, so coverage never drops and strips never grow in number.
 ///
 /// Each strip is first laid flat again, fold by fold outward from one end. The sheet-fit test
 /// tries the rotations of the hull's edges, so a part of a strip that fits is not always found
@@ -320,7 +320,7 @@ pub fn optimum(dual: &DualGraph) -> Optimum {
 ///
 /// Where connections stay unfolded beyond the counting bound (quadrilateral and n-gon meshes),
 /// two forests that fold as many as any two can ([`forests::maximise`]) are laid flat as well,
-/// and the better of the two results kept.
+/// and kept instead when they leave fewer unconnected (or as many in fewer strips).
 fn grow_trees(
     mesh: &Mesh,
     dual: &DualGraph,

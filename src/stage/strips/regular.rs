@@ -33,6 +33,8 @@
 //! Of all the pairs of families, the one with the fewest unconnected connections, then the
 //! fewest strips, is kept; `direction = "v"` swaps its two families between the layers.
 
+use rayon::prelude::*;
+
 use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh, VertexId};
 use crate::stage::dual::{ConnectionId, DualGraph};
@@ -349,12 +351,14 @@ pub fn select_regular(
     // or B's least (`None`).
     let allowed = IRREGULAR_SHARE * mesh.face_count() as f64;
     let regular = |f: &Family| (f.disagreements.len() as f64) <= allowed;
+    // A pair of families in either order gives nearly the same strips (`direction` swaps the
+    // layers anyway), so each unordered pair is folded once.
     let mut pairs: Vec<(usize, Option<usize>)> = Vec::new();
     for (i, fa) in families.iter().enumerate().filter(|(_, f)| regular(f)) {
         pairs.push((i, None));
-        for (j, fb) in families.iter().enumerate().filter(|(_, f)| regular(f)) {
+        for (j, fb) in families.iter().enumerate().skip(i + 1).filter(|(_, f)| regular(f)) {
             let same = fa.side.iter().zip(&fb.side).filter(|(x, y)| x == y).count();
-            if i != j && same as f64 <= allowed {
+            if same as f64 <= allowed {
                 pairs.push((i, Some(j)));
             }
         }
@@ -374,17 +378,23 @@ pub fn select_regular(
     let fold = |(i, j): (usize, Option<usize>)| {
         fold_pair(dual, &singles, &crossed[i], j.map(|j| crossed[j].as_slice()))
     };
-    let mut best: Option<Candidate<'_>> = None;
-    for &pair in &pairs {
-        let (a, b) = fold(pair);
-        let strips = |l: &Layer<'_>| dual.face_count() - l.folded.iter().filter(|&&f| f).count();
-        let (sa, sb) = (strips(&a), strips(&b));
-        let unconnected = a.folded.iter().zip(&b.folded).filter(|(x, y)| !**x && !**y).count();
-        let score = (unconnected, sa + sb, sa.max(sb), sa);
-        if best.as_ref().is_none_or(|(s, ..)| score < *s) {
-            best = Some((score, pair, a, b));
-        }
-    }
+    // Each pair folded in parallel; the reduction keeps the best by (score, pair), a total
+    // order, so the result does not depend on the threads.
+    let best = pairs
+        .par_iter()
+        .map(|&pair| {
+            let (a, b) = fold(pair);
+            let strips =
+                |l: &Layer<'_>| dual.face_count() - l.folded.iter().filter(|&&f| f).count();
+            let (sa, sb) = (strips(&a), strips(&b));
+            let unconnected = a.folded.iter().zip(&b.folded).filter(|(x, y)| !**x && !**y).count();
+            ((unconnected, sa + sb, sa.max(sb), sa), pair, a, b)
+        })
+        .reduce_with(
+            |x: Candidate<'_>, y: Candidate<'_>| {
+                if (x.0, x.1) <= (y.0, y.1) { x } else { y }
+            },
+        );
     let (_, _, a, b) = best.expect("at least one pair");
     // `v`: the same strips with the layers' roles swapped.
     let [a, b] = match options.direction {
