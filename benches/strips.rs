@@ -85,7 +85,12 @@ fn bench_mesh(c: &mut Criterion, group_name: &str, shape: &Shape, algorithms: &[
 fn select(c: &mut Criterion) {
     let all = [Algorithm::Auto, Algorithm::Cover, Algorithm::Paper];
     for n in GRID_SIDES {
-        bench_mesh(c, "select saddle grid", &saddle_grid(n), &all);
+        bench_mesh(
+            c,
+            "select saddle grid",
+            &saddle_grid(n),
+            &[Algorithm::Regular, Algorithm::Auto, Algorithm::Cover, Algorithm::Paper],
+        );
     }
     // 5 mm edges on both spheres: radius 150 mm at 20,480 faces, 300 mm at 81,920.
     bench_mesh(c, "select icosphere", &shapes::icosphere(5, 150.0), &all);

@@ -10,28 +10,34 @@
 //! - across a side, the neighbour's side is the same edge (the side lies on a grid line that
 //!   bounds the strips on both of its sides);
 //! - across a crossed edge `e`, from a triangle whose side meets `e` at vertex `p`: the next
-//!   triangle's side is the edge through `p` when `p` has four faces around it (or two, on the
-//!   boundary: the grid line runs straight on through `p`), else the edge through `e`'s other
-//!   vertex, which makes the alternating zigzag of a valence-6 grid. For quadrilaterals the next
-//!   face simply crosses the edge opposite `e`.
+//!   triangle's side is the edge through `e`'s other vertex where `p` has six faces around it
+//!   (three on the boundary), which makes the alternating zigzag of a valence-6 grid, and the
+//!   edge through `p` where `p` has four (the grid line runs straight on). At any other vertex
+//!   (one with five faces next to a boundary of half triangles, say, or a boundary vertex with
+//!   two faces, which may be a corner or a straight boundary) the geometry decides: the
+//!   candidate that lines up better with the grid line. For quadrilaterals the next face simply
+//!   crosses the edge opposite `e`.
 //!
 //! These rules reproduce the rows of square grids split into triangles (either diagonal
-//! pattern), valence-6 triangular grids, valence-4/8 ("union jack") grids and quad grids; a mesh
-//! is a grid when a family spreads over it without any face receiving two different sides.
-//! Every valid family is tried from the first face of each part, so the mesh's own grid lines
-//! are found; nothing is read from coordinates.
+//! pattern), valence-6 triangular grids, valence-4/8 ("union jack") grids and quad grids. Every
+//! family is spread from each side of the first face of each part; a face reached with two
+//! different sides keeps the first (it still has one side, so strips stay chains) and counts as
+//! a disagreement. A mesh is a grid when some family disagrees at no more than 5 % of faces.
 //!
-//! **Layers.** Two families whose sides differ in every face give a complete cover: every
-//! connection is crossed by at least one of them. Layer A folds its family's strips and layer B
-//! the other's. A strip too long for the sheet, or overlapping itself when unfolded, is cut only
-//! where the other layer folds too (the connections both families cross), so cutting costs no
-//! coverage: A joins the connections only it can fold first, then the shared ones in order along
-//! each strip, so a strip is cut exactly where it stops fitting. B then folds everything A left,
-//! and both layers fold the other's connections where a strip end meets another strip's end
-//! (U turns and serpentines), which is what makes few strips.
+//! **Layers.** Layer A folds a family's strips. Layer B folds another family that differs from
+//! A's in nearly every face (so every connection is crossed by at least one of them), or *B's
+//! least*: everything A does not fold (A's sides), joined end to end along A's strips, which
+//! makes the vertical zigzags of Figure 5 where no second family exists (the Table 1 hypars,
+//! whose slanted families break at the half triangles of the row ends). A strip too long for
+//! the sheet, or overlapping itself when unfolded, is cut only where the other layer folds too,
+//! so cutting costs no coverage: A joins the connections only it can fold first, then the
+//! shared ones in order along each strip, so a strip is cut exactly where it stops fitting. B
+//! then folds everything A left, and both layers fold the other's connections where a strip
+//! end meets another strip's end (U turns and serpentines), which is what makes few strips.
 //!
-//! Of all the pairs of families, the one with the fewest unconnected connections, then the
-//! fewest strips, is kept; `direction = "v"` swaps its two families between the layers.
+//! Every family with B's least, and every pair of families, is folded (in parallel); the one
+//! with the fewest unconnected connections, then the fewest strips, is kept. `direction = "u"`
+//! gives layer A the side with fewer strips, `"v"` the other.
 
 use rayon::prelude::*;
 
@@ -395,12 +401,10 @@ pub fn select_regular(
                 if (x.0, x.1) <= (y.0, y.1) { x } else { y }
             },
         );
-    let (_, _, a, b) = best.expect("at least one pair");
-    // `v`: the same strips with the layers' roles swapped.
-    let [a, b] = match options.direction {
-        Direction::U => [a, b],
-        Direction::V => [b, a],
-    };
+    let ((_, total, _, strips_a), _, a, b) = best.expect("at least one pair");
+    // `u`: layer A takes the direction with fewer strips; `v` the other.
+    let a_has_fewer = 2 * strips_a <= total;
+    let [a, b] = if a_has_fewer == (options.direction == Direction::U) { [a, b] } else { [b, a] };
     Ok(Ok(finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded], Algorithm::Regular)))
 }
 
@@ -541,6 +545,7 @@ mod tests {
         let u = select(&mesh, &dual, &options).expect("selects");
         options.direction = Direction::V;
         let v = select(&mesh, &dual, &options).expect("selects");
+        assert!(u.layers[0].len() <= u.layers[1].len(), "u: layer A has the fewer strips");
         assert_eq!(u.layers[0], v.layers[1]);
         assert_eq!(u.layers[1], v.layers[0]);
     }
