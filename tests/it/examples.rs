@@ -157,3 +157,14 @@ fn by_default_grids_get_regular_rows_and_the_rest_a_cover() {
         }
     }
 }
+
+#[test]
+fn the_readme_manifest_is_valid() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let start = readme.find("```toml\n").expect("a toml block") + "```toml\n".len();
+    let text = &readme[start..start + readme[start..].find("```").unwrap()];
+    let project = twofold::manifest::load_manifest(Path::new("twofold.toml"), text)
+        .unwrap_or_else(|e| panic!("{e:#?}"));
+    assert_eq!(project.models.len(), 1);
+}
