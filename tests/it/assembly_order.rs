@@ -162,7 +162,9 @@ fn zigzag_glues_every_step_onto_placed_strips_and_alternates_layers() {
         if name == "hypar" {
             assert_eq!(same, bound, "{name}: the hypar alternates strictly");
         } else {
-            assert!(same <= bound + total / 10, "{name}: {same} same-layer neighbours of {total}");
+            // Where one layer's strips cover only part of the model (the sine wave's U-joined
+            // half columns), a run of the other layer must come first: allow one in eight.
+            assert!(same <= bound + total / 8, "{name}: {same} same-layer neighbours of {total}");
         }
     }
 }

@@ -1,5 +1,15 @@
-//! Stage 2, `strips`: the two strip sets G_A and G_B, by the paper's algorithm for arbitrary
-//! topology (3.2.2), every strip free of self-overlap and fitting the sheet.
+//! Stage 2, `strips`: the two strip sets G_A and G_B, every strip free of self-overlap and
+//! fitting the sheet, by one of four algorithms ([`select`]):
+//!
+//! - `regular` (`regular.rs`): the zigzag rows of a grid mesh, one direction per layer (3.2.1);
+//! - `cover` (`cover.rs`): two layers of chains for any mesh;
+//! - `auto`: both of those (regular only on a grid), the better kept;
+//! - `paper` (here): the paper's algorithm for arbitrary topology (3.2.2), for comparison.
+//!
+//! `shape = "tree"` then grows chains into trees (`forests.rs` where quads need it). All of
+//! them grow strips in rigid flat patches (`patch.rs`), chains in `layer.rs`.
+//!
+//! The paper's algorithm:
 //!
 //! 1. Orange peel: breadth-first levels ("rings") of mesh *vertices* from the boundary, or from
 //!    a seed face's vertices on a closed part (Taubin and Rossignac); a face's ring is the lowest
@@ -13,9 +23,6 @@
 //!    same rule, so strips split for the sheet lose as little coverage as possible.
 //!
 //! What remains folded in neither layer is reported as unconnected.
-//!
-//! [`Algorithm::Cover`] selects chains instead (`cover.rs`); both share the patches, the rings
-//! and the reporting here.
 
 mod cover;
 mod forests;
@@ -25,6 +32,8 @@ mod regular;
 
 pub use cover::select_cover;
 
+use rayon::prelude::*;
+
 use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::Layer;
@@ -32,7 +41,7 @@ use crate::stage::dual::{ConnectionId, DualGraph};
 use patch::{PatchRules, Patches};
 
 /// Bump when the selection changes for the same inputs (cache keys, issue 4).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
@@ -220,39 +229,44 @@ pub fn select(
         };
         (s.unconnected.len(), branching, s.layers[0].len() + s.layers[1].len())
     };
+    // One candidate: its strip sets, or `None` where `regular` finds no grid under `auto`;
+    // with a note when `regular` was asked for by name and had to fall back.
+    let run =
+        |algorithm: Algorithm| -> Result<Option<(StripSets, Option<Diagnostic>)>, Diagnostic> {
+            let (sets, note) = match algorithm {
+                Algorithm::Paper => (select_paper(mesh, dual, options)?, None),
+                Algorithm::Cover => (select_cover(mesh, dual, options)?, None),
+                _ => match regular::select_regular(mesh, dual, options)? {
+                    Ok(sets) => (sets, None),
+                    Err(_) if options.algorithm != Algorithm::Regular => return Ok(None),
+                    Err(why) => {
+                        // Asked for by name: say why, and still give the user strips.
+                        let note = Diagnostic::warning(format!(
+                            "the mesh is not a regular grid ({why}); used the `cover` algorithm \
+                         instead"
+                        ))
+                        .with_help("`algorithm = \"auto\"` makes this choice silently");
+                        (select_cover(mesh, dual, options)?, Some(note))
+                    }
+                },
+            };
+            // The paper's strips are trees already, as the paper makes them.
+            let sets = match options.shape {
+                Shape::Tree if sets.algorithm != Algorithm::Paper => {
+                    grow_trees(mesh, dual, options, sets)?
+                }
+                _ => sets,
+            };
+            Ok(Some((sets, note)))
+        };
+    // The candidates run in parallel; the first best in candidate order wins.
+    let results: Vec<_> = candidates.par_iter().map(|&a| run(a)).collect();
     let mut trials = Vec::new();
     let mut best: Option<StripSets> = None;
     let mut notes = Vec::new();
-    for &algorithm in candidates {
-        let sets = match algorithm {
-            Algorithm::Paper => select_paper(mesh, dual, options)?,
-            Algorithm::Cover => select_cover(mesh, dual, options)?,
-            _ => match regular::select_regular(mesh, dual, options)? {
-                Ok(sets) => sets,
-                Err(why) => {
-                    if options.algorithm == Algorithm::Regular {
-                        // Asked for by name: say why, and still give the user strips.
-                        notes.push(
-                            Diagnostic::warning(format!(
-                                "the mesh is not a regular grid ({why}); used the `cover` \
-                                 algorithm instead"
-                            ))
-                            .with_help("`algorithm = \"auto\"` makes this choice silently"),
-                        );
-                        select_cover(mesh, dual, options)?
-                    } else {
-                        continue;
-                    }
-                }
-            },
-        };
-        // The paper's strips are trees already, as the paper makes them.
-        let sets = match options.shape {
-            Shape::Tree if sets.algorithm != Algorithm::Paper => {
-                grow_trees(mesh, dual, options, sets)?
-            }
-            _ => sets,
-        };
+    for result in results {
+        let Some((sets, note)) = result? else { continue };
+        notes.extend(note);
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         if best.as_ref().is_none_or(|b| score(&sets) < score(b)) {
             best = Some(sets);
