@@ -60,6 +60,12 @@ impl Mesh {
         Mesh { vertices, face_start, face_vertices }
     }
 
+    /// The mean of a face's corners.
+    pub fn face_centroid(&self, f: FaceId) -> DVec3 {
+        let face = self.face(f);
+        face.iter().map(|&v| self.position(v)).sum::<DVec3>() / face.len() as f64
+    }
+
     /// Number of faces.
     pub fn face_count(&self) -> usize {
         self.face_start.len() - 1

@@ -302,13 +302,7 @@ pub fn steps_place_every_strip_once(steps: &[Step], labels: [&[String]; 2]) -> b
 
 fn plan_model(input: &ModelInput<'_>, order: Order) -> ModelAssembly {
     let mesh = input.mesh;
-    let centroids: Vec<DVec3> = mesh
-        .face_ids()
-        .map(|f| {
-            let face = mesh.face(f);
-            face.iter().map(|&v| mesh.position(v)).sum::<DVec3>() / face.len() as f64
-        })
-        .collect();
+    let centroids: Vec<DVec3> = mesh.face_ids().map(|f| mesh.face_centroid(f)).collect();
     let (lo, hi) = centroids
         .iter()
         .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &c| {

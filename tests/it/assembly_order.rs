@@ -174,13 +174,7 @@ fn zigzag_starts_at_one_edge_of_the_longest_axis() {
     for (name, build, [zigzag, _]) in plans() {
         let model = &build.models[0];
         let mesh = &model.mesh;
-        let centroids: Vec<DVec3> = mesh
-            .face_ids()
-            .map(|f| {
-                let face = mesh.face(f);
-                face.iter().map(|&v| mesh.position(v)).sum::<DVec3>() / face.len() as f64
-            })
-            .collect();
+        let centroids: Vec<DVec3> = mesh.face_ids().map(|f| mesh.face_centroid(f)).collect();
         let lo = centroids.iter().copied().reduce(|a, b| a.min(b)).unwrap();
         let hi = centroids.iter().copied().reduce(|a, b| a.max(b)).unwrap();
         let extent = hi - lo;
