@@ -8,7 +8,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// How bad a finding is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
     /// The build goes on; the finding reaches `report.json`.
@@ -18,7 +20,7 @@ pub enum Severity {
 }
 
 /// A 1-based line and column in a text file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Location {
     /// Line, from 1.
     pub line: usize,
@@ -26,8 +28,9 @@ pub struct Location {
     pub column: usize,
 }
 
-/// One problem found in the user's input.
-#[derive(Clone, Debug, PartialEq)]
+/// One problem found in the user's input. Serializable for the stage cache, without the
+/// source text (stage findings never carry it; the manifest's do, and are never cached).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Diagnostic {
     /// Error or warning.
     pub severity: Severity,
@@ -40,6 +43,7 @@ pub struct Diagnostic {
     /// Byte range in `source` to underline.
     pub span: Option<Range<usize>>,
     /// The file's text, for showing the offending line.
+    #[serde(skip)]
     pub source: Option<Arc<str>>,
     /// What to do about it.
     pub help: Option<String>,

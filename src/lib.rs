@@ -20,8 +20,10 @@
 //!    PDF bytes; [`output`] builds `layout.json` and `report.json`.
 //!
 //! The manifest is read by [`manifest`] (raw serde types, then a resolved [`manifest::Project`]).
-//! [`verify`] checks a finished layout independently of the stages that made it.
+//! [`verify`] checks a finished layout independently of the stages that made it. [`cache`] keeps
+//! stage results on disk under content keys, so the driver runs only what changed.
 
+pub mod cache;
 pub mod cli;
 pub mod diagnostic;
 pub mod flat;

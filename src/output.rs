@@ -143,6 +143,46 @@ pub struct Report {
     pub build: BuildReport,
     /// Warnings, as text.
     pub warnings: Vec<String>,
+    /// Every stage run, in order, built or read from the cache, with its time. The only part
+    /// of the report that differs between builds of the same inputs.
+    pub stages: Vec<StageRun>,
+}
+
+/// How a stage's result was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StageStatus {
+    /// Run.
+    Built,
+    /// Read from the stage cache.
+    Cached,
+}
+
+/// One stage run of a build.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StageRun {
+    /// The model, for per-model stages.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// The stage (`load`, `dual`, `strips`, `offset`, `unfold`, `nest`, `render`).
+    pub stage: &'static str,
+    /// Built or cached.
+    pub status: StageStatus,
+    /// Wall time, ms.
+    pub ms: Mm,
+}
+
+impl StageRun {
+    /// A run that began at `begun` and ends now.
+    pub fn new(
+        model: Option<&str>,
+        stage: &'static str,
+        status: StageStatus,
+        begun: std::time::Instant,
+    ) -> Self {
+        let ms = (begun.elapsed().as_secs_f64() * 1e3 * 1e3).round() / 1e3;
+        StageRun { model: model.map(str::to_owned), stage, status, ms: Mm(ms) }
+    }
 }
 
 /// Per-model figures.

@@ -1,11 +1,12 @@
 //! `twofold build`: reads the manifest, runs the pipeline with a progress indicator, writes
 //! the outputs (only when everything succeeded) and prints a summary.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::cache::Cache;
 use crate::manifest::{self, Project};
 use crate::pipeline::{self, Build, BuildError, Files};
 
@@ -17,15 +18,46 @@ pub(super) enum BuildOutcome {
     Failed(u8),
 }
 
+/// Which stage cache a run uses.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum CacheChoice<'a> {
+    /// None: nothing read or written (`twofold check`, `--no-cache`).
+    Off,
+    /// `.twofold/cache/` beside the manifest.
+    Default,
+    /// `--cache DIR`.
+    In(&'a Path),
+}
+
+/// The cache directory a choice means for a manifest.
+pub(super) fn cache_dir(manifest_path: &Path, choice: CacheChoice<'_>) -> Option<PathBuf> {
+    match choice {
+        CacheChoice::Off => None,
+        CacheChoice::Default => {
+            let dir = manifest_path.parent().unwrap_or(Path::new(""));
+            Some(dir.join(crate::cache::DEFAULT_DIR))
+        }
+        CacheChoice::In(dir) => Some(dir.to_path_buf()),
+    }
+}
+
+/// `twofold build MANIFEST` means the manifest in that folder when it is one.
+pub(super) fn manifest_file(manifest_path: &Path) -> PathBuf {
+    if manifest_path.is_dir() {
+        manifest_path.join(manifest::FILE_NAME)
+    } else {
+        manifest_path.to_path_buf()
+    }
+}
+
 /// Reads and resolves the manifest and runs the pipeline, printing problems as they come.
 pub(super) fn run_pipeline(
     manifest_path: &Path,
     out: Option<&Path>,
+    cache: CacheChoice<'_>,
     progress: bool,
 ) -> BuildOutcome {
-    // `twofold build projects/sine-wave` means the manifest in that folder.
-    let in_folder = manifest_path.join(manifest::FILE_NAME);
-    let manifest_path = if manifest_path.is_dir() { in_folder.as_path() } else { manifest_path };
+    let manifest_path = &manifest_file(manifest_path);
     let files = Files::new();
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {
@@ -58,7 +90,19 @@ pub(super) fn run_pipeline(
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
     bar.enable_steady_tick(Duration::from_millis(120));
-    let result = pipeline::build(&project, &files, &|stage| bar.set_message(stage.to_string()));
+    let cache = match cache_dir(manifest_path, cache) {
+        Some(dir) => {
+            let (cache, problem) = Cache::open(&dir);
+            if let Some(problem) = problem {
+                eprintln!("warning: cannot use the stage cache, building everything: {problem}");
+            }
+            cache
+        }
+        None => Cache::disabled(),
+    };
+    let result = pipeline::build_cached(&project, &files, &cache, &|stage| {
+        bar.set_message(stage.to_string())
+    });
     bar.finish_and_clear();
     match result {
         Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
@@ -75,9 +119,15 @@ pub(super) fn run_pipeline(
     }
 }
 
-pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool, compare: bool) -> u8 {
+pub(super) fn run(
+    manifest_path: &Path,
+    out: Option<&Path>,
+    cache: CacheChoice<'_>,
+    quiet: bool,
+    compare: bool,
+) -> u8 {
     let started = Instant::now();
-    let (project, build) = match run_pipeline(manifest_path, out, !quiet) {
+    let (project, build) = match run_pipeline(manifest_path, out, cache, !quiet) {
         BuildOutcome::Built { project, build } => (project, build),
         BuildOutcome::Failed(code) => return code,
     };
@@ -101,12 +151,16 @@ pub(super) fn run(manifest_path: &Path, out: Option<&Path>, quiet: bool, compare
             );
         }
         let b = &build.report.build;
+        let stages = &build.report.stages;
+        let cached =
+            stages.iter().filter(|s| s.status == crate::output::StageStatus::Cached).count();
         eprintln!(
-            "built {} sheet(s) (A {}, B {}) in {} ms → {}",
+            "built {} sheet(s) (A {}, B {}) in {} ms, {cached} of {} stages from the cache → {}",
             b.sheets,
             b.sheets_per_layer.a,
             b.sheets_per_layer.b,
             started.elapsed().as_millis(),
+            stages.len(),
             project.out_dir.display()
         );
     }

@@ -2,10 +2,10 @@
 
 use std::path::Path;
 
-use super::build::{BuildOutcome, run_pipeline};
+use super::build::{BuildOutcome, CacheChoice, run_pipeline};
 
 pub(super) fn run(manifest: &Path) -> u8 {
-    match run_pipeline(manifest, None, false) {
+    match run_pipeline(manifest, None, CacheChoice::Off, false) {
         BuildOutcome::Built { build, .. } => {
             for w in &build.warnings {
                 super::report::eprint(w);

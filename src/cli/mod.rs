@@ -44,6 +44,21 @@ enum Command {
         /// Also select each model's strips with every algorithm and print their figures.
         #[arg(long)]
         compare_algorithms: bool,
+        /// Stage cache directory (default: `.twofold/cache/` beside the manifest).
+        #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
+        cache: Option<PathBuf>,
+        /// Build every stage, reading and writing no cache.
+        #[arg(long)]
+        no_cache: bool,
+    },
+    /// Remove the stage cache (`.twofold/cache/` beside the manifest, or `--cache DIR`).
+    Clean {
+        /// The project manifest, or a folder holding a `twofold.toml`.
+        #[arg(default_value = crate::manifest::FILE_NAME)]
+        manifest: PathBuf,
+        /// The cache directory, if not the default.
+        #[arg(long, value_name = "DIR")]
+        cache: Option<PathBuf>,
     },
     /// Check the manifest and the meshes without writing anything.
     Check {
@@ -53,6 +68,34 @@ enum Command {
     },
     /// Print the manifest's JSON schema.
     Schema,
+}
+
+/// `twofold clean`: removes the stage cache, only a directory that is one (has a
+/// `CACHEDIR.TAG`).
+fn clean(manifest: &std::path::Path, choice: build::CacheChoice<'_>) -> u8 {
+    let manifest = build::manifest_file(manifest);
+    let Some(dir) = build::cache_dir(&manifest, choice) else { return EXIT_OK };
+    match crate::cache::clean(&dir) {
+        Ok(true) => {
+            eprintln!("removed the stage cache {}", dir.display());
+            EXIT_OK
+        }
+        Ok(false) if !dir.exists() => {
+            eprintln!("no stage cache at {}", dir.display());
+            EXIT_OK
+        }
+        Ok(false) => {
+            eprintln!(
+                "{}: error: not a twofold cache (no CACHEDIR.TAG), left alone",
+                dir.display()
+            );
+            EXIT_USAGE_OR_IO
+        }
+        Err(e) => {
+            eprintln!("{}: error: cannot remove the stage cache: {e}", dir.display());
+            EXIT_USAGE_OR_IO
+        }
+    }
 }
 
 /// Runs the command line and returns the process exit code.
@@ -65,8 +108,18 @@ pub fn main() -> ExitCode {
         }
     };
     let code = match cli.command {
-        Command::Build { manifest, out, quiet, compare_algorithms } => {
-            build::run(&manifest, out.as_deref(), quiet, compare_algorithms)
+        Command::Build { manifest, out, quiet, compare_algorithms, cache, no_cache } => {
+            let cache = match (&cache, no_cache) {
+                (_, true) => build::CacheChoice::Off,
+                (Some(dir), false) => build::CacheChoice::In(dir),
+                (None, false) => build::CacheChoice::Default,
+            };
+            build::run(&manifest, out.as_deref(), cache, quiet, compare_algorithms)
+        }
+        Command::Clean { manifest, cache } => {
+            let choice =
+                cache.as_deref().map_or(build::CacheChoice::Default, build::CacheChoice::In);
+            clean(&manifest, choice)
         }
         Command::Check { manifest } => check::run(&manifest),
         Command::Schema => schema::run(),

@@ -9,10 +9,13 @@ use std::path::PathBuf;
 
 use rayon::prelude::*;
 
+use std::time::Instant;
+
+use crate::cache::{Cache, Key, KeyBuilder};
 use crate::diagnostic::Diagnostic;
 use crate::manifest::{ModelSpec, Project, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
-use crate::output::{self, Layout, Mm, Report};
+use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
 use crate::stage::dual::{self, DualGraph};
 use crate::stage::load::{self, LoadOptions};
@@ -40,6 +43,8 @@ pub struct ModelBuild {
     pub nets: Nets,
     /// Tag text per layer and strip.
     pub labels: [Vec<String>; 2],
+    /// The stages run for this model, in order, each built or read from the cache.
+    pub stages: Vec<StageRun>,
 }
 
 /// An output file, path relative to the output directory.
@@ -88,16 +93,27 @@ impl From<Diagnostic> for BuildError {
 /// Stage names reported to a progress callback.
 pub type Progress<'a> = &'a dyn Fn(&str);
 
-/// Runs the whole pipeline for a project.
+/// Runs the whole pipeline for a project, without a cache.
 pub fn build(
     project: &Project,
     files: &Files,
+    progress: Progress<'_>,
+) -> Result<Build, BuildError> {
+    build_cached(project, files, &Cache::disabled(), progress)
+}
+
+/// Runs the whole pipeline for a project, reading and storing stage results in `cache`.
+pub fn build_cached(
+    project: &Project,
+    files: &Files,
+    cache: &Cache,
     progress: Progress<'_>,
 ) -> Result<Build, BuildError> {
     let mut warnings = Vec::new();
     let mut models = Vec::with_capacity(project.models.len());
     for spec in &project.models {
         progress(&format!("loading {}", spec.name));
+        let begun = Instant::now();
         let bytes = files.read(&spec.mesh).map_err(|e| {
             Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
                 .in_file(&spec.mesh_display)
@@ -109,25 +125,43 @@ pub fn build(
                 .map_err(|d| d.in_file(&spec.mesh_display))?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
         let mesh = loaded.mesh;
-        let (model, model_warnings) = model_stages(project, spec, mesh, progress)?;
+        let load = StageRun::new(Some(&spec.name), "load", StageStatus::Built, begun);
+        let (mut model, model_warnings) =
+            model_stages_cached(project, spec, mesh, cache, progress)?;
+        model.stages.insert(0, load);
         warnings.extend(model_warnings);
         models.push(model);
     }
     finish(project, models, warnings, progress)
 }
 
-/// The per-model stages after loading: dual graph, strips, offsets, nets.
+/// The per-model stages after loading: dual graph, strips, offsets, nets; without a cache.
 pub fn model_stages(
     project: &Project,
     spec: &ModelSpec,
     mesh: Mesh,
     progress: Progress<'_>,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
+    model_stages_cached(project, spec, mesh, &Cache::disabled(), progress)
+}
+
+/// The per-model stages after loading, strip selection through `cache`.
+pub fn model_stages_cached(
+    project: &Project,
+    spec: &ModelSpec,
+    mesh: Mesh,
+    cache: &Cache,
+    progress: Progress<'_>,
+) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
     let mut warnings = Vec::new();
+    let mut stages = Vec::new();
     let several = project.models.len() > 1;
+    let model = Some(spec.name.as_str());
 
     progress(&format!("selecting strips of {}", spec.name));
+    let begun = Instant::now();
     let dual = dual::dual_graph(&mesh);
+    stages.push(StageRun::new(model, "dual", StageStatus::Built, begun));
     let seed_face = match spec.seed_face {
         Some(choice) if choice.face as usize >= mesh.face_count() => {
             let f = choice.face;
@@ -143,15 +177,33 @@ pub fn model_stages(
         other => other.map(|choice| FaceId(choice.face)),
     };
     let strip_options = strip_options(project, seed_face, spec.strips);
-    let strips =
-        strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))?;
+    // Strip selection reads the mesh (the dual graph is a function of it) and its options.
+    let begun = Instant::now();
+    let key = strips_key(&mesh, &strip_options);
+    let strips = match cache.get::<StripSets>(key) {
+        Some(strips) => {
+            stages.push(StageRun::new(model, "strips", StageStatus::Cached, begun));
+            strips
+        }
+        None => {
+            let strips = strips::select(&mesh, &dual, &strip_options)
+                .map_err(|d| d.in_file(&spec.mesh_display))?;
+            cache.put(key, &strips);
+            stages.push(StageRun::new(model, "strips", StageStatus::Built, begun));
+            strips
+        }
+    };
 
     progress(&format!("unfolding {}", spec.name));
+    let begun = Instant::now();
     let offsets =
         offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
+    stages.push(StageRun::new(model, "offset", StageStatus::Built, begun));
+    let begun = Instant::now();
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
     let unfold::Unfolded { strips, nets, warnings: cuts } =
         unfold::unfold(&mesh, &dual, &strips, &offsets);
+    stages.push(StageRun::new(model, "unfold", StageStatus::Built, begun));
     warnings
         .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
     let labels = Layer::BOTH.map(|layer| {
@@ -163,9 +215,22 @@ pub fn model_stages(
             .collect()
     });
     Ok((
-        ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels },
+        ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels, stages },
         warnings,
     ))
+}
+
+/// The cache key of strip selection: its version, the mesh and every option it reads.
+fn strips_key(mesh: &Mesh, options: &StripOptions) -> Key {
+    KeyBuilder::new("strips", strips::VERSION)
+        .mesh(mesh)
+        .f64(options.printable_width)
+        .f64(options.printable_height)
+        .option_u64(options.seed_face.map(|f| u64::from(f.0)))
+        .str(options.algorithm.name())
+        .str(options.shape.name())
+        .str(options.direction.name())
+        .finish()
 }
 
 /// What strip selection reads from the project, for one model.
@@ -228,6 +293,8 @@ pub fn finish(
     progress: Progress<'_>,
 ) -> Result<Build, BuildError> {
     progress("nesting");
+    let begun = Instant::now();
+    let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
     let items: Vec<NestItem<'_>> = models
         .iter()
         .enumerate()
@@ -253,8 +320,10 @@ pub fn finish(
             spacing: paper.spacing,
         },
     )?;
+    stages.push(StageRun::new(None, "nest", StageStatus::Built, begun));
 
     progress("rendering");
+    let begun = Instant::now();
     let inputs: Vec<assembly::ModelInput<'_>> = models
         .iter()
         .map(|m| assembly::ModelInput {
@@ -279,7 +348,7 @@ pub fn finish(
             problems.join("\n  ")
         )));
     }
-    let report = report(project, &models, &nesting, &warnings);
+    let mut report = report(project, &models, &nesting, &warnings);
 
     let mut outputs = Vec::new();
     // Sheets and the assembly sheet render independently; `collect` keeps the sheets' order,
@@ -302,6 +371,8 @@ pub fn finish(
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
+    stages.push(StageRun::new(None, "render", StageStatus::Built, begun));
+    report.stages = stages;
     outputs.push(OutputFile {
         path: "report.json".into(),
         bytes: output::to_json(&report, true).into_bytes(),
@@ -462,5 +533,6 @@ fn report(
                 w.to_string()
             })
             .collect(),
+        stages: Vec::new(),
     }
 }

@@ -4,7 +4,9 @@
 use crate::mesh::{FaceId, Mesh, VertexId};
 
 /// Index of a connection in [`DualGraph::connections`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 #[serde(transparent)]
 pub struct ConnectionId(pub u32);
 

@@ -1,5 +1,5 @@
 //! The command line as a user meets it: exit codes, messages that name the file and line,
-//! outputs left alone by failed builds, the schema, and reproducible bytes.
+//! outputs left alone by failed builds, and the schema (reproducible bytes: `incremental`).
 
 use std::path::Path;
 
@@ -131,26 +131,6 @@ fn out_defaults_beside_the_manifest_and_check_writes_nothing() {
     assert_eq!(run.code, Some(0), "a folder stands for its twofold.toml: {}", run.stderr);
     assert!(project.path().join("out/layout.json").is_file());
     assert!(project.path().join("out/sheets/S1-A.svg").is_file());
-}
-
-#[test]
-fn two_builds_give_identical_bytes() {
-    let project = copy_example("two-models");
-    let a = tempfile::tempdir().unwrap();
-    let b = tempfile::tempdir().unwrap();
-    for out in [&a, &b] {
-        let run = twofold(
-            project.path(),
-            &["build", "twofold.toml", "--quiet", "--out", out.path().to_str().unwrap()],
-        );
-        assert_eq!(run.code, Some(0), "{}", run.stderr);
-    }
-    let (first, second) = (snapshot(a.path()), snapshot(b.path()));
-    assert!(first.len() > 4);
-    for (path, bytes) in &first {
-        assert!(second.get(path) == Some(bytes), "{} differs between two builds", path.display());
-    }
-    assert_eq!(first.len(), second.len());
 }
 
 #[test]

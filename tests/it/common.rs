@@ -94,8 +94,14 @@ pub struct Run {
 
 /// Runs the `twofold` binary with `args` in `dir`.
 pub fn twofold(dir: &std::path::Path, args: &[&str]) -> Run {
+    twofold_with_env(dir, args, &[])
+}
+
+/// Runs the `twofold` binary with `args` in `dir`, with extra environment variables.
+pub fn twofold_with_env(dir: &std::path::Path, args: &[&str], env: &[(&str, &str)]) -> Run {
     let output = std::process::Command::new(env!("CARGO_BIN_EXE_twofold"))
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(dir)
         .output()
         .expect("the binary runs");

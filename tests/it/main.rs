@@ -7,6 +7,7 @@
 //! - `assembly_order`: the assembly plan in zigzag and pairs order on procedural shapes.
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
 //!   sheets, every algorithm and shape.
+//! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
@@ -16,5 +17,6 @@ mod assembly_order;
 mod cli;
 mod common;
 mod examples;
+mod incremental;
 mod shapes_build;
 mod strip_properties;

@@ -86,7 +86,9 @@ impl StripOptions {
 }
 
 /// The strip selection algorithms (`[strips] algorithm`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Algorithm {
     /// Regular when the mesh is a grid, else cover; the best result of those tried.
     Auto,
@@ -119,7 +121,7 @@ impl Algorithm {
 }
 
 /// The shape of strips (`[strips] shape`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Shape {
     /// No face with more than two folded neighbours: the easiest strips to fold and align.
     Chain,
@@ -141,7 +143,7 @@ impl Shape {
 }
 
 /// Which of a grid's two strip directions layer A follows (`[strips] direction`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     /// Layer A along the grid's first direction: the one whose rows are the fewest strips.
     U,
@@ -163,7 +165,7 @@ impl Direction {
 }
 
 /// One strip: a tree of faces in the dual graph.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Strip {
     /// Its faces, sorted.
     pub faces: Vec<FaceId>,
@@ -172,7 +174,7 @@ pub struct Strip {
 }
 
 /// The two strip sets of one model.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StripSets {
     /// Strips of layer A and of layer B, each ordered by smallest face; strip `k` of layer A has
     /// id `A{k+1}`.
@@ -189,7 +191,7 @@ pub struct StripSets {
 }
 
 /// One algorithm tried by a selection.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Trial {
     /// The algorithm.
     pub algorithm: Algorithm,
@@ -738,7 +740,7 @@ impl Dsu {
 }
 
 /// The figures a user compares strip sets by.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Figures {
     /// Share of connections folded in at least one layer.
     pub coverage: f64,
