@@ -36,6 +36,9 @@ const MAGIC: &[u8; 16] = b"twofold-cache-01";
 pub struct Key(pub [u8; 32]);
 
 impl Key {
+    /// No key: never found, never stored.
+    pub const NONE: Key = Key([0; 32]);
+
     /// The key as 64 hex digits.
     pub fn hex(&self) -> String {
         self.0.iter().map(|b| format!("{b:02x}")).collect()
@@ -44,21 +47,25 @@ impl Key {
 
 /// Builds a [`Key`] from canonical bytes: every value is written with a type tag and, for
 /// variable-length data, its length, so two different inputs never feed the same bytes.
-pub struct KeyBuilder(blake3::Hasher);
+pub struct KeyBuilder {
+    hasher: blake3::Hasher,
+    /// False once an input could not be written: the key is then [`Key::NONE`].
+    sound: bool,
+}
 
 impl KeyBuilder {
     /// A key for `stage` at its `version`, under this build of twofold.
     pub fn new(stage: &str, version: u32) -> Self {
-        let mut builder = KeyBuilder(blake3::Hasher::new());
+        let mut builder = KeyBuilder { hasher: blake3::Hasher::new(), sound: true };
         builder.str("twofold").str(env!("CARGO_PKG_VERSION")).str(stage).u64(u64::from(version));
         builder
     }
 
     /// Adds raw bytes (length first).
     pub fn bytes(&mut self, bytes: &[u8]) -> &mut Self {
-        self.0.update(b"b");
-        self.0.update(&(bytes.len() as u64).to_le_bytes());
-        self.0.update(bytes);
+        self.hasher.update(b"b");
+        self.hasher.update(&(bytes.len() as u64).to_le_bytes());
+        self.hasher.update(bytes);
         self
     }
 
@@ -69,50 +76,63 @@ impl KeyBuilder {
 
     /// Adds an integer.
     pub fn u64(&mut self, v: u64) -> &mut Self {
-        self.0.update(b"u");
-        self.0.update(&v.to_le_bytes());
+        self.hasher.update(b"u");
+        self.hasher.update(&v.to_le_bytes());
         self
     }
 
     /// Adds a number by its bits (so `-0.0` and `0.0` differ, and NaN never reaches here:
     /// resolution rejects it).
     pub fn f64(&mut self, v: f64) -> &mut Self {
-        self.0.update(b"f");
-        self.0.update(&v.to_bits().to_le_bytes());
+        self.hasher.update(b"f");
+        self.hasher.update(&v.to_bits().to_le_bytes());
         self
     }
 
     /// Adds an optional integer.
     pub fn option_u64(&mut self, v: Option<u64>) -> &mut Self {
         match v {
-            Some(v) => self.0.update(b"S").update(&v.to_le_bytes()),
-            None => self.0.update(b"N"),
+            Some(v) => self.hasher.update(b"S").update(&v.to_le_bytes()),
+            None => self.hasher.update(b"N"),
         };
         self
     }
 
+    /// Adds a value by its postcard bytes (deterministic: fields in order, numbers by their
+    /// bits), for an upstream stage's result keyed by its content.
+    pub fn serialized<T: Serialize>(&mut self, value: &T) -> &mut Self {
+        match postcard::to_allocvec(value) {
+            Ok(bytes) => self.bytes(&bytes),
+            // Serializing plain data cannot fail; a key that cannot be made never hits.
+            Err(_) => {
+                self.sound = false;
+                self
+            }
+        }
+    }
+
     /// Adds another key (an upstream stage's result).
     pub fn key(&mut self, key: Key) -> &mut Self {
-        self.0.update(b"k");
-        self.0.update(&key.0);
+        self.hasher.update(b"k");
+        self.hasher.update(&key.0);
         self
     }
 
     /// Adds a mesh's content: vertex positions by their bits and faces as vertex indices.
     pub fn mesh(&mut self, mesh: &Mesh) -> &mut Self {
-        self.0.update(b"m");
-        self.0.update(&(mesh.vertex_count() as u64).to_le_bytes());
+        self.hasher.update(b"m");
+        self.hasher.update(&(mesh.vertex_count() as u64).to_le_bytes());
         for v in mesh.vertices() {
             for c in v.to_array() {
-                self.0.update(&c.to_bits().to_le_bytes());
+                self.hasher.update(&c.to_bits().to_le_bytes());
             }
         }
-        self.0.update(&(mesh.face_count() as u64).to_le_bytes());
+        self.hasher.update(&(mesh.face_count() as u64).to_le_bytes());
         for f in mesh.face_ids() {
             let face = mesh.face(f);
-            self.0.update(&(face.len() as u32).to_le_bytes());
+            self.hasher.update(&(face.len() as u32).to_le_bytes());
             for v in face {
-                self.0.update(&v.0.to_le_bytes());
+                self.hasher.update(&v.0.to_le_bytes());
             }
         }
         self
@@ -120,7 +140,7 @@ impl KeyBuilder {
 
     /// The key.
     pub fn finish(&self) -> Key {
-        Key(*self.0.finalize().as_bytes())
+        if self.sound { Key(*self.hasher.finalize().as_bytes()) } else { Key::NONE }
     }
 }
 
@@ -151,7 +171,7 @@ impl Cache {
 
     /// The entry for `key`, if there is a whole, readable one.
     pub fn get<T: DeserializeOwned>(&self, key: Key) -> Option<T> {
-        let dir = self.dir.as_ref()?;
+        let dir = self.dir.as_ref().filter(|_| key != Key::NONE)?;
         let bytes = std::fs::read(dir.join(key.hex())).ok()?;
         let payload = bytes.strip_prefix(MAGIC.as_slice())?;
         let (stored_key, rest) = payload.split_at_checked(32)?;
@@ -165,7 +185,7 @@ impl Cache {
     /// Stores `value` under `key`. Best effort: a cache that cannot be written only costs
     /// time on the next build.
     pub fn put<T: Serialize>(&self, key: Key, value: &T) {
-        let Some(dir) = &self.dir else { return };
+        let Some(dir) = self.dir.as_ref().filter(|_| key != Key::NONE) else { return };
         let Ok(payload) = postcard::to_allocvec(value) else { return };
         let mut bytes = Vec::with_capacity(MAGIC.len() + 64 + payload.len());
         bytes.extend_from_slice(MAGIC);

@@ -65,7 +65,7 @@ pub struct SheetSize {
 }
 
 /// How the cutter is told what to do with each line.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CutterProfile {
     /// Profile name (`laser`, `drag-knife`).
     pub name: String,
@@ -80,7 +80,7 @@ pub struct CutterProfile {
 }
 
 /// One operation's line style.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Stroke {
     /// `#rrggbb`.
     pub color: String,
@@ -89,7 +89,7 @@ pub struct Stroke {
 }
 
 /// Identification tags on the strips.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Tags {
     /// Whether and how tags are made.
     pub style: TagStyle,
@@ -98,7 +98,7 @@ pub struct Tags {
 }
 
 /// `[tags] style`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum TagStyle {
     /// Tags engraved (laser) or drawn (pen) on the strips.
     Engrave,

@@ -132,7 +132,7 @@ pub fn build_cached(
         warnings.extend(model_warnings);
         models.push(model);
     }
-    finish(project, models, warnings, progress)
+    finish_cached(project, models, warnings, cache, progress)
 }
 
 /// The per-model stages after loading: dual graph, strips, offsets, nets; without a cache.
@@ -220,6 +220,11 @@ pub fn model_stages_cached(
     ))
 }
 
+/// Built, or read from the cache.
+fn status(cached: bool) -> StageStatus {
+    if cached { StageStatus::Cached } else { StageStatus::Built }
+}
+
 /// The cache key of strip selection: its version, the mesh and every option it reads.
 fn strips_key(mesh: &Mesh, options: &StripOptions) -> Key {
     KeyBuilder::new("strips", strips::VERSION)
@@ -292,6 +297,18 @@ pub fn finish(
     warnings: Vec<Diagnostic>,
     progress: Progress<'_>,
 ) -> Result<Build, BuildError> {
+    finish_cached(project, models, warnings, &Cache::disabled(), progress)
+}
+
+/// [`finish`], each sheet's drawing through `cache`, keyed by the sheet's own content (so a
+/// build whose nesting did not change renders nothing).
+pub fn finish_cached(
+    project: &Project,
+    models: Vec<ModelBuild>,
+    warnings: Vec<Diagnostic>,
+    cache: &Cache,
+    progress: Progress<'_>,
+) -> Result<Build, BuildError> {
     progress("nesting");
     let begun = Instant::now();
     let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
@@ -353,25 +370,42 @@ pub fn finish(
     let mut outputs = Vec::new();
     // Sheets and the assembly sheet render independently; `collect` keeps the sheets' order,
     // so the output is the same whatever the number of threads.
-    let render_sheets = || -> Vec<[OutputFile; 2]> {
+    let render_sheets = || -> Vec<([OutputFile; 2], bool)> {
         nesting
             .sheets
             .par_iter()
             .map(|sheet| {
-                let drawing = render::sheet(sheet, &project.cutter, &project.tags);
-                [
+                let key = KeyBuilder::new("sheet", render::VERSION)
+                    .serialized(&(sheet, &project.cutter, &project.tags))
+                    .finish();
+                let (drawing, cached) = match cache.get::<render::Drawing>(key) {
+                    Some(drawing) => (drawing, true),
+                    None => {
+                        let drawing = render::sheet(sheet, &project.cutter, &project.tags);
+                        cache.put(key, &drawing);
+                        (drawing, false)
+                    }
+                };
+                let files = [
                     OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
                     OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
-                ]
+                ];
+                (files, cached)
             })
             .collect()
     };
-    let (sheets, assembly) = rayon::join(render_sheets, || render::assembly(&plan));
-    outputs.extend(sheets.into_iter().flatten());
+    let assembly_begun = Instant::now();
+    let ((sheets, sheets_ms), assembly) =
+        rayon::join(|| (render_sheets(), begun.elapsed()), || render::assembly(&plan));
+    let all_cached = sheets.iter().all(|(_, cached)| *cached);
+    let mut sheets_run = StageRun::new(None, "sheets", status(all_cached), begun);
+    sheets_run.ms = Mm((sheets_ms.as_secs_f64() * 1e6).round() / 1e3);
+    outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
-    stages.push(StageRun::new(None, "render", StageStatus::Built, begun));
+    stages.push(sheets_run);
+    stages.push(StageRun::new(None, "assembly", StageStatus::Built, assembly_begun));
     report.stages = stages;
     outputs.push(OutputFile {
         path: "report.json".into(),

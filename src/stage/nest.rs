@@ -6,7 +6,7 @@ use crate::stage::Layer;
 use crate::stage::unfold::{NetFace, TagAnchor};
 
 /// One strip placed on a sheet. Coordinates are sheet millimetres, origin top-left, y down.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Piece {
     /// Index of the model in the project.
     pub model: usize,
@@ -25,7 +25,7 @@ pub struct Piece {
 }
 
 /// One sheet of paper.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Sheet {
     /// 1-based sheet number across the build (`S1`, `S2`, …).
     pub number: usize,

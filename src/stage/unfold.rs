@@ -4,7 +4,7 @@
 use crate::geom::DVec2;
 
 /// A face laid flat.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct NetFace {
     /// The mesh face.
     pub face: FaceId,
@@ -14,7 +14,7 @@ pub struct NetFace {
 }
 
 /// Where a strip's tag goes: inside one face, along a baseline.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct TagAnchor {
     /// Centre of the text.
     pub position: DVec2,

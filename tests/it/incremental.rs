@@ -16,15 +16,20 @@ fn build(dir: &Path, extra: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(dir.join("out/report.json")).unwrap()).unwrap()
 }
 
-/// Per model, the status of its strip selection.
-fn strips_status(report: &serde_json::Value) -> Vec<String> {
+/// The statuses of one stage's runs (per model for per-model stages).
+fn status_of(report: &serde_json::Value, stage: &str) -> Vec<String> {
     report["stages"]
         .as_array()
         .unwrap()
         .iter()
-        .filter(|s| s["stage"] == "strips")
+        .filter(|s| s["stage"] == stage)
         .map(|s| s["status"].as_str().unwrap().to_owned())
         .collect()
+}
+
+/// Per model, the status of its strip selection.
+fn strips_status(report: &serde_json::Value) -> Vec<String> {
+    status_of(report, "strips")
 }
 
 fn edit(dir: &Path, from: &str, to: &str) {
@@ -51,15 +56,19 @@ fn strip_selection_comes_from_the_cache_until_what_it_reads_changes() {
             "unfold"
         ]
         .iter()
-        .chain(&["nest", "render"])
+        .chain(&["nest", "sheets", "assembly"])
         .copied()
         .collect::<Vec<_>>()
     );
 
-    assert_eq!(strips_status(&build(dir, &[])), ["cached", "cached"], "unchanged");
-    // Spacing and thickness are not read by strip selection.
+    let unchanged = build(dir, &[]);
+    assert_eq!(strips_status(&unchanged), ["cached", "cached"], "unchanged");
+    assert_eq!(status_of(&unchanged, "sheets"), ["cached"], "the same sheets are not drawn again");
+    // Spacing and thickness are not read by strip selection; spacing moves the pieces.
     edit(dir, "spacing = 2.0", "spacing = 3.0");
-    assert_eq!(strips_status(&build(dir, &[])), ["cached", "cached"], "spacing");
+    let spaced = build(dir, &[]);
+    assert_eq!(strips_status(&spaced), ["cached", "cached"], "spacing");
+    assert_eq!(status_of(&spaced, "sheets"), ["built"], "spacing");
     edit(dir, "thickness = 0.38", "thickness = 0.3");
     assert_eq!(strips_status(&build(dir, &[])), ["cached", "cached"], "thickness");
     // A mesh file saved again with the same geometry.

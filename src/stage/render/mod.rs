@@ -21,8 +21,11 @@ use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
+/// Bump when the drawings change for the same inputs (cache keys).
+pub const VERSION: u32 = 1;
+
 /// One drawing in both formats, from the same page.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Drawing {
     /// SVG text.
     pub svg: String,
