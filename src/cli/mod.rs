@@ -3,6 +3,7 @@
 
 mod build;
 mod check;
+mod init;
 mod report;
 mod schema;
 
@@ -51,6 +52,15 @@ enum Command {
         #[arg(default_value = crate::manifest::FILE_NAME)]
         manifest: PathBuf,
     },
+    /// Start a project: write a commented starter `twofold.toml` and `twofold.schema.json`.
+    Init {
+        /// The project folder, created if missing.
+        #[arg(default_value = ".")]
+        dir: PathBuf,
+        /// The mesh of the starter's `[[model]]` (OBJ, STL, glTF or GLB).
+        #[arg(long)]
+        mesh: Option<PathBuf>,
+    },
     /// Print the manifest's JSON schema.
     Schema,
 }
@@ -69,6 +79,7 @@ pub fn main() -> ExitCode {
             build::run(&manifest, out.as_deref(), quiet, compare_algorithms)
         }
         Command::Check { manifest } => check::run(&manifest),
+        Command::Init { dir, mesh } => init::run(&dir, mesh.as_deref()),
         Command::Schema => schema::run(),
     };
     ExitCode::from(code)

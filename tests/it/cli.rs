@@ -289,3 +289,111 @@ fn compare_algorithms_prints_both_and_marks_the_one_used() {
     let chains = report["models"][0]["chains"].as_f64().unwrap();
     assert!(chains > 0.0 && chains < 1.0, "the paper's strips include trees: {chains}");
 }
+
+/// Copies the hypar-110 example's mesh to `to`.
+fn copy_hypar_mesh(to: &Path) {
+    let mesh = Path::new(env!("CARGO_MANIFEST_DIR")).join("projects/hypar-110/hypar.obj");
+    std::fs::copy(mesh, to).unwrap();
+}
+
+#[test]
+fn init_writes_a_manifest_that_checks_and_builds() {
+    let root = tempfile::tempdir().unwrap();
+    let project = root.path().join("proj");
+    std::fs::create_dir(&project).unwrap();
+    copy_hypar_mesh(&project.join("hypar.obj"));
+
+    let run = twofold(root.path(), &["init", "proj", "--mesh", "proj/hypar.obj"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.contains("twofold build proj"), "{}", run.stderr);
+    let text = std::fs::read_to_string(project.join("twofold.toml")).unwrap();
+    assert_eq!(text.lines().next(), Some("#:schema ./twofold.schema.json"), "{text}");
+    for key in twofold::manifest::raw::TOP_LEVEL_KEYS {
+        assert!(text.contains(&format!("[{key}]")), "the starter lacks [{key}]:\n{text}");
+    }
+    assert!(text.contains("name = \"proj\""), "named after its folder:\n{text}");
+    assert!(text.contains("name = \"hypar\""), "the model is named after the mesh:\n{text}");
+    assert!(text.contains("mesh = \"hypar.obj\""), "relative to the folder:\n{text}");
+    assert!(text.contains("thickness = 0.38") && text.contains("sheet = \"A3\""), "{text}");
+    let schema = std::fs::read_to_string(project.join("twofold.schema.json")).unwrap();
+    assert_eq!(schema, twofold::manifest::raw::schema_text());
+
+    let run = twofold(root.path(), &["check", "proj"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let run = twofold(root.path(), &["build", "proj", "--quiet"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(project.join("out/layout.json").is_file());
+}
+
+#[test]
+fn init_creates_the_folder_and_writes_an_outside_mesh_as_absolute() {
+    let root = tempfile::tempdir().unwrap();
+    copy_hypar_mesh(&root.path().join("hypar.obj"));
+    let run = twofold(root.path(), &["init", "new/deeper", "--mesh", "hypar.obj"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(root.path().join("new/deeper/twofold.toml")).unwrap();
+    let absolute = root.path().canonicalize().unwrap().join("hypar.obj");
+    assert!(text.contains(&format!("mesh = \"{}\"", absolute.display())), "{text}");
+    assert!(text.contains("name = \"deeper\""), "{text}");
+    let run = twofold(root.path(), &["check", "new/deeper"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+}
+
+#[test]
+fn init_never_overwrites_a_manifest_or_a_different_schema() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("twofold.toml"), "# mine\n").unwrap();
+    let run = twofold(dir.path(), &["init"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("twofold.toml"), "{}", run.stderr);
+    assert_eq!(std::fs::read_to_string(dir.path().join("twofold.toml")).unwrap(), "# mine\n");
+    assert!(!dir.path().join("twofold.schema.json").exists(), "nothing written");
+
+    std::fs::remove_file(dir.path().join("twofold.toml")).unwrap();
+    std::fs::write(dir.path().join("twofold.schema.json"), "{}\n").unwrap();
+    let run = twofold(dir.path(), &["init"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("twofold.schema.json"), "{}", run.stderr);
+    assert_eq!(std::fs::read_to_string(dir.path().join("twofold.schema.json")).unwrap(), "{}\n");
+    assert!(!dir.path().join("twofold.toml").exists(), "nothing written");
+
+    // The same schema is kept, and the manifest written.
+    let schema = twofold::manifest::raw::schema_text();
+    std::fs::write(dir.path().join("twofold.schema.json"), &schema).unwrap();
+    let run = twofold(dir.path(), &["init"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(dir.path().join("twofold.toml").is_file());
+}
+
+#[test]
+fn init_with_a_missing_or_unreadable_mesh_names_it_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = twofold(dir.path(), &["init", "proj", "--mesh", "nope.obj"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("nope.obj"), "{}", run.stderr);
+    assert!(!dir.path().join("proj").exists(), "nothing created");
+
+    std::fs::write(dir.path().join("model.ply"), "ply\n").unwrap();
+    let run = twofold(dir.path(), &["init", "proj", "--mesh", "model.ply"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert!(run.stderr.contains("model.ply") && run.stderr.contains("format"), "{}", run.stderr);
+    assert!(!dir.path().join("proj").exists(), "nothing created");
+}
+
+#[test]
+fn init_without_a_mesh_is_rejected_by_check_only_for_the_missing_model_obj() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = twofold(dir.path(), &["init"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let text = std::fs::read_to_string(dir.path().join("twofold.toml")).unwrap();
+    assert!(text.contains("mesh = \"model.obj\""), "{text}");
+    let folder = dir.path().canonicalize().unwrap();
+    let name = folder.file_name().unwrap().to_str().unwrap();
+    assert!(text.contains(&format!("name = \"{name}\"")), "named after the folder:\n{text}");
+
+    let run = twofold(dir.path(), &["check"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    let errors: Vec<&str> = run.stderr.lines().filter(|l| l.contains("error")).collect();
+    assert_eq!(errors.len(), 1, "{}", run.stderr);
+    assert!(errors[0].contains("model.obj"), "{}", run.stderr);
+}
