@@ -394,9 +394,21 @@ pub fn finish_cached(
             })
             .collect()
     };
-    let assembly_begun = Instant::now();
-    let ((sheets, sheets_ms), assembly) =
-        rayon::join(|| (render_sheets(), begun.elapsed()), || render::assembly(&plan));
+    let assembly_key = KeyBuilder::new("assembly", render::VERSION).serialized(&plan).finish();
+    let render_assembly = || {
+        let begun = Instant::now();
+        let (drawing, cached) = match cache.get::<render::Drawing>(assembly_key) {
+            Some(drawing) => (drawing, true),
+            None => {
+                let drawing = render::assembly(&plan);
+                cache.put(assembly_key, &drawing);
+                (drawing, false)
+            }
+        };
+        (drawing, StageRun::new(None, "assembly", status(cached), begun))
+    };
+    let ((sheets, sheets_ms), (assembly, assembly_run)) =
+        rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
     let all_cached = sheets.iter().all(|(_, cached)| *cached);
     let mut sheets_run = StageRun::new(None, "sheets", status(all_cached), begun);
     sheets_run.ms = Mm((sheets_ms.as_secs_f64() * 1e6).round() / 1e3);
@@ -405,7 +417,7 @@ pub fn finish_cached(
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
     stages.push(sheets_run);
-    stages.push(StageRun::new(None, "assembly", StageStatus::Built, assembly_begun));
+    stages.push(assembly_run);
     report.stages = stages;
     outputs.push(OutputFile {
         path: "report.json".into(),

@@ -64,6 +64,7 @@ fn strip_selection_comes_from_the_cache_until_what_it_reads_changes() {
     let unchanged = build(dir, &[]);
     assert_eq!(strips_status(&unchanged), ["cached", "cached"], "unchanged");
     assert_eq!(status_of(&unchanged, "sheets"), ["cached"], "the same sheets are not drawn again");
+    assert_eq!(status_of(&unchanged, "assembly"), ["cached"]);
     // Spacing and thickness are not read by strip selection; spacing moves the pieces.
     edit(dir, "spacing = 2.0", "spacing = 3.0");
     let spaced = build(dir, &[]);
