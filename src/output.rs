@@ -173,14 +173,14 @@ pub struct StageRun {
 }
 
 impl StageRun {
-    /// A run that began at `begun` and ends now.
+    /// A run that took `elapsed`.
     pub fn new(
         model: Option<&str>,
         stage: &'static str,
         status: StageStatus,
-        begun: std::time::Instant,
+        elapsed: std::time::Duration,
     ) -> Self {
-        let ms = (begun.elapsed().as_secs_f64() * 1e3 * 1e3).round() / 1e3;
+        let ms = (elapsed.as_secs_f64() * 1e3 * 1e3).round() / 1e3;
         StageRun { model: model.map(str::to_owned), stage, status, ms: Mm(ms) }
     }
 }

@@ -125,7 +125,7 @@ pub fn build_cached(
                 .map_err(|d| d.in_file(&spec.mesh_display))?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
         let mesh = loaded.mesh;
-        let load = StageRun::new(Some(&spec.name), "load", StageStatus::Built, begun);
+        let load = StageRun::new(Some(&spec.name), "load", StageStatus::Built, begun.elapsed());
         let (mut model, model_warnings) =
             model_stages_cached(project, spec, mesh, cache, progress)?;
         model.stages.insert(0, load);
@@ -161,7 +161,7 @@ pub fn model_stages_cached(
     progress(&format!("selecting strips of {}", spec.name));
     let begun = Instant::now();
     let dual = dual::dual_graph(&mesh);
-    stages.push(StageRun::new(model, "dual", StageStatus::Built, begun));
+    stages.push(StageRun::new(model, "dual", StageStatus::Built, begun.elapsed()));
     let seed_face = match spec.seed_face {
         Some(choice) if choice.face as usize >= mesh.face_count() => {
             let f = choice.face;
@@ -182,14 +182,14 @@ pub fn model_stages_cached(
     let key = strips_key(&mesh, &strip_options);
     let strips = match cache.get::<StripSets>(key) {
         Some(strips) => {
-            stages.push(StageRun::new(model, "strips", StageStatus::Cached, begun));
+            stages.push(StageRun::new(model, "strips", StageStatus::Cached, begun.elapsed()));
             strips
         }
         None => {
             let strips = strips::select(&mesh, &dual, &strip_options)
                 .map_err(|d| d.in_file(&spec.mesh_display))?;
             cache.put(key, &strips);
-            stages.push(StageRun::new(model, "strips", StageStatus::Built, begun));
+            stages.push(StageRun::new(model, "strips", StageStatus::Built, begun.elapsed()));
             strips
         }
     };
@@ -198,12 +198,12 @@ pub fn model_stages_cached(
     let begun = Instant::now();
     let offsets =
         offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
-    stages.push(StageRun::new(model, "offset", StageStatus::Built, begun));
+    stages.push(StageRun::new(model, "offset", StageStatus::Built, begun.elapsed()));
     let begun = Instant::now();
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
     let unfold::Unfolded { strips, nets, warnings: cuts } =
         unfold::unfold(&mesh, &dual, &strips, &offsets);
-    stages.push(StageRun::new(model, "unfold", StageStatus::Built, begun));
+    stages.push(StageRun::new(model, "unfold", StageStatus::Built, begun.elapsed()));
     warnings
         .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
     let labels = Layer::BOTH.map(|layer| {
@@ -337,7 +337,7 @@ pub fn finish_cached(
             spacing: paper.spacing,
         },
     )?;
-    stages.push(StageRun::new(None, "nest", StageStatus::Built, begun));
+    stages.push(StageRun::new(None, "nest", StageStatus::Built, begun.elapsed()));
 
     progress("rendering");
     let begun = Instant::now();
@@ -405,13 +405,12 @@ pub fn finish_cached(
                 (drawing, false)
             }
         };
-        (drawing, StageRun::new(None, "assembly", status(cached), begun))
+        (drawing, StageRun::new(None, "assembly", status(cached), begun.elapsed()))
     };
     let ((sheets, sheets_ms), (assembly, assembly_run)) =
         rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
     let all_cached = sheets.iter().all(|(_, cached)| *cached);
-    let mut sheets_run = StageRun::new(None, "sheets", status(all_cached), begun);
-    sheets_run.ms = Mm((sheets_ms.as_secs_f64() * 1e6).round() / 1e3);
+    let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms);
     outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });

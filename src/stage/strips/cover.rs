@@ -26,7 +26,7 @@ use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
-use super::layer::{Chains, Layer};
+use super::layer::{Chains, Layer, share_ends};
 use super::patch::Patches;
 use super::{Algorithm, StripOptions, StripSets, face_rings, finish, patch_rules, singletons};
 
@@ -151,13 +151,7 @@ fn cover_with<'m>(
 
     // Fewer strips: fold in each layer what the other folds, where the chains allow. Alternate
     // layers until neither changes (each round only adds folds, so this ends).
-    loop {
-        let shared_b = b.share_along(&a.chains);
-        let shared_a = a.share_along(&b.chains);
-        if !shared_a && !shared_b {
-            break;
-        }
-    }
+    share_ends(&mut a, &mut b);
 
     let sets = finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded], Algorithm::Cover);
     debug_assert!(super::invariants::strips_are_chains(dual, &sets), "cover strips are chains");

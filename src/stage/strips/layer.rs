@@ -122,3 +122,16 @@ impl<'m> Layer<'m> {
         shared
     }
 }
+
+/// Folds, in each layer, the other's connections where two of its strip ends meet
+/// ([`Layer::share_along`]), alternating layers until neither changes (each round only adds
+/// folds, so this ends).
+pub(super) fn share_ends(a: &mut Layer<'_>, b: &mut Layer<'_>) {
+    loop {
+        let shared_b = b.share_along(&a.chains);
+        let shared_a = a.share_along(&b.chains);
+        if !shared_a && !shared_b {
+            break;
+        }
+    }
+}

@@ -45,7 +45,7 @@ use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh, VertexId};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
-use super::layer::Layer;
+use super::layer::{Layer, share_ends};
 use super::patch::Patches;
 use super::{Algorithm, Direction, StripOptions, StripSets, finish, patch_rules, singletons};
 
@@ -328,13 +328,7 @@ fn fold_pair<'m>(
     }
     // End to end: fold the other layer's connections where two strip ends meet (for B's
     // least, this is all of its joins: every other connection along A's strips).
-    loop {
-        let shared_b = b.share_along(&a.chains);
-        let shared_a = a.share_along(&b.chains);
-        if !shared_a && !shared_b {
-            break;
-        }
-    }
+    share_ends(&mut a, &mut b);
     (a, b)
 }
 
