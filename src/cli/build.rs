@@ -18,6 +18,15 @@ pub(super) enum BuildOutcome {
     Failed(u8),
 }
 
+/// A pipeline run and every input file it read (the manifest, meshes, their resources), in
+/// order and without duplicates: what `twofold watch` watches.
+pub(super) struct PipelineRun {
+    /// Built or failed.
+    pub outcome: BuildOutcome,
+    /// Paths read, whether or not the build succeeded.
+    pub inputs: Vec<PathBuf>,
+}
+
 /// Which stage cache a run uses.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum CacheChoice<'a> {
@@ -56,9 +65,20 @@ pub(super) fn run_pipeline(
     out: Option<&Path>,
     cache: CacheChoice<'_>,
     progress: bool,
-) -> BuildOutcome {
+) -> PipelineRun {
     let manifest_path = &manifest_file(manifest_path);
     let files = Files::new();
+    let outcome = run_with(&files, manifest_path, out, cache, progress);
+    PipelineRun { outcome, inputs: files.paths() }
+}
+
+fn run_with(
+    files: &Files,
+    manifest_path: &Path,
+    out: Option<&Path>,
+    cache: CacheChoice<'_>,
+    progress: bool,
+) -> BuildOutcome {
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {
             Ok(text) => text,
@@ -100,7 +120,7 @@ pub(super) fn run_pipeline(
         }
         None => Cache::disabled(),
     };
-    let result = pipeline::build_cached(&project, &files, &cache, &|stage| {
+    let result = pipeline::build_cached(&project, files, &cache, &|stage| {
         bar.set_message(stage.to_string())
     });
     bar.finish_and_clear();
@@ -127,13 +147,12 @@ pub(super) fn run(
     compare: bool,
 ) -> u8 {
     let started = Instant::now();
-    let (project, build) = match run_pipeline(manifest_path, out, cache, !quiet) {
+    let (project, build) = match run_pipeline(manifest_path, out, cache, !quiet).outcome {
         BuildOutcome::Built { project, build } => (project, build),
         BuildOutcome::Failed(code) => return code,
     };
-    if let Err(e) = pipeline::write::write_outputs(&project.out_dir, &build.outputs) {
-        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
-        return super::EXIT_USAGE_OR_IO;
+    if let Err(code) = write(&project, &build) {
+        return code;
     }
     if !quiet {
         for w in &build.warnings {
@@ -168,6 +187,14 @@ pub(super) fn run(
         print!("{}", comparison_table(&project, &build));
     }
     super::EXIT_OK
+}
+
+/// Writes a finished build's outputs, printing the problem if that fails.
+pub(super) fn write(project: &Project, build: &Build) -> Result<(), u8> {
+    pipeline::write::write_outputs(&project.out_dir, &build.outputs).map_err(|e| {
+        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
+        super::EXIT_USAGE_OR_IO
+    })
 }
 
 /// The `--compare-algorithms` table; `*` marks the algorithm the build used.

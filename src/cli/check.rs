@@ -5,7 +5,7 @@ use std::path::Path;
 use super::build::{BuildOutcome, CacheChoice, run_pipeline};
 
 pub(super) fn run(manifest: &Path) -> u8 {
-    match run_pipeline(manifest, None, CacheChoice::Off, false) {
+    match run_pipeline(manifest, None, CacheChoice::Off, false).outcome {
         BuildOutcome::Built { build, .. } => {
             for w in &build.warnings {
                 super::report::eprint(w);
