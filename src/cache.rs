@@ -32,7 +32,9 @@ const CACHEDIR_TAG: &str = "Signature: 8a477f597d28d172789f06886806bc55\n\
 const MAGIC: &[u8; 16] = b"twofold-cache-01";
 
 /// A stage result's key.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub struct Key(pub [u8; 32]);
 
 impl Key {
@@ -144,6 +146,63 @@ impl KeyBuilder {
     }
 }
 
+/// A stage's key made of named parts (the stage and its version, each option it reads, each
+/// upstream result's content hash), so that a miss can say which part changed.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct StageKey {
+    stage: String,
+    parts: Vec<(String, Key)>,
+}
+
+impl StageKey {
+    /// The key of `stage` at its `version`, under this build of twofold, with no inputs yet.
+    pub fn new(stage: &str, version: u32) -> Self {
+        let version_key = KeyBuilder::new(stage, version).finish();
+        StageKey { stage: stage.to_owned(), parts: vec![("twofold version".into(), version_key)] }
+    }
+
+    /// Adds an upstream result by its content hash (or its key).
+    pub fn input(mut self, name: impl Into<String>, key: Key) -> Self {
+        self.parts.push((name.into(), key));
+        self
+    }
+
+    /// Adds an option the stage reads, by its canonical bytes.
+    pub fn option<T: Serialize>(self, name: impl Into<String>, value: &T) -> Self {
+        let key = KeyBuilder::new("option", 0).serialized(value).finish();
+        self.input(name, key)
+    }
+
+    /// The key: all parts, in order. Not sound if any part is not.
+    pub fn key(&self) -> Key {
+        if self.parts.iter().any(|(_, k)| *k == Key::NONE) {
+            return Key::NONE;
+        }
+        let mut builder = KeyBuilder::new(&self.stage, 0);
+        for (name, key) in &self.parts {
+            builder.str(name).key(*key);
+        }
+        builder.finish()
+    }
+
+    /// Names of the parts that differ from `earlier`'s (added, removed or changed), in order.
+    pub fn changes_from(&self, earlier: &StageKey) -> Vec<String> {
+        let mut changed: Vec<String> = self
+            .parts
+            .iter()
+            .filter(|part| !earlier.parts.contains(part))
+            .map(|(name, _)| name.clone())
+            .collect();
+        for (name, _) in &earlier.parts {
+            if !self.parts.iter().any(|(n, _)| n == name) {
+                changed.push(format!("{name} (now gone)"));
+            }
+        }
+        changed.dedup();
+        changed
+    }
+}
+
 /// The stage cache: a directory, or nothing (every lookup a miss, nothing stored).
 #[derive(Clone, Debug, Default)]
 pub struct Cache {
@@ -169,8 +228,18 @@ impl Cache {
         }
     }
 
+    /// Whether entries are read and stored at all.
+    pub fn is_enabled(&self) -> bool {
+        self.dir.is_some()
+    }
+
     /// The entry for `key`, if there is a whole, readable one.
     pub fn get<T: DeserializeOwned>(&self, key: Key) -> Option<T> {
+        self.fetch(key).map(|(value, _)| value)
+    }
+
+    /// The entry for `key` and the hash of its content (what a downstream stage keys on).
+    pub fn fetch<T: DeserializeOwned>(&self, key: Key) -> Option<(T, Key)> {
         let dir = self.dir.as_ref().filter(|_| key != Key::NONE)?;
         let bytes = std::fs::read(dir.join(key.hex())).ok()?;
         let payload = bytes.strip_prefix(MAGIC.as_slice())?;
@@ -179,20 +248,62 @@ impl Cache {
         if stored_key != key.0 || checksum != blake3::hash(payload).as_bytes() {
             return None;
         }
-        postcard::from_bytes(payload).ok()
+        let checksum = Key(checksum.try_into().ok()?);
+        postcard::from_bytes(payload).ok().map(|value| (value, checksum))
     }
 
     /// Stores `value` under `key`. Best effort: a cache that cannot be written only costs
     /// time on the next build.
     pub fn put<T: Serialize>(&self, key: Key, value: &T) {
-        let Some(dir) = self.dir.as_ref().filter(|_| key != Key::NONE) else { return };
-        let Ok(payload) = postcard::to_allocvec(value) else { return };
+        self.store(key, value);
+    }
+
+    /// Stores `value` under `key` and returns the hash of its content, the same hash
+    /// [`Cache::fetch`] returns for it later. [`Key::NONE`] when nothing is stored (a disabled
+    /// cache, no key): downstream keys made from it are never looked up either.
+    pub fn store<T: Serialize>(&self, key: Key, value: &T) -> Key {
+        let Some(dir) = self.dir.as_ref().filter(|_| key != Key::NONE) else { return Key::NONE };
+        let Ok(payload) = postcard::to_allocvec(value) else { return Key::NONE };
+        let checksum = blake3::hash(&payload);
         let mut bytes = Vec::with_capacity(MAGIC.len() + 64 + payload.len());
         bytes.extend_from_slice(MAGIC);
         bytes.extend_from_slice(&key.0);
-        bytes.extend_from_slice(blake3::hash(&payload).as_bytes());
+        bytes.extend_from_slice(checksum.as_bytes());
         bytes.extend_from_slice(&payload);
         let _ = write_atomically(&dir.join(key.hex()), &bytes);
+        Key(*checksum.as_bytes())
+    }
+
+    /// Why a stage that `scope` names (`"sine/strips"`) had to be built: the parts of its key
+    /// that differ from the last time it ran, as the cache recorded then (`"mesh changed"`). Records the key for
+    /// the next run (built or not), writing only when it changed. Empty with a disabled cache.
+    pub fn explain(&self, scope: &str, key: &StageKey, built: bool) -> Vec<String> {
+        let Some(dir) = &self.dir else { return Vec::new() };
+        let record =
+            dir.join("last").join(KeyBuilder::new("last-run", 0).str(scope).finish().hex());
+        let earlier = std::fs::read(&record)
+            .ok()
+            .and_then(|bytes| postcard::from_bytes::<StageKey>(&bytes).ok());
+        if earlier.as_ref() != Some(key)
+            && let Ok(bytes) = postcard::to_allocvec(key)
+        {
+            let _ = std::fs::create_dir_all(dir.join("last"))
+                .and_then(|()| write_atomically(&record, &bytes));
+        }
+        if !built {
+            return Vec::new();
+        }
+        match earlier {
+            None => vec!["not built before with this cache".into()],
+            Some(earlier) => {
+                let changes = key.changes_from(&earlier);
+                if changes.is_empty() {
+                    vec!["its cache entry was missing or damaged".into()]
+                } else {
+                    changes.into_iter().map(|name| format!("{name} changed")).collect()
+                }
+            }
+        }
     }
 }
 

@@ -34,13 +34,41 @@ impl FaceId {
 /// A welded, consistently oriented, manifold polygon mesh in millimetres.
 ///
 /// Faces are stored flat (`face_start[f]..face_start[f + 1]` indexes `face_vertices`) so a
-/// million-face mesh is three allocations, not a million. (Not `Deserialize`: only validation
-/// makes a `Mesh`.)
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// million-face mesh is three allocations, not a million. Only validation makes a `Mesh`; the
+/// stage cache reads one back through [`MeshParts`], which checks that the indices hold.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MeshParts")]
 pub struct Mesh {
     vertices: Vec<DVec3>,
     face_start: Vec<u32>,
     face_vertices: Vec<VertexId>,
+}
+
+/// A [`Mesh`]'s fields as stored, before their indices are checked.
+#[derive(Deserialize)]
+struct MeshParts {
+    vertices: Vec<DVec3>,
+    face_start: Vec<u32>,
+    face_vertices: Vec<VertexId>,
+}
+
+impl TryFrom<MeshParts> for Mesh {
+    type Error = &'static str;
+
+    /// Accepts only what indexing relies on: face starts rising from 0 to the end of the face
+    /// vertices, three or more per face, every vertex index in range.
+    fn try_from(parts: MeshParts) -> Result<Self, Self::Error> {
+        let MeshParts { vertices, face_start, face_vertices } = parts;
+        let starts_ok = face_start.first() == Some(&0)
+            && face_start.last().map(|&end| end as usize) == Some(face_vertices.len())
+            && face_start.windows(2).all(|w| w[1] >= w[0].saturating_add(3));
+        let vertices_ok = face_vertices.iter().all(|v| v.index() < vertices.len());
+        if starts_ok && vertices_ok {
+            Ok(Mesh { vertices, face_start, face_vertices })
+        } else {
+            Err("a stored mesh whose indices do not hold")
+        }
+    }
 }
 
 impl Mesh {

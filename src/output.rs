@@ -170,6 +170,10 @@ pub struct StageRun {
     pub status: StageStatus,
     /// Wall time, ms.
     pub ms: Mm,
+    /// For a built stage, what changed since it last ran with this cache (the parts of its
+    /// key: an option such as `[paper] thickness`, or an upstream result such as `mesh`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub because: Vec<String>,
 }
 
 impl StageRun {
@@ -181,7 +185,13 @@ impl StageRun {
         elapsed: std::time::Duration,
     ) -> Self {
         let ms = (elapsed.as_secs_f64() * 1e3 * 1e3).round() / 1e3;
-        StageRun { model: model.map(str::to_owned), stage, status, ms: Mm(ms) }
+        StageRun { model: model.map(str::to_owned), stage, status, ms: Mm(ms), because: Vec::new() }
+    }
+
+    /// The run, with the reasons it was built.
+    pub fn because(mut self, reasons: Vec<String>) -> Self {
+        self.because = reasons;
+        self
     }
 }
 

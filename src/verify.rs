@@ -19,6 +19,9 @@ type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
 /// A placed face: its piece, its mesh vertices, its points.
 type SheetFace = (usize, Vec<u32>, Vec<DVec2>);
 
+/// Bump when the checks change: a layout passed by an earlier version is checked again.
+pub const VERSION: u32 = 1;
+
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
 /// Relative length tolerance.

@@ -140,12 +140,22 @@ fn run_with(
     }
 }
 
+/// What `twofold build` prints besides the outputs.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RunOptions {
+    /// Nothing but errors.
+    pub quiet: bool,
+    /// The `--compare-algorithms` table.
+    pub compare: bool,
+    /// Every stage and why it was built (`--explain`).
+    pub explain: bool,
+}
+
 pub(super) fn run(
     manifest_path: &Path,
     out: Option<&Path>,
     cache: CacheChoice<'_>,
-    quiet: bool,
-    compare: bool,
+    RunOptions { quiet, compare, explain }: RunOptions,
 ) -> u8 {
     let started = Instant::now();
     let (project, build) = match run_pipeline(manifest_path, out, cache, !quiet).outcome {
@@ -184,6 +194,9 @@ pub(super) fn run(
             project.out_dir.display()
         );
     }
+    if explain {
+        print!("{}", explanation(&build.report.stages));
+    }
     if compare {
         print!("{}", comparison_table(&project, &build));
     }
@@ -196,6 +209,28 @@ pub(super) fn write(project: &Project, build: &Build) -> Result<(), u8> {
         eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
         super::EXIT_USAGE_OR_IO
     })
+}
+
+/// `--explain`: one line per stage run, and for a built one what changed since it last ran.
+pub(super) fn explanation(stages: &[crate::output::StageRun]) -> String {
+    let mut text = String::new();
+    for run in stages {
+        let name = match &run.model {
+            Some(model) => format!("{} of {model}", run.stage),
+            None => run.stage.to_owned(),
+        };
+        let status = match run.status {
+            crate::output::StageStatus::Built => "built ",
+            crate::output::StageStatus::Cached => "cached",
+        };
+        let why = match (run.status, run.because.as_slice()) {
+            (crate::output::StageStatus::Cached, _) => String::new(),
+            (_, []) => "  (no stage cache)".to_owned(),
+            (_, reasons) => format!("  because {}", reasons.join(", ")),
+        };
+        text.push_str(&format!("{status} {name:<28} {:>9.1} ms{why}\n", run.ms.0));
+    }
+    text
 }
 
 /// The `--compare-algorithms` table; `*` marks the algorithm the build used.

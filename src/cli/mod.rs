@@ -51,6 +51,9 @@ enum Command {
         /// Build every stage, reading and writing no cache.
         #[arg(long)]
         no_cache: bool,
+        /// Print every stage, cached or built, and why each built one was not cached.
+        #[arg(long)]
+        explain: bool,
     },
     /// Remove the stage cache (`.twofold/cache/` beside the manifest, or `--cache DIR`).
     Clean {
@@ -118,13 +121,14 @@ pub fn main() -> ExitCode {
         }
     };
     let code = match cli.command {
-        Command::Build { manifest, out, quiet, compare_algorithms, cache, no_cache } => {
+        Command::Build { manifest, out, quiet, compare_algorithms, cache, no_cache, explain } => {
             let cache = match (&cache, no_cache) {
                 (_, true) => build::CacheChoice::Off,
                 (Some(dir), false) => build::CacheChoice::In(dir),
                 (None, false) => build::CacheChoice::Default,
             };
-            build::run(&manifest, out.as_deref(), cache, quiet, compare_algorithms)
+            let options = build::RunOptions { quiet, compare: compare_algorithms, explain };
+            build::run(&manifest, out.as_deref(), cache, options)
         }
         Command::Clean { manifest, cache } => {
             let choice =

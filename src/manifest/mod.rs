@@ -107,7 +107,7 @@ pub enum TagStyle {
 }
 
 /// Supported mesh file formats.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum MeshFormat {
     /// Wavefront OBJ.
     Obj,

@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use std::time::Instant;
 
-use crate::cache::{Cache, Key, KeyBuilder};
+use crate::cache::{Cache, Key, KeyBuilder, StageKey};
 use crate::diagnostic::Diagnostic;
 use crate::manifest::{ModelSpec, Project, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
@@ -45,6 +45,19 @@ pub struct ModelBuild {
     pub labels: [Vec<String>; 2],
     /// The stages run for this model, in order, each built or read from the cache.
     pub stages: Vec<StageRun>,
+    /// Content hashes of its results, for the keys of the stages over all models.
+    pub hashes: ModelHashes,
+}
+
+/// Content hashes of one model's stage results ([`Key::NONE`] when built without a cache).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ModelHashes {
+    /// The loaded mesh.
+    pub mesh: Key,
+    /// The unfold stage's result: the final strips and their nets.
+    pub unfolded: Key,
+    /// The final strips (after unfold's cuts).
+    pub strips: Key,
 }
 
 /// An output file, path relative to the output directory.
@@ -103,6 +116,10 @@ pub fn build(
 }
 
 /// Runs the whole pipeline for a project, reading and storing stage results in `cache`.
+///
+/// Every stage is keyed by the options it reads and the content hashes of its inputs' results
+/// (not their keys), so a change that leaves a result as it was stops there: a mesh re-saved
+/// with the same geometry loads again and rebuilds nothing after.
 pub fn build_cached(
     project: &Project,
     files: &Files,
@@ -113,26 +130,129 @@ pub fn build_cached(
     let mut models = Vec::with_capacity(project.models.len());
     for spec in &project.models {
         progress(&format!("loading {}", spec.name));
-        let begun = Instant::now();
-        let bytes = files.read(&spec.mesh).map_err(|e| {
-            Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
-                .in_file(&spec.mesh_display)
-        })?;
-        let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
-        let resources = |uri: &str| files.read(&base.join(uri));
-        let loaded =
-            load::load(&bytes, &resources, &LoadOptions { format: spec.format, scale: spec.scale })
-                .map_err(|d| d.in_file(&spec.mesh_display))?;
+        let mut runner = Runner::new(cache, Some(&spec.name));
+        let (loaded, mesh_hash) = load_stage(spec, files, &mut runner)?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
-        let mesh = loaded.mesh;
-        let load = StageRun::new(Some(&spec.name), "load", StageStatus::Built, begun.elapsed());
-        let (mut model, model_warnings) =
-            model_stages_cached(project, spec, mesh, cache, progress)?;
-        model.stages.insert(0, load);
+        let (model, model_warnings) =
+            model_stages_with(project, spec, loaded.mesh, mesh_hash, runner, progress)?;
         warnings.extend(model_warnings);
         models.push(model);
     }
     finish_cached(project, models, warnings, cache, progress)
+}
+
+/// What the load stage stores: the loaded mesh and the content of each resource it read (a
+/// glTF's buffers), which a cached load checks again before it is used.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct LoadEntry {
+    loaded: load::Loaded,
+    resources: Vec<(String, Key)>,
+}
+
+/// Loads one model's mesh through the cache: keyed by the file's bytes and the load options.
+fn load_stage(
+    spec: &ModelSpec,
+    files: &Files,
+    runner: &mut Runner<'_>,
+) -> Result<(load::Loaded, Key), BuildError> {
+    let bytes = files.read(&spec.mesh).map_err(|e| {
+        Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
+            .in_file(&spec.mesh_display)
+    })?;
+    let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
+    let options = LoadOptions { format: spec.format, scale: spec.scale };
+    let key = StageKey::new("load", load::VERSION)
+        .input("mesh file", content_hash(&bytes))
+        .option("format and scale", &options);
+    let unchanged = |entry: &LoadEntry| {
+        entry.resources.iter().all(|(uri, hash)| {
+            files.read(&base.join(uri)).is_ok_and(|bytes| content_hash(&bytes) == *hash)
+        })
+    };
+    let (entry, hash) = runner.stage_checked("load", key, unchanged, || {
+        let read = std::cell::RefCell::new(Vec::new());
+        let resources = |uri: &str| {
+            let bytes = files.read(&base.join(uri))?;
+            read.borrow_mut().push((uri.to_owned(), content_hash(&bytes)));
+            Ok(bytes)
+        };
+        let loaded = load::load(&bytes, &resources, &options)
+            .map_err(|d| BuildError::from(d.in_file(&spec.mesh_display)))?;
+        Ok::<_, BuildError>(LoadEntry { loaded, resources: read.into_inner() })
+    })?;
+    Ok((entry.loaded, hash))
+}
+
+/// BLAKE3 of raw bytes (a file's content).
+fn content_hash(bytes: &[u8]) -> Key {
+    Key(*blake3::hash(bytes).as_bytes())
+}
+
+/// Runs stages through the cache and records each run: built or cached, its time, and why it
+/// was built.
+struct Runner<'a> {
+    cache: &'a Cache,
+    model: Option<&'a str>,
+    runs: Vec<StageRun>,
+}
+
+impl<'a> Runner<'a> {
+    fn new(cache: &'a Cache, model: Option<&'a str>) -> Self {
+        Runner { cache, model, runs: Vec::new() }
+    }
+
+    /// The result of `stage` under `key`: read from the cache, or built and stored. Returns it
+    /// with the hash of its content, which downstream stages key on.
+    fn stage<T, E>(
+        &mut self,
+        stage: &'static str,
+        key: StageKey,
+        build: impl FnOnce() -> Result<T, E>,
+    ) -> Result<(T, Key), E>
+    where
+        T: serde::Serialize + serde::de::DeserializeOwned,
+    {
+        self.stage_checked(stage, key, |_| true, build)
+    }
+
+    /// [`Runner::stage`] for a stage that cannot fail.
+    fn pure<T>(&mut self, stage: &'static str, key: StageKey, build: impl FnOnce() -> T) -> (T, Key)
+    where
+        T: serde::Serialize + serde::de::DeserializeOwned,
+    {
+        let result = self.stage(stage, key, || Ok::<_, std::convert::Infallible>(build()));
+        result.unwrap_or_else(|never| match never {})
+    }
+
+    /// [`Runner::stage`], using a cached result only if `usable` accepts it.
+    fn stage_checked<T, E>(
+        &mut self,
+        stage: &'static str,
+        key: StageKey,
+        usable: impl FnOnce(&T) -> bool,
+        build: impl FnOnce() -> Result<T, E>,
+    ) -> Result<(T, Key), E>
+    where
+        T: serde::Serialize + serde::de::DeserializeOwned,
+    {
+        let begun = Instant::now();
+        let scope = match self.model {
+            Some(model) => format!("{model}/{stage}"),
+            None => stage.to_owned(),
+        };
+        let k = key.key();
+        if let Some((value, hash)) = self.cache.fetch::<T>(k).filter(|(v, _)| usable(v)) {
+            self.cache.explain(&scope, &key, false);
+            self.runs.push(StageRun::new(self.model, stage, StageStatus::Cached, begun.elapsed()));
+            return Ok((value, hash));
+        }
+        let value = build()?;
+        let hash = self.cache.store(k, &value);
+        let because = self.cache.explain(&scope, &key, true);
+        let run = StageRun::new(self.model, stage, StageStatus::Built, begun.elapsed());
+        self.runs.push(run.because(because));
+        Ok((value, hash))
+    }
 }
 
 /// The per-model stages after loading: dual graph, strips, offsets, nets; without a cache.
@@ -142,26 +262,27 @@ pub fn model_stages(
     mesh: Mesh,
     progress: Progress<'_>,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
-    model_stages_cached(project, spec, mesh, &Cache::disabled(), progress)
+    let cache = Cache::disabled();
+    let runner = Runner::new(&cache, Some(&spec.name));
+    model_stages_with(project, spec, mesh, Key::NONE, runner, progress)
 }
 
-/// The per-model stages after loading, strip selection through `cache`.
-pub fn model_stages_cached(
+/// The per-model stages after loading, each through the runner's cache; `mesh_hash` is the
+/// loaded mesh's content hash.
+fn model_stages_with(
     project: &Project,
     spec: &ModelSpec,
     mesh: Mesh,
-    cache: &Cache,
+    mesh_hash: Key,
+    mut runner: Runner<'_>,
     progress: Progress<'_>,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
     let mut warnings = Vec::new();
-    let mut stages = Vec::new();
     let several = project.models.len() > 1;
-    let model = Some(spec.name.as_str());
 
     progress(&format!("selecting strips of {}", spec.name));
-    let begun = Instant::now();
-    let dual = dual::dual_graph(&mesh);
-    stages.push(StageRun::new(model, "dual", StageStatus::Built, begun.elapsed()));
+    let dual_key = StageKey::new("dual", dual::VERSION).input("mesh", mesh_hash);
+    let (dual, _) = runner.pure("dual", dual_key, || dual::dual_graph(&mesh));
     let seed_face = match spec.seed_face {
         Some(choice) if choice.face as usize >= mesh.face_count() => {
             let f = choice.face;
@@ -178,32 +299,32 @@ pub fn model_stages_cached(
     };
     let strip_options = strip_options(project, seed_face, spec.strips);
     // Strip selection reads the mesh (the dual graph is a function of it) and its options.
-    let begun = Instant::now();
-    let key = strips_key(&mesh, &strip_options);
-    let strips = match cache.get::<StripSets>(key) {
-        Some(strips) => {
-            stages.push(StageRun::new(model, "strips", StageStatus::Cached, begun.elapsed()));
-            strips
-        }
-        None => {
-            let strips = strips::select(&mesh, &dual, &strip_options)
-                .map_err(|d| d.in_file(&spec.mesh_display))?;
-            cache.put(key, &strips);
-            stages.push(StageRun::new(model, "strips", StageStatus::Built, begun.elapsed()));
-            strips
-        }
-    };
+    let (strips, strips_hash) =
+        runner.stage("strips", strips_key(mesh_hash, &strip_options), || {
+            strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))
+        })?;
 
     progress(&format!("unfolding {}", spec.name));
-    let begun = Instant::now();
-    let offsets =
-        offset::offset(&mesh, &OffsetOptions { compensation: project.paper.compensation });
-    stages.push(StageRun::new(model, "offset", StageStatus::Built, begun.elapsed()));
-    let begun = Instant::now();
+    let offset_options = OffsetOptions { compensation: project.paper.compensation };
+    let offset_key = StageKey::new("offset", offset::VERSION)
+        .input("mesh", mesh_hash)
+        .option("[paper] thickness and compensate", &offset_options.compensation);
+    let (offsets, offsets_hash) =
+        runner.pure("offset", offset_key, || offset::offset(&mesh, &offset_options));
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
-    let unfold::Unfolded { strips, nets, warnings: cuts } =
-        unfold::unfold(&mesh, &dual, &strips, &offsets);
-    stages.push(StageRun::new(model, "unfold", StageStatus::Built, begun.elapsed()));
+    let unfold_key = StageKey::new("unfold", unfold::VERSION)
+        .input("mesh", mesh_hash)
+        .input("strips", strips_hash)
+        .input("offsets", offsets_hash);
+    let (unfolded, unfold_hash) =
+        runner.pure("unfold", unfold_key, || unfold::unfold(&mesh, &dual, &strips, &offsets));
+    let unfold::Unfolded { strips, nets, warnings: cuts } = unfolded;
+    // The final strips alone (the assembly plan reads them, not the nets).
+    let final_strips = if runner.cache.is_enabled() {
+        KeyBuilder::new("final strips", 0).serialized(&strips).finish()
+    } else {
+        Key::NONE
+    };
     warnings
         .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
     let labels = Layer::BOTH.map(|layer| {
@@ -214,8 +335,19 @@ pub fn model_stages_cached(
             })
             .collect()
     });
+    let stages = runner.runs;
     Ok((
-        ModelBuild { name: spec.name.clone(), mesh, dual, strips, offsets, nets, labels, stages },
+        ModelBuild {
+            name: spec.name.clone(),
+            mesh,
+            dual,
+            strips,
+            offsets,
+            nets,
+            labels,
+            stages,
+            hashes: ModelHashes { mesh: mesh_hash, unfolded: unfold_hash, strips: final_strips },
+        },
         warnings,
     ))
 }
@@ -226,16 +358,15 @@ fn status(cached: bool) -> StageStatus {
 }
 
 /// The cache key of strip selection: its version, the mesh and every option it reads.
-fn strips_key(mesh: &Mesh, options: &StripOptions) -> Key {
-    KeyBuilder::new("strips", strips::VERSION)
-        .mesh(mesh)
-        .f64(options.printable_width)
-        .f64(options.printable_height)
-        .option_u64(options.seed_face.map(|f| u64::from(f.0)))
-        .str(options.algorithm.name())
-        .str(options.shape.name())
-        .str(options.direction.name())
-        .finish()
+fn strips_key(mesh_hash: Key, options: &StripOptions) -> StageKey {
+    StageKey::new("strips", strips::VERSION)
+        .input("mesh", mesh_hash)
+        .option("[paper] sheet and margin", &(options.printable_width, options.printable_height))
+        .option("seed_face", &options.seed_face.map(|f| f.0))
+        .option(
+            "[strips]",
+            &(options.algorithm.name(), options.shape.name(), options.direction.name()),
+        )
 }
 
 /// What strip selection reads from the project, for one model.
@@ -310,8 +441,8 @@ pub fn finish_cached(
     progress: Progress<'_>,
 ) -> Result<Build, BuildError> {
     progress("nesting");
-    let begun = Instant::now();
     let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
+    let mut runner = Runner::new(cache, None);
     let items: Vec<NestItem<'_>> = models
         .iter()
         .enumerate()
@@ -328,36 +459,49 @@ pub fn finish_cached(
         })
         .collect();
     let paper = &project.paper;
-    let nesting = nest::nest(
-        &items,
-        &NestOptions {
-            width: paper.sheet.width,
-            height: paper.sheet.height,
-            margin: paper.margin,
-            spacing: paper.spacing,
-        },
-    )?;
-    stages.push(StageRun::new(None, "nest", StageStatus::Built, begun.elapsed()));
+    let nest_options = NestOptions {
+        width: paper.sheet.width,
+        height: paper.sheet.height,
+        margin: paper.margin,
+        spacing: paper.spacing,
+    };
+    // Nesting reads every model's nets and labels, in order; the assembly plan also reads the
+    // meshes (the dual graphs are functions of them) and the final strips.
+    let mut nest_key = StageKey::new("nest", nest::VERSION);
+    let mut plan_key = StageKey::new("assembly", assembly::VERSION)
+        .option("[project] name", &project.name)
+        .option("[assembly] order", &project.assembly.name());
+    for m in &models {
+        nest_key = nest_key
+            .input(format!("nets of {}", m.name), m.hashes.unfolded)
+            .option(format!("labels of {}", m.name), &m.labels);
+        plan_key = plan_key
+            .input(format!("mesh of {}", m.name), m.hashes.mesh)
+            .input(format!("strips of {}", m.name), m.hashes.strips)
+            .option(format!("labels of {}", m.name), &m.labels);
+    }
+    let nest_key = nest_key.option("[paper] sheet, margin and spacing", &nest_options);
+    let (nesting, _) = runner.stage("nest", nest_key, || nest::nest(&items, &nest_options))?;
+    stages.append(&mut runner.runs);
 
     progress("rendering");
     let begun = Instant::now();
-    let inputs: Vec<assembly::ModelInput<'_>> = models
-        .iter()
-        .map(|m| assembly::ModelInput {
-            name: &m.name,
-            mesh: &m.mesh,
-            dual: &m.dual,
-            strips: &m.strips,
-            labels: [&m.labels[0], &m.labels[1]],
-        })
-        .collect();
-    let plan = assembly::plan(&project.name, &inputs, project.assembly);
     let layout = layout(&models, &nesting);
-    // Check the file as written, not the values before they were rounded and serialised.
+    // Check the file as written, not the values before they were rounded and serialised. The
+    // check is a function of the text and the spacing, so a layout checked before is not
+    // checked again.
     let layout_text = output::to_json(&layout, false);
-    let problems = match serde_json::from_str::<Layout>(&layout_text) {
-        Ok(written) => crate::verify::check_layout(&written, paper.spacing),
-        Err(e) => vec![format!("layout.json does not read back: {e}")],
+    let checked_key = KeyBuilder::new("layout checked", crate::verify::VERSION)
+        .bytes(layout_text.as_bytes())
+        .f64(paper.spacing)
+        .finish();
+    let problems = if cache.get::<bool>(checked_key) == Some(true) {
+        Vec::new()
+    } else {
+        match serde_json::from_str::<Layout>(&layout_text) {
+            Ok(written) => crate::verify::check_layout(&written, paper.spacing),
+            Err(e) => vec![format!("layout.json does not read back: {e}")],
+        }
     };
     if !problems.is_empty() {
         return Err(BuildError::Internal(format!(
@@ -365,6 +509,7 @@ pub fn finish_cached(
             problems.join("\n  ")
         )));
     }
+    cache.put(checked_key, &true);
     let mut report = report(project, &models, &nesting, &warnings);
 
     let mut outputs = Vec::new();
@@ -394,29 +539,41 @@ pub fn finish_cached(
             })
             .collect()
     };
-    let assembly_key = KeyBuilder::new("assembly", render::VERSION).serialized(&plan).finish();
     let render_assembly = || {
-        let begun = Instant::now();
-        let (drawing, cached) = match cache.get::<render::Drawing>(assembly_key) {
-            Some(drawing) => (drawing, true),
-            None => {
-                let drawing = render::assembly(&plan);
-                cache.put(assembly_key, &drawing);
-                (drawing, false)
-            }
-        };
-        (drawing, StageRun::new(None, "assembly", status(cached), begun.elapsed()))
+        let mut runner = Runner::new(cache, None);
+        let inputs: Vec<assembly::ModelInput<'_>> = models
+            .iter()
+            .map(|m| assembly::ModelInput {
+                name: &m.name,
+                mesh: &m.mesh,
+                dual: &m.dual,
+                strips: &m.strips,
+                labels: [&m.labels[0], &m.labels[1]],
+            })
+            .collect();
+        let (plan, plan_hash) = runner.pure("assembly", plan_key, || {
+            assembly::plan(&project.name, &inputs, project.assembly)
+        });
+        // Early cut-off: a plan that came out as before is not drawn again.
+        let drawing_key = StageKey::new("assembly sheet", render::VERSION).input("plan", plan_hash);
+        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || render::assembly(&plan));
+        (plan, drawing, runner.runs)
     };
-    let ((sheets, sheets_ms), (assembly, assembly_run)) =
+    let ((sheets, sheets_ms), (plan, assembly, mut assembly_runs)) =
         rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
     let all_cached = sheets.iter().all(|(_, cached)| *cached);
-    let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms);
+    let built = sheets.iter().filter(|(_, cached)| !cached).count();
+    let mut sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms);
+    if built > 0 && cache.is_enabled() {
+        sheets_run =
+            sheets_run.because(vec![format!("{built} of {} sheets changed", sheets.len())]);
+    }
     outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
     stages.push(sheets_run);
-    stages.push(assembly_run);
+    stages.append(&mut assembly_runs);
     report.stages = stages;
     outputs.push(OutputFile {
         path: "report.json".into(),

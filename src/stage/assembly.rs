@@ -5,7 +5,7 @@ use crate::geom::DVec2;
 use crate::stage::Layer;
 
 /// A strip as the assembly sheet names it.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StripRef {
     /// The strip's label (as on its sheet).
     pub label: String,
@@ -16,7 +16,7 @@ pub struct StripRef {
 }
 
 /// What one step puts onto the model.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Piece {
     /// One strip on its own: every step of [`Order::Zigzag`], and in [`Order::Pairs`] the strips
     /// the pairing left without a partner.
@@ -52,7 +52,7 @@ impl Piece {
 }
 
 /// One step of the assembly: glue this piece onto the pieces already placed.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Step {
     /// What is placed.
     pub piece: Piece,
@@ -64,7 +64,7 @@ pub struct Step {
 }
 
 /// A drawing of one layer of the model: the mesh projected flat, strip boundaries marked.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LayerView {
     /// Every face's projected outline (y up, mm, view origin arbitrary).
     pub faces: Vec<Vec<DVec2>>,
@@ -75,7 +75,7 @@ pub struct LayerView {
 }
 
 /// The assembly instructions for one model.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ModelAssembly {
     /// Model name.
     pub name: String,
@@ -98,7 +98,7 @@ impl ModelAssembly {
 }
 
 /// The order of assembly (`[assembly] order`, paper 3.6).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Order {
     /// One strip at a time from one edge of the model, each glued onto strips of the other layer
     /// already placed, alternating layers where the strips allow.
@@ -123,7 +123,7 @@ impl Order {
 }
 
 /// Assembly instructions for the whole build.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AssemblyPlan {
     /// Project name.
     pub project: String,

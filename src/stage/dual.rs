@@ -3,6 +3,9 @@
 
 use crate::mesh::{FaceId, Mesh, VertexId};
 
+/// Bump when the dual graph changes for the same mesh.
+pub const VERSION: u32 = 1;
+
 /// Index of a connection in [`DualGraph::connections`].
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
@@ -18,7 +21,9 @@ impl ConnectionId {
 }
 
 /// Two faces sharing a mesh edge.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub struct Connection {
     /// The two faces, smaller id first.
     pub faces: [FaceId; 2],
@@ -34,7 +39,7 @@ impl Connection {
 }
 
 /// The weak dual graph G_C of a mesh.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DualGraph {
     /// Connections sorted by their face pair.
     pub connections: Vec<Connection>,

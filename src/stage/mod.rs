@@ -12,7 +12,9 @@ pub mod strips;
 pub mod unfold;
 
 /// Which of the two shells a strip belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum Layer {
     /// Offset outwards (+compensation/2 along the normals); its exposed side faces out.
     A,

@@ -6,7 +6,7 @@ use crate::stage::Layer;
 use crate::stage::unfold::{NetFace, TagAnchor};
 
 /// One strip placed on a sheet. Coordinates are sheet millimetres, origin top-left, y down.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Piece {
     /// Index of the model in the project.
     pub model: usize,
@@ -25,7 +25,7 @@ pub struct Piece {
 }
 
 /// One sheet of paper.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Sheet {
     /// 1-based sheet number across the build (`S1`, `S2`, …).
     pub number: usize,
@@ -64,7 +64,7 @@ impl Sheet {
 }
 
 /// All sheets of a build.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Nesting {
     /// Sheets, layer A first, then B.
     pub sheets: Vec<Sheet>,
@@ -78,7 +78,7 @@ use crate::stage::unfold::Net;
 pub const VERSION: u32 = 1;
 
 /// What nesting reads from the project.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct NestOptions {
     /// Sheet width, mm.
     pub width: f64,

@@ -17,7 +17,7 @@ pub struct OffsetOptions {
 }
 
 /// Vertex positions of each layer's mesh; faces are the model mesh's.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OffsetMeshes {
     /// Layer A (outer) and layer B (inner) positions, indexed by vertex id.
     pub layers: [Vec<DVec3>; 2],

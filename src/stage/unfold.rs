@@ -4,7 +4,7 @@
 use crate::geom::DVec2;
 
 /// A face laid flat.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NetFace {
     /// The mesh face.
     pub face: FaceId,
@@ -14,7 +14,7 @@ pub struct NetFace {
 }
 
 /// Where a strip's tag goes: inside one face, along a baseline.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TagAnchor {
     /// Centre of the text.
     pub position: DVec2,
@@ -27,7 +27,7 @@ pub struct TagAnchor {
 }
 
 /// One strip laid flat.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Net {
     /// Faces in unfolding order (the root first).
     pub faces: Vec<NetFace>,
@@ -52,14 +52,14 @@ use crate::stage::strips::{Strip, StripSets};
 pub const VERSION: u32 = 1;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Nets {
     /// Layer A and layer B nets; net `k` of a layer is that layer's strip `k`.
     pub layers: [Vec<Net>; 2],
 }
 
 /// The unfold stage's result: the nets and the strips they were made from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Unfolded {
     /// The strips, as selected, except where a net overlapped itself: that strip was cut where
     /// it overlaps, its first part keeping its index and the others appended to its layer.

@@ -23,8 +23,11 @@ use crate::diagnostic::Diagnostic;
 use crate::manifest::MeshFormat;
 use crate::mesh::Mesh;
 
+/// Bump when the loaded mesh or its warnings change for the same bytes and options.
+pub const VERSION: u32 = 1;
+
 /// What the load stage needs besides the bytes.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct LoadOptions {
     /// File format.
     pub format: MeshFormat,
@@ -33,7 +36,7 @@ pub struct LoadOptions {
 }
 
 /// A loaded mesh and the non-fatal findings about it (faces re-oriented, ...).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Loaded {
     /// The validated mesh, in millimetres.
     pub mesh: Mesh,
