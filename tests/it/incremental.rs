@@ -32,6 +32,20 @@ fn strips_status(report: &serde_json::Value) -> Vec<String> {
     status_of(report, "strips")
 }
 
+/// The stages a build ran rather than read from the cache, as `model/stage` or `stage`.
+fn built(report: &serde_json::Value) -> Vec<String> {
+    report["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|s| s["status"] == "built")
+        .map(|s| match s["model"].as_str() {
+            Some(model) => format!("{model}/{}", s["stage"].as_str().unwrap()),
+            None => s["stage"].as_str().unwrap().to_owned(),
+        })
+        .collect()
+}
+
 fn edit(dir: &Path, from: &str, to: &str) {
     let path = dir.join("twofold.toml");
     let text = std::fs::read_to_string(&path).unwrap();
@@ -39,51 +53,64 @@ fn edit(dir: &Path, from: &str, to: &str) {
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
 }
 
+/// Every per-model stage of these models, in order.
+fn model_stages(models: &[&str]) -> Vec<String> {
+    let stages = ["load", "dual", "strips", "offset", "unfold"];
+    models.iter().flat_map(|m| stages.iter().map(move |s| format!("{m}/{s}"))).collect()
+}
+
 #[test]
-fn strip_selection_comes_from_the_cache_until_what_it_reads_changes() {
+fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
     let project = copy_example("two-models");
     let dir = project.path();
     let report = build(dir, &[]);
-    assert_eq!(strips_status(&report), ["built", "built"]);
     assert!(dir.join(".twofold/cache/CACHEDIR.TAG").is_file());
-    // Every stage of every model is reported.
-    let stages: Vec<&str> =
-        report["stages"].as_array().unwrap().iter().map(|s| s["stage"].as_str().unwrap()).collect();
+    // A first build builds every stage of every model, then the shared ones.
+    let mut everything = model_stages(&["hypar", "sphere"]);
+    everything.extend(["nest", "sheets", "assembly", "assembly sheet"].map(String::from));
+    assert_eq!(built(&report), everything);
+    assert!(report["stages"].as_array().unwrap().iter().all(|s| s["ms"].as_f64().unwrap() >= 0.0));
+
+    assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "unchanged: every stage cached");
+
+    // Spacing is read by nesting only; the sheets it moves are drawn again.
+    edit(dir, "spacing = 2.0", "spacing = 3.0");
+    assert_eq!(built(&build(dir, &[])), ["nest", "sheets"], "spacing");
+
+    // Thickness is read by the offsets; load, dual graph and strips stay.
+    edit(dir, "thickness = 0.38", "thickness = 0.3");
     assert_eq!(
-        stages,
-        [
-            "load", "dual", "strips", "offset", "unfold", "load", "dual", "strips", "offset",
-            "unfold"
-        ]
-        .iter()
-        .chain(&["nest", "sheets", "assembly"])
-        .copied()
-        .collect::<Vec<_>>()
+        built(&build(dir, &[])),
+        ["hypar/offset", "hypar/unfold", "sphere/offset", "sphere/unfold", "nest", "sheets"],
+        "thickness"
     );
 
-    let unchanged = build(dir, &[]);
-    assert_eq!(strips_status(&unchanged), ["cached", "cached"], "unchanged");
-    assert_eq!(status_of(&unchanged, "sheets"), ["cached"], "the same sheets are not drawn again");
-    assert_eq!(status_of(&unchanged, "assembly"), ["cached"]);
-    // Spacing and thickness are not read by strip selection; spacing moves the pieces.
-    edit(dir, "spacing = 2.0", "spacing = 3.0");
-    let spaced = build(dir, &[]);
-    assert_eq!(strips_status(&spaced), ["cached", "cached"], "spacing");
-    assert_eq!(status_of(&spaced, "sheets"), ["built"], "spacing");
-    edit(dir, "thickness = 0.38", "thickness = 0.3");
-    assert_eq!(strips_status(&build(dir, &[])), ["cached", "cached"], "thickness");
-    // A mesh file saved again with the same geometry.
+    // The mesh file touched without a change: nothing past load, not even load.
     let mesh = dir.join("hypar.obj");
     let text = std::fs::read_to_string(&mesh).unwrap();
+    std::fs::write(&mesh, &text).unwrap();
+    assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "touched");
+    // Saved again with other bytes but the same geometry: it loads again, and stops there.
     std::fs::write(&mesh, format!("# saved again\n{text}")).unwrap();
-    assert_eq!(strips_status(&build(dir, &[])), ["cached", "cached"], "same geometry");
-    // The sheet size is: both models select again.
+    assert_eq!(built(&build(dir, &[])), ["hypar/load"], "same geometry");
+
+    // The sheet size is read by strip selection (what fits) and nesting, not by load or dual.
     edit(dir, "sheet = \"A4\"", "sheet = \"A3\"");
-    assert_eq!(strips_status(&build(dir, &[])), ["built", "built"], "sheet size");
-    // One model's mesh (a corner moved by a millimetre): only that model.
+    let resized = built(&build(dir, &[]));
+    for stage in ["hypar/load", "hypar/dual", "sphere/load", "sphere/dual", "hypar/offset"] {
+        assert!(!resized.contains(&stage.to_owned()), "sheet size rebuilt {stage}: {resized:?}");
+    }
+    assert!(resized.contains(&"hypar/strips".to_owned()) && resized.contains(&"nest".to_owned()));
+
+    // One model's mesh (a corner moved by a millimetre): that model's stages and the shared ones.
     assert!(text.contains("\nv -100 -100 40\n"));
     std::fs::write(&mesh, text.replacen("\nv -100 -100 40\n", "\nv -101 -100 40\n", 1)).unwrap();
-    assert_eq!(strips_status(&build(dir, &[])), ["built", "cached"], "one mesh changed");
+    let mut expected = model_stages(&["hypar"]);
+    expected.extend(["nest", "sheets", "assembly"].map(String::from));
+    let one = built(&build(dir, &[]));
+    assert_eq!(one[..expected.len() - 1], expected[..expected.len() - 1], "one mesh changed");
+    assert!(one.contains(&"assembly".to_owned()), "{one:?}");
+    assert!(one.iter().all(|s| !s.starts_with("sphere/")), "the other model stays: {one:?}");
 
     // `--no-cache` builds everything; `twofold clean` removes the cache.
     assert_eq!(strips_status(&build(dir, &["--no-cache"])), ["built", "built"]);
@@ -91,6 +118,55 @@ fn strip_selection_comes_from_the_cache_until_what_it_reads_changes() {
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     assert!(!dir.join(".twofold/cache").exists());
     assert_eq!(strips_status(&build(dir, &[])), ["built", "built"], "after clean");
+}
+
+#[test]
+fn explain_says_which_input_changed() {
+    let project = copy_example("hypar-110");
+    let dir = project.path();
+    build(dir, &[]);
+    edit(dir, "thickness = 0.38", "thickness = 0.3");
+    let run = twofold(dir, &["build", "twofold.toml", "--quiet", "--explain"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let line = |stage: &str| {
+        run.stdout
+            .lines()
+            .find(|l| l.split_whitespace().nth(1) == Some(stage))
+            .unwrap_or_else(|| panic!("no line for {stage} in\n{}", run.stdout))
+            .to_owned()
+    };
+    assert!(line("offset").starts_with("built"), "{}", run.stdout);
+    assert!(line("offset").contains("because [paper] thickness and compensate changed"));
+    assert!(line("unfold").contains("because offsets changed"), "{}", run.stdout);
+    assert!(line("strips").starts_with("cached"), "{}", run.stdout);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/report.json")).unwrap()).unwrap();
+    let offset = report["stages"].as_array().unwrap().iter().find(|s| s["stage"] == "offset");
+    assert_eq!(offset.unwrap()["because"][0], "[paper] thickness and compensate changed");
+}
+
+#[test]
+fn outputs_of_a_removed_model_are_cleaned_up() {
+    let project = copy_example("two-models");
+    let dir = project.path();
+    build(dir, &[]);
+    let before = snapshot(&dir.join("out"));
+    let manifest = std::fs::read_to_string(dir.join("twofold.toml")).unwrap();
+    let (kept, _) = manifest.split_once("[[model]]\nname = \"sphere\"").unwrap();
+    std::fs::write(dir.join("twofold.toml"), kept).unwrap();
+    let report = build(dir, &[]);
+    let after = snapshot(&dir.join("out"));
+    let sheets = report["build"]["sheets"].as_u64().unwrap() as usize;
+    let sheet_files = after.keys().filter(|p| p.starts_with("sheets")).count();
+    assert_eq!(sheet_files, 2 * sheets, "only this build's sheets: {:?}", after.keys());
+    assert!(before.keys().filter(|p| p.starts_with("sheets")).count() > sheet_files);
+    let layout = String::from_utf8(after[Path::new("layout.json")].clone()).unwrap();
+    assert!(!layout.contains("sphere"));
+    for (path, bytes) in &after {
+        if path.extension().is_some_and(|e| e == "svg") {
+            assert!(!String::from_utf8_lossy(bytes).contains("sphere"), "{}", path.display());
+        }
+    }
 }
 
 #[test]
@@ -103,9 +179,9 @@ fn damaged_cache_entries_are_rebuilt_to_the_same_outputs() {
     let entries: Vec<PathBuf> = std::fs::read_dir(&cache)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.file_name().is_some_and(|n| n != "CACHEDIR.TAG"))
+        .filter(|p| p.is_file() && p.file_name().is_some_and(|n| n != "CACHEDIR.TAG"))
         .collect();
-    assert!(!entries.is_empty());
+    assert!(entries.len() >= 8, "an entry per stage at least: {entries:?}");
     for (k, entry) in entries.iter().enumerate() {
         let bytes = std::fs::read(entry).unwrap();
         // Truncated, or garbage of the same length.
@@ -114,9 +190,11 @@ fn damaged_cache_entries_are_rebuilt_to_the_same_outputs() {
         std::fs::write(entry, damaged).unwrap();
     }
     let report = build(dir, &[]);
-    assert_eq!(strips_status(&report), ["built"]);
+    let every = built(&report);
+    assert_eq!(&every[..5], model_stages(&["hypar"]), "every damaged stage built again");
+    assert!(report["stages"][0]["because"][0].as_str().unwrap().contains("missing or damaged"));
     assert_eq!(outputs(&dir.join("out")), first);
-    assert_eq!(strips_status(&build(dir, &[])), ["cached"], "rewritten whole");
+    assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "rewritten whole");
 }
 
 /// Every output file's bytes, `report.json` without its `stages` section (timings and cache
@@ -147,4 +225,77 @@ fn outputs_do_not_depend_on_cache_output_directory_or_threads() {
     }
     assert!(seen[0].len() > 4);
     assert!(seen.iter().all(|s| *s == seen[0]), "the same bytes from every build");
+}
+
+/// The output files a user sees (not the lock, journal or temporary files), `report.json`
+/// without its `stages`.
+fn visible_outputs(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut files = outputs(dir);
+    files.retain(|path, _| !path.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')));
+    files
+}
+
+#[test]
+fn a_killed_build_leaves_the_previous_outputs_or_the_new_ones() {
+    let project = copy_example("sine-wave");
+    let dir = project.path();
+    // The two states: spacing 2 and spacing 3 (different placements and sheet counts).
+    let manifest = std::fs::read_to_string(dir.join("twofold.toml")).unwrap();
+    let variants = [manifest.clone(), manifest.replacen("spacing = 2.0", "spacing = 3.0", 1)];
+    assert_ne!(variants[0], variants[1]);
+    let mut expected = Vec::new();
+    for (k, text) in variants.iter().enumerate() {
+        std::fs::write(dir.join("twofold.toml"), text).unwrap();
+        let out = format!("reference-{k}");
+        let run = twofold(dir, &["build", "twofold.toml", "--quiet", "--no-cache", "--out", &out]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        expected.push(visible_outputs(&dir.join(out)));
+    }
+    assert_ne!(expected[0], expected[1]);
+    std::fs::write(dir.join("twofold.toml"), &variants[0]).unwrap();
+    build(dir, &["--no-cache"]);
+    let mut current = 0;
+    let (mut killed, mut finished) = (0, 0);
+    for step in 0..16u64 {
+        let target = 1 - current;
+        std::fs::write(dir.join("twofold.toml"), &variants[target]).unwrap();
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_twofold"))
+            .args(["build", "twofold.toml", "--quiet", "--no-cache"])
+            .current_dir(dir)
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(step * 30));
+        match child.try_wait().unwrap() {
+            Some(_) => finished += 1,
+            None => {
+                child.kill().unwrap();
+                killed += 1;
+            }
+        }
+        child.wait().unwrap();
+        let out = dir.join("out");
+        if out.join(".twofold-commit").exists() {
+            // Killed between commit and the last rename: the next build completes it first.
+            build(dir, &["--no-cache"]);
+            assert_eq!(visible_outputs(&out), expected[target], "step {step}: completed");
+            current = target;
+            continue;
+        }
+        let now = visible_outputs(&out);
+        if now == expected[target] {
+            current = target;
+        } else {
+            assert_eq!(now, expected[current], "step {step}: neither the old nor the new outputs");
+        }
+    }
+    assert!(killed > 0 && finished > 0, "{killed} killed, {finished} finished");
+    // Whatever the kills left behind, the next build cleans it.
+    build(dir, &["--no-cache"]);
+    let hidden: Vec<_> = std::fs::read_dir(dir.join("out/sheets"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
 }
