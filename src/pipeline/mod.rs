@@ -58,6 +58,8 @@ pub struct ModelHashes {
     pub unfolded: Key,
     /// The final strips (after unfold's cuts).
     pub strips: Key,
+    /// The offset meshes.
+    pub offsets: Key,
 }
 
 /// An output file, path relative to the output directory.
@@ -78,14 +80,21 @@ pub struct Build {
     pub nesting: Nesting,
     /// The assembly plan.
     pub plan: AssemblyPlan,
-    /// `layout.json` as data.
-    pub layout: Layout,
     /// `report.json` as data.
     pub report: Report,
     /// Every output file.
     pub outputs: Vec<OutputFile>,
     /// Warnings from every stage, with the files they concern.
     pub warnings: Vec<Diagnostic>,
+}
+
+impl Build {
+    /// `layout.json` read back as data.
+    pub fn layout(&self) -> Layout {
+        let file = self.outputs.iter().find(|f| f.path.as_os_str() == "layout.json");
+        let text = file.map_or(&[][..], |f| &f.bytes[..]);
+        serde_json::from_slice(text).expect("every build writes a layout.json that reads back")
+    }
 }
 
 /// Why a build stopped.
@@ -346,7 +355,12 @@ fn model_stages_with(
             nets,
             labels,
             stages,
-            hashes: ModelHashes { mesh: mesh_hash, unfolded: unfold_hash, strips: final_strips },
+            hashes: ModelHashes {
+                mesh: mesh_hash,
+                unfolded: unfold_hash,
+                strips: final_strips,
+                offsets: offsets_hash,
+            },
         },
         warnings,
     ))
@@ -481,48 +495,65 @@ pub fn finish_cached(
             .option(format!("labels of {}", m.name), &m.labels);
     }
     let nest_key = nest_key.option("[paper] sheet, margin and spacing", &nest_options);
-    let (nesting, _) = runner.stage("nest", nest_key, || nest::nest(&items, &nest_options))?;
+    let (nesting, nesting_hash) =
+        runner.stage("nest", nest_key, || nest::nest(&items, &nest_options))?;
     stages.append(&mut runner.runs);
+
+    // `layout.json`, checked as written (not the values before they were rounded and
+    // serialised): a function of the models' meshes, offsets and final strips, the nesting and
+    // the spacing it is checked against.
+    let mut layout_key = StageKey::new("layout", crate::verify::VERSION);
+    for m in &models {
+        layout_key = layout_key
+            .input(format!("mesh of {}", m.name), m.hashes.mesh)
+            .input(format!("offsets of {}", m.name), m.hashes.offsets)
+            .input(format!("strips of {}", m.name), m.hashes.strips);
+    }
+    let layout_key =
+        layout_key.input("nesting", nesting_hash).option("[paper] spacing", &paper.spacing);
+    let (layout_text, _) = runner.stage("layout", layout_key, || {
+        let text = output::to_json(&layout(&models, &nesting), false);
+        let problems = match serde_json::from_str::<Layout>(&text) {
+            Ok(written) => crate::verify::check_layout(&written, paper.spacing),
+            Err(e) => vec![format!("layout.json does not read back: {e}")],
+        };
+        if problems.is_empty() {
+            Ok(text)
+        } else {
+            Err(BuildError::Internal(format!(
+                "the finished layout failed twofold's own check (a bug, please report it):\n  {}",
+                problems.join("\n  ")
+            )))
+        }
+    })?;
+    stages.append(&mut runner.runs);
+    let mut report = report(project, &models, &nesting, &warnings);
 
     progress("rendering");
     let begun = Instant::now();
-    let layout = layout(&models, &nesting);
-    // Check the file as written, not the values before they were rounded and serialised. The
-    // check is a function of the text and the spacing, so a layout checked before is not
-    // checked again.
-    let layout_text = output::to_json(&layout, false);
-    let checked_key = KeyBuilder::new("layout checked", crate::verify::VERSION)
-        .bytes(layout_text.as_bytes())
-        .f64(paper.spacing)
-        .finish();
-    let problems = if cache.get::<bool>(checked_key) == Some(true) {
-        Vec::new()
-    } else {
-        match serde_json::from_str::<Layout>(&layout_text) {
-            Ok(written) => crate::verify::check_layout(&written, paper.spacing),
-            Err(e) => vec![format!("layout.json does not read back: {e}")],
-        }
-    };
-    if !problems.is_empty() {
-        return Err(BuildError::Internal(format!(
-            "the finished layout failed twofold's own check (a bug, please report it):\n  {}",
-            problems.join("\n  ")
-        )));
-    }
-    cache.put(checked_key, &true);
-    let mut report = report(project, &models, &nesting, &warnings);
-
     let mut outputs = Vec::new();
-    // Sheets and the assembly sheet render independently; `collect` keeps the sheets' order,
-    // so the output is the same whatever the number of threads.
-    let render_sheets = || -> Vec<([OutputFile; 2], bool)> {
+    // Each sheet's drawing is keyed by the sheet's own content, so a nesting that moved some
+    // pieces draws only their sheets again; the list of those keys is itself cached under the
+    // nesting's hash, so an unchanged nesting need not serialise its sheets to find them.
+    let sheets_key = StageKey::new("sheets", render::VERSION)
+        .input("nesting", nesting_hash)
+        .option("[cutter]", &project.cutter)
+        .option("[tags]", &project.tags);
+    let known_keys =
+        cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
+    let render_sheets = || -> (Vec<([OutputFile; 2], bool)>, Vec<Key>) {
         nesting
             .sheets
             .par_iter()
-            .map(|sheet| {
-                let key = KeyBuilder::new("sheet", render::VERSION)
-                    .serialized(&(sheet, &project.cutter, &project.tags))
-                    .finish();
+            .enumerate()
+            .map(|(k, sheet)| {
+                let key = match &known_keys {
+                    Some(keys) => keys[k],
+                    None if !cache.is_enabled() => Key::NONE,
+                    None => KeyBuilder::new("sheet", render::VERSION)
+                        .serialized(&(sheet, &project.cutter, &project.tags))
+                        .finish(),
+                };
                 let (drawing, cached) = match cache.get::<render::Drawing>(key) {
                     Some(drawing) => (drawing, true),
                     None => {
@@ -535,9 +566,9 @@ pub fn finish_cached(
                     OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
                     OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
                 ];
-                (files, cached)
+                ((files, cached), key)
             })
-            .collect()
+            .unzip()
     };
     let render_assembly = || {
         let mut runner = Runner::new(cache, None);
@@ -559,15 +590,18 @@ pub fn finish_cached(
         let (drawing, _) = runner.pure("assembly sheet", drawing_key, || render::assembly(&plan));
         (plan, drawing, runner.runs)
     };
-    let ((sheets, sheets_ms), (plan, assembly, mut assembly_runs)) =
+    let (((sheets, keys), sheets_ms), (plan, assembly, mut assembly_runs)) =
         rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
     let all_cached = sheets.iter().all(|(_, cached)| *cached);
     let built = sheets.iter().filter(|(_, cached)| !cached).count();
-    let mut sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms);
-    if built > 0 && cache.is_enabled() {
-        sheets_run =
-            sheets_run.because(vec![format!("{built} of {} sheets changed", sheets.len())]);
+    if known_keys.is_none() {
+        cache.put(sheets_key.key(), &keys);
     }
+    let mut because = cache.explain("sheets", &sheets_key, !all_cached);
+    if built > 0 && cache.is_enabled() {
+        because.push(format!("{built} of {} sheets drawn again", sheets.len()));
+    }
+    let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms).because(because);
     outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
@@ -579,7 +613,7 @@ pub fn finish_cached(
         path: "report.json".into(),
         bytes: output::to_json(&report, true).into_bytes(),
     });
-    Ok(Build { models, nesting, plan, layout, report, outputs, warnings })
+    Ok(Build { models, nesting, plan, report, outputs, warnings })
 }
 
 fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {

@@ -510,7 +510,7 @@ fn check_build(
     check_strip_sets(&model.mesh, &model.dual, &model.strips, &format!("{what}, after the nets"))?;
     let build = pipeline::finish(&project, vec![model], warnings, &quiet)
         .map_err(|e| TestCaseError::fail(format!("{what}: build failed: {e:?}")))?;
-    let problems = twofold::verify::check_layout(&build.layout, project.paper.spacing);
+    let problems = twofold::verify::check_layout(&build.layout(), project.paper.spacing);
     prop_assert!(problems.is_empty(), "{what}: layout problems: {problems:?}");
     Ok(())
 }

@@ -29,7 +29,8 @@ pub const VERSION: u32 = 1;
 pub struct Drawing {
     /// SVG text.
     pub svg: String,
-    /// PDF bytes.
+    /// PDF bytes (stored as one byte string, so the cache reads them back in one copy).
+    #[serde(with = "serde_bytes")]
     pub pdf: Vec<u8>,
 }
 
