@@ -1,9 +1,11 @@
-//! Criterion benchmarks of whole builds: the sine-wave example (1380 faces, the paper's Figure
-//! 15) from manifest to every output file in memory, and its stages after loading.
+//! Criterion benchmarks of whole builds: the examples from manifest to every output file in
+//! memory, and the sine wave (1380 faces, the paper's Figure 15) as `twofold build` runs it,
+//! cold (empty cache and output directory) and as a no-op rebuild (nothing changed).
 
 use std::path::Path;
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use twofold::cache::Cache;
 use twofold::pipeline::{self, Files};
 
 fn project(name: &str) -> twofold::manifest::Project {
@@ -27,9 +29,41 @@ fn full_build(c: &mut Criterion) {
     }
 }
 
+/// What `twofold build` does after parsing its arguments: read and resolve the manifest, run
+/// the pipeline through the cache, write the outputs.
+fn cli_build(manifest: &Path, out: &Path, cache: &Path) -> usize {
+    let quiet = |_: &str| {};
+    let files = Files::new();
+    let text = String::from_utf8(files.read(manifest).expect("manifest")).expect("UTF-8");
+    let mut project = twofold::manifest::load_manifest(manifest, &text).expect("valid manifest");
+    project.out_dir = out.to_path_buf();
+    let (cache, _) = Cache::open(cache);
+    let build = pipeline::build_cached(&project, &files, &cache, &quiet).expect("builds");
+    pipeline::write::write_outputs(out, &build.outputs).expect("writes");
+    build.outputs.len()
+}
+
+fn rebuild(c: &mut Criterion) {
+    let manifest =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("projects/sine-wave").join("twofold.toml");
+    c.bench_function("twofold build sine-wave, cold", |b| {
+        b.iter_batched(
+            || tempfile::tempdir().expect("temporary directory"),
+            |dir| cli_build(&manifest, &dir.path().join("out"), &dir.path().join("cache")),
+            BatchSize::PerIteration,
+        )
+    });
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let (out, cache) = (dir.path().join("out"), dir.path().join("cache"));
+    cli_build(&manifest, &out, &cache);
+    c.bench_function("twofold build sine-wave, no-op rebuild", |b| {
+        b.iter(|| cli_build(&manifest, &out, &cache))
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20);
-    targets = full_build
+    targets = full_build, rebuild
 }
 criterion_main!(benches);

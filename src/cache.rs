@@ -45,6 +45,20 @@ impl Key {
     pub fn hex(&self) -> String {
         self.0.iter().map(|b| format!("{b:02x}")).collect()
     }
+
+    /// The key from [`Key::hex`]'s digits.
+    pub fn from_hex(hex: &str) -> Option<Key> {
+        let bytes = hex.as_bytes();
+        if bytes.len() != 64 {
+            return None;
+        }
+        let mut key = [0u8; 32];
+        for (k, pair) in bytes.chunks(2).enumerate() {
+            let digits = std::str::from_utf8(pair).ok()?;
+            key[k] = u8::from_str_radix(digits, 16).ok()?;
+        }
+        Some(Key(key))
+    }
 }
 
 /// Builds a [`Key`] from canonical bytes: every value is written with a type tag and, for
@@ -309,13 +323,15 @@ impl Cache {
 
 /// Writes `bytes` to a temporary file beside `path` and renames it into place. The temporary
 /// name is unique to the process and the call, so two writers of one entry never share it.
+/// Not flushed to disk: after a crash an entry may be torn, and its checksum makes it a miss,
+/// so flushing would only slow every cold build (by several milliseconds per entry).
 fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()));
     let result = std::fs::File::create(&tmp)
-        .and_then(|mut file| file.write_all(bytes).and_then(|()| file.sync_all()))
+        .and_then(|mut file| file.write_all(bytes))
         .and_then(|()| std::fs::rename(&tmp, path));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);

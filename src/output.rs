@@ -129,10 +129,10 @@ pub struct LayoutFace {
 }
 
 /// `report.json`.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     /// Always `"twofold-report"`.
-    pub format: &'static str,
+    pub format: String,
     /// Format version, 1.
     pub version: u32,
     /// Project name.
@@ -149,7 +149,7 @@ pub struct Report {
 }
 
 /// How a stage's result was obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum StageStatus {
     /// Run.
@@ -159,20 +159,20 @@ pub enum StageStatus {
 }
 
 /// One stage run of a build.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StageRun {
     /// The model, for per-model stages.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<String>,
     /// The stage (`load`, `dual`, `strips`, `offset`, `unfold`, `nest`, `render`).
-    pub stage: &'static str,
+    pub stage: String,
     /// Built or cached.
     pub status: StageStatus,
     /// Wall time, ms.
     pub ms: Mm,
     /// For a built stage, what changed since it last ran with this cache (the parts of its
     /// key: an option such as `[paper] thickness`, or an upstream result such as `mesh`).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub because: Vec<String>,
 }
 
@@ -180,12 +180,18 @@ impl StageRun {
     /// A run that took `elapsed`.
     pub fn new(
         model: Option<&str>,
-        stage: &'static str,
+        stage: &str,
         status: StageStatus,
         elapsed: std::time::Duration,
     ) -> Self {
         let ms = (elapsed.as_secs_f64() * 1e3 * 1e3).round() / 1e3;
-        StageRun { model: model.map(str::to_owned), stage, status, ms: Mm(ms), because: Vec::new() }
+        StageRun {
+            model: model.map(str::to_owned),
+            stage: stage.to_owned(),
+            status,
+            ms: Mm(ms),
+            because: Vec::new(),
+        }
     }
 
     /// The run, with the reasons it was built.
@@ -196,7 +202,7 @@ impl StageRun {
 }
 
 /// Per-model figures.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModelReport {
     /// Model name.
     pub name: String,
@@ -221,7 +227,7 @@ pub struct ModelReport {
     /// Share of strips that are chains (no branches).
     pub chains: Mm,
     /// The strip selection algorithm that made the strips.
-    pub algorithm: &'static str,
+    pub algorithm: String,
     /// Every algorithm the selection tried (`auto` tries several), with its figures before
     /// the unfold stage's cuts; the one used is among them.
     pub algorithms_tried: Vec<TrialReport>,
@@ -235,10 +241,10 @@ pub struct ModelReport {
 }
 
 /// One strip selection algorithm tried, and what it gave.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TrialReport {
     /// The algorithm.
-    pub algorithm: &'static str,
+    pub algorithm: String,
     /// Strips per layer.
     pub strips: PerLayer<usize>,
     /// Faces in the longest strip per layer.
@@ -253,9 +259,9 @@ pub struct TrialReport {
 
 impl TrialReport {
     /// The report of one trial's figures.
-    pub fn new(algorithm: &'static str, figures: &crate::stage::strips::Figures) -> Self {
+    pub fn new(algorithm: &str, figures: &crate::stage::strips::Figures) -> Self {
         TrialReport {
-            algorithm,
+            algorithm: algorithm.to_owned(),
             strips: PerLayer { a: figures.strips[0], b: figures.strips[1] },
             longest_strip: PerLayer { a: figures.longest[0], b: figures.longest[1] },
             unconnected: figures.unconnected,
@@ -266,7 +272,7 @@ impl TrialReport {
 }
 
 /// A value per layer.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PerLayer<T> {
     /// Layer A.
     #[serde(rename = "A")]
@@ -277,7 +283,7 @@ pub struct PerLayer<T> {
 }
 
 /// Whole-build figures.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BuildReport {
     /// Sheets in all.
     pub sheets: usize,

@@ -14,6 +14,8 @@ use crate::pipeline::{self, Build, BuildError, Files};
 pub(super) enum BuildOutcome {
     /// Built in memory.
     Built { project: Box<Project>, build: Box<Build> },
+    /// Nothing changed since the last build into the same output directory: its outputs stand.
+    UpToDate { project: Box<Project>, last: Box<pipeline::fresh::Remembered> },
     /// Failed; the problem was printed; the exit code.
     Failed(u8),
 }
@@ -26,6 +28,10 @@ pub(super) struct PipelineRun {
     /// Paths read, whether or not the build succeeded.
     #[expect(dead_code, reason = "read by `twofold watch`, next")]
     pub inputs: Vec<PathBuf>,
+    /// The seam the run read through (what it read, and the hashes of what it read).
+    pub files: Files,
+    /// The stage cache it used.
+    pub cache: Cache,
 }
 
 /// Which stage cache a run uses.
@@ -66,19 +72,31 @@ pub(super) fn run_pipeline(
     out: Option<&Path>,
     cache: CacheChoice<'_>,
     progress: bool,
+    skip_if_fresh: bool,
 ) -> PipelineRun {
     let manifest_path = &manifest_file(manifest_path);
     let files = Files::new();
-    let outcome = run_with(&files, manifest_path, out, cache, progress);
-    PipelineRun { outcome, inputs: files.paths() }
+    let cache = match cache_dir(manifest_path, cache) {
+        Some(dir) => {
+            let (cache, problem) = Cache::open(&dir);
+            if let Some(problem) = problem {
+                eprintln!("warning: cannot use the stage cache, building everything: {problem}");
+            }
+            cache
+        }
+        None => Cache::disabled(),
+    };
+    let outcome = run_with(&files, &cache, manifest_path, out, progress, skip_if_fresh);
+    PipelineRun { outcome, inputs: files.paths(), files, cache }
 }
 
 fn run_with(
     files: &Files,
+    cache: &Cache,
     manifest_path: &Path,
     out: Option<&Path>,
-    cache: CacheChoice<'_>,
     progress: bool,
+    skip_if_fresh: bool,
 ) -> BuildOutcome {
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {
@@ -110,20 +128,12 @@ fn run_with(
         ProgressStyle::with_template("{spinner} {msg} {elapsed}")
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
+    if skip_if_fresh && let Some(last) = pipeline::fresh::up_to_date(&project, files, cache) {
+        return BuildOutcome::UpToDate { project: Box::new(project), last: Box::new(last) };
+    }
     bar.enable_steady_tick(Duration::from_millis(120));
-    let cache = match cache_dir(manifest_path, cache) {
-        Some(dir) => {
-            let (cache, problem) = Cache::open(&dir);
-            if let Some(problem) = problem {
-                eprintln!("warning: cannot use the stage cache, building everything: {problem}");
-            }
-            cache
-        }
-        None => Cache::disabled(),
-    };
-    let result = pipeline::build_cached(&project, files, &cache, &|stage| {
-        bar.set_message(stage.to_string())
-    });
+    let result =
+        pipeline::build_cached(&project, files, cache, &|stage| bar.set_message(stage.to_string()));
     bar.finish_and_clear();
     match result {
         Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
@@ -158,41 +168,21 @@ pub(super) fn run(
     RunOptions { quiet, compare, explain }: RunOptions,
 ) -> u8 {
     let started = Instant::now();
-    let (project, build) = match run_pipeline(manifest_path, out, cache, !quiet).outcome {
+    // The comparison needs the models in memory, so it never stops at "up to date".
+    let run = run_pipeline(manifest_path, out, cache, !quiet, !compare);
+    let (project, build) = match run.outcome {
         BuildOutcome::Built { project, build } => (project, build),
+        BuildOutcome::UpToDate { project, last } => {
+            return up_to_date(&project, *last, started, quiet, explain);
+        }
         BuildOutcome::Failed(code) => return code,
     };
     if let Err(code) = write(&project, &build) {
         return code;
     }
+    pipeline::fresh::remember(&project, &run.files, &run.cache, &build);
     if !quiet {
-        for w in &build.warnings {
-            super::report::eprint(w);
-        }
-        for m in &build.report.models {
-            eprintln!(
-                "{}: {} faces, strips A {} / B {}, coverage {:.1} % ({} unconnected)",
-                m.name,
-                m.faces,
-                m.strips.a,
-                m.strips.b,
-                m.coverage.0 * 100.0,
-                m.unconnected
-            );
-        }
-        let b = &build.report.build;
-        let stages = &build.report.stages;
-        let cached =
-            stages.iter().filter(|s| s.status == crate::output::StageStatus::Cached).count();
-        eprintln!(
-            "built {} sheet(s) (A {}, B {}) in {} ms, {cached} of {} stages from the cache → {}",
-            b.sheets,
-            b.sheets_per_layer.a,
-            b.sheets_per_layer.b,
-            started.elapsed().as_millis(),
-            stages.len(),
-            project.out_dir.display()
-        );
+        summary(&project, &build.warnings, &build.report, started);
     }
     if explain {
         print!("{}", explanation(&build.report.stages));
@@ -201,6 +191,79 @@ pub(super) fn run(
         print!("{}", comparison_table(&project, &build));
     }
     super::EXIT_OK
+}
+
+/// A build whose outputs stand: `report.json` is written again with every stage cached.
+fn up_to_date(
+    project: &Project,
+    last: pipeline::fresh::Remembered,
+    started: Instant,
+    quiet: bool,
+    explain: bool,
+) -> u8 {
+    let Some(mut report) = last.report() else {
+        return super::EXIT_INTERNAL;
+    };
+    for stage in &mut report.stages {
+        stage.status = crate::output::StageStatus::Cached;
+        stage.ms = crate::output::Mm(0.0);
+        stage.because.clear();
+    }
+    let file = pipeline::OutputFile {
+        path: "report.json".into(),
+        bytes: crate::output::to_json(&report, true).into_bytes(),
+    };
+    if let Err(e) = pipeline::write::replace_output(&project.out_dir, &file) {
+        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
+        return super::EXIT_USAGE_OR_IO;
+    }
+    if !quiet {
+        summary(project, &last.warnings, &report, started);
+    }
+    if explain {
+        println!("nothing changed since the last build: its outputs stand");
+        print!("{}", explanation(&report.stages));
+    }
+    super::EXIT_OK
+}
+
+/// The warnings and the summary lines of a build.
+fn summary(
+    project: &Project,
+    warnings: &[crate::diagnostic::Diagnostic],
+    report: &crate::output::Report,
+    started: Instant,
+) {
+    for w in warnings {
+        super::report::eprint(w);
+    }
+    for m in &report.models {
+        eprintln!(
+            "{}: {} faces, strips A {} / B {}, coverage {:.1} % ({} unconnected)",
+            m.name,
+            m.faces,
+            m.strips.a,
+            m.strips.b,
+            m.coverage.0 * 100.0,
+            m.unconnected
+        );
+    }
+    let b = &report.build;
+    let stages = &report.stages;
+    let cached = stages.iter().filter(|s| s.status == crate::output::StageStatus::Cached).count();
+    let how = if cached == stages.len() && stages.iter().all(|s| s.ms.0 == 0.0) {
+        "up to date, nothing built".to_owned()
+    } else {
+        format!("{cached} of {} stages from the cache", stages.len())
+    };
+    eprintln!(
+        "{} sheet(s) (A {}, B {}) in {} ms, {how} → {}",
+        b.sheets,
+        b.sheets_per_layer.a,
+        b.sheets_per_layer.b,
+        started.elapsed().as_millis(),
+        project.out_dir.display()
+    );
 }
 
 /// Writes a finished build's outputs, printing the problem if that fails.

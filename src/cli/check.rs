@@ -5,7 +5,7 @@ use std::path::Path;
 use super::build::{BuildOutcome, CacheChoice, run_pipeline};
 
 pub(super) fn run(manifest: &Path) -> u8 {
-    match run_pipeline(manifest, None, CacheChoice::Off, false).outcome {
+    match run_pipeline(manifest, None, CacheChoice::Off, false, false).outcome {
         BuildOutcome::Built { build, .. } => {
             for w in &build.warnings {
                 super::report::eprint(w);
@@ -14,6 +14,8 @@ pub(super) fn run(manifest: &Path) -> u8 {
             eprintln!("ok: {} model(s), {sheets} sheet(s) would be written", build.models.len());
             super::EXIT_OK
         }
+        // Asked never to stop at "up to date": it builds in memory, without a cache.
+        BuildOutcome::UpToDate { .. } => super::EXIT_OK,
         BuildOutcome::Failed(code) => code,
     }
 }

@@ -1,13 +1,16 @@
-//! The one seam through which a build reads files: it records every path read, so watch mode
-//! and cache invalidation (issue 4) know exactly what a build depended on.
+//! The one seam through which a build reads files: it records every path read and a hash of
+//! what it read, so watch mode knows what to watch and a no-op rebuild knows what a build
+//! depended on.
 
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
-/// Reads files and remembers which.
+use crate::cache::Key;
+
+/// Reads files and remembers which, and their content's hash.
 #[derive(Debug, Default)]
 pub struct Files {
-    read: RefCell<Vec<PathBuf>>,
+    read: RefCell<Vec<(PathBuf, Option<Key>)>>,
 }
 
 impl Files {
@@ -16,17 +19,36 @@ impl Files {
         Files::default()
     }
 
-    /// Reads a whole file, recording its path.
+    /// Reads a whole file, recording its path and the hash of its bytes (none if it could
+    /// not be read).
     pub fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
-        self.read.borrow_mut().push(path.to_path_buf());
-        std::fs::read(path)
+        let bytes = std::fs::read(path);
+        let hash = bytes.as_ref().ok().map(|b| Key(*blake3::hash(b).as_bytes()));
+        self.read.borrow_mut().push((path.to_path_buf(), hash));
+        bytes
     }
 
     /// Every path read so far, sorted, without duplicates.
     pub fn paths(&self) -> Vec<PathBuf> {
-        let mut paths = self.read.borrow().clone();
+        let mut paths: Vec<PathBuf> = self.read.borrow().iter().map(|(p, _)| p.clone()).collect();
         paths.sort();
         paths.dedup();
         paths
+    }
+
+    /// Every path read, sorted, with the hash of what was read; `None` if a file could not
+    /// be read, or was read twice and changed in between (the build then depended on no one
+    /// version of it).
+    pub fn contents(&self) -> Option<Vec<(PathBuf, Key)>> {
+        let mut read: Vec<(PathBuf, Key)> = self
+            .read
+            .borrow()
+            .iter()
+            .map(|(path, hash)| hash.map(|h| (path.clone(), h)))
+            .collect::<Option<_>>()?;
+        read.sort();
+        read.dedup();
+        let one_version_each = read.windows(2).all(|w| w[0].0 != w[1].0);
+        one_version_each.then_some(read)
     }
 }

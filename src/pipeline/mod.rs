@@ -3,6 +3,7 @@
 //! [`crate::verify`], and hands back the output files in memory; [`write::write_outputs`] puts them on disk.
 
 pub mod files;
+pub mod fresh;
 pub mod write;
 
 use std::path::PathBuf;
@@ -710,7 +711,7 @@ fn report(
     let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
     let count = |layer: Layer| nesting.sheets.iter().filter(|s| s.layer == layer).count();
     Report {
-        format: "twofold-report",
+        format: "twofold-report".into(),
         version: 1,
         project: project.name.clone(),
         models: models
@@ -735,7 +736,7 @@ fn report(
                     unconnected: figures.unconnected,
                     coverage: Mm(figures.coverage),
                     chains: Mm(figures.chains),
-                    algorithm: m.strips.algorithm.name(),
+                    algorithm: m.strips.algorithm.name().into(),
                     algorithms_tried: m
                         .strips
                         .trials

@@ -20,11 +20,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use super::OutputFile;
+use crate::cache::Key;
 
 /// The commit journal, in the output directory.
 const JOURNAL: &str = ".twofold-commit";
 /// The lock file, in the output directory.
 const LOCK: &str = ".twofold-lock";
+/// What the last write left: per output, its content hash, length and modification time.
+const STAMP: &str = ".twofold-stamp";
 
 /// Locks the output directory until the returned file is dropped.
 fn lock(out_dir: &Path) -> std::io::Result<fs::File> {
@@ -60,7 +63,106 @@ pub fn write_outputs(out_dir: &Path, outputs: &[OutputFile]) -> std::io::Result<
         }
         return result;
     }
-    recover(out_dir)
+    recover(out_dir)?;
+    let stamp: Vec<(PathBuf, Key)> =
+        outputs.iter().map(|f| (f.path.clone(), hash(&f.bytes))).collect();
+    write_stamp(out_dir, &stamp);
+    Ok(())
+}
+
+/// Replaces one output file (atomically, under the lock), leaving every other as it is.
+pub fn replace_output(out_dir: &Path, file: &OutputFile) -> std::io::Result<()> {
+    let _lock = lock(out_dir)?;
+    recover(out_dir)?;
+    let target = out_dir.join(&file.path);
+    let dir = target.parent().unwrap_or(out_dir);
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let temporary = dir.join(temporary_name(&name));
+    write_synced(&temporary, &file.bytes)?;
+    fs::rename(&temporary, &target)?;
+    let mut stamp = read_stamp(out_dir).unwrap_or_default();
+    stamp.retain(|(path, _)| *path != file.path);
+    let mut entries: Vec<(PathBuf, Key)> = stamp.into_iter().map(|(p, s)| (p, s.hash)).collect();
+    entries.push((file.path.clone(), hash(&file.bytes)));
+    write_stamp(out_dir, &entries);
+    Ok(())
+}
+
+/// Whether every `(path, hash)` is in the output directory as the last write left it: the
+/// stamp records that hash for it, and the file's length and modification time are still
+/// those it had then (a file edited or replaced since has another).
+pub fn outputs_unchanged(out_dir: &Path, expected: &[(PathBuf, Key)]) -> bool {
+    let Some(stamp) = read_stamp(out_dir) else { return false };
+    expected.iter().all(|(path, hash)| {
+        stamp.iter().any(|(p, s)| {
+            p == path && s.hash == *hash && file_state(&out_dir.join(path)) == Some(s.state)
+        })
+    })
+}
+
+/// An output file's content hash.
+pub fn hash(bytes: &[u8]) -> Key {
+    Key(*blake3::hash(bytes).as_bytes())
+}
+
+/// A stamp entry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct Stamped {
+    hash: Key,
+    state: (u64, i128),
+}
+
+/// A file's length and modification time in nanoseconds.
+fn file_state(path: &Path) -> Option<(u64, i128)> {
+    let meta = fs::metadata(path).ok()?;
+    let modified = meta.modified().ok()?;
+    let nanos = match modified.duration_since(std::time::UNIX_EPOCH) {
+        Ok(d) => d.as_nanos() as i128,
+        Err(e) => -(e.duration().as_nanos() as i128),
+    };
+    Some((meta.len(), nanos))
+}
+
+/// Records each output's hash and its file's state. Best effort and not flushed: a stamp that
+/// is missing, torn or stale only makes the next build run its (cached) stages.
+fn write_stamp(out_dir: &Path, entries: &[(PathBuf, Key)]) {
+    let mut text = String::from("twofold-stamp 1\n");
+    for (path, hash) in entries {
+        let Some((len, modified)) = file_state(&out_dir.join(path)) else { return };
+        text.push_str(&format!("{}\t{len}\t{modified}\t{}\n", hash.hex(), path.display()));
+    }
+    text.push_str("end\n");
+    let temporary = out_dir.join(temporary_name(STAMP));
+    if fs::write(&temporary, text)
+        .and_then(|()| fs::rename(&temporary, out_dir.join(STAMP)))
+        .is_err()
+    {
+        let _ = fs::remove_file(&temporary);
+        let _ = fs::remove_file(out_dir.join(STAMP));
+    }
+}
+
+/// The stamp, if there is a whole one.
+fn read_stamp(out_dir: &Path) -> Option<Vec<(PathBuf, Stamped)>> {
+    let text = fs::read_to_string(out_dir.join(STAMP)).ok()?;
+    let mut lines = text.lines();
+    if lines.next()? != "twofold-stamp 1" {
+        return None;
+    }
+    let mut entries = Vec::new();
+    for line in lines {
+        if line == "end" {
+            return Some(entries);
+        }
+        let mut fields = line.splitn(4, '\t');
+        let hex = fields.next()?;
+        let len = fields.next()?.parse().ok()?;
+        let modified = fields.next()?.parse().ok()?;
+        let path = PathBuf::from(fields.next()?);
+        let hash = Key::from_hex(hex)?;
+        entries.push((path, Stamped { hash, state: (len, modified) }));
+    }
+    None
 }
 
 /// The renames and the full list of outputs of one write, as written to the journal.

@@ -201,7 +201,7 @@ fn damaged_cache_entries_are_rebuilt_to_the_same_outputs() {
     let every = built(&report);
     assert_eq!(&every[..5], model_stages(&["hypar"]), "every damaged stage built again");
     assert!(report["stages"][0]["because"][0].as_str().unwrap().contains("missing or damaged"));
-    assert_eq!(outputs(&dir.join("out")), first);
+    assert!(outputs(&dir.join("out")) == first, "the same outputs");
     assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "rewritten whole");
 }
 
@@ -209,6 +209,8 @@ fn damaged_cache_entries_are_rebuilt_to_the_same_outputs() {
 /// states, the one part allowed to differ).
 fn outputs(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let mut files = snapshot(dir);
+    // Not the lock, stamp, journal or temporary files.
+    files.retain(|path, _| !path.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')));
     let report = files.get_mut(Path::new("report.json")).unwrap();
     let mut value: serde_json::Value = serde_json::from_slice(report).unwrap();
     value.as_object_mut().unwrap().remove("stages");
@@ -235,14 +237,6 @@ fn outputs_do_not_depend_on_cache_output_directory_or_threads() {
     assert!(seen.iter().all(|s| *s == seen[0]), "the same bytes from every build");
 }
 
-/// The output files a user sees (not the lock, journal or temporary files), `report.json`
-/// without its `stages`.
-fn visible_outputs(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
-    let mut files = outputs(dir);
-    files.retain(|path, _| !path.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')));
-    files
-}
-
 #[test]
 fn a_killed_build_leaves_the_previous_outputs_or_the_new_ones() {
     let project = copy_example("sine-wave");
@@ -258,7 +252,7 @@ fn a_killed_build_leaves_the_previous_outputs_or_the_new_ones() {
         let out = format!("reference-{k}");
         let run = twofold(dir, &["build", "twofold.toml", "--quiet", "--no-cache", "--out", &out]);
         assert_eq!(run.code, Some(0), "{}", run.stderr);
-        expected.push(visible_outputs(&dir.join(out)));
+        expected.push(outputs(&dir.join(out)));
     }
     assert_ne!(expected[0], expected[1]);
     // Kills spread over about one and a half builds' time (whatever this machine's speed).
@@ -289,15 +283,15 @@ fn a_killed_build_leaves_the_previous_outputs_or_the_new_ones() {
         if out.join(".twofold-commit").exists() {
             // Killed between commit and the last rename: the next build completes it first.
             build(dir, &["--no-cache"]);
-            assert_eq!(visible_outputs(&out), expected[target], "step {step}: completed");
+            assert!(outputs(&out) == expected[target], "step {step}: completed");
             current = target;
             continue;
         }
-        let now = visible_outputs(&out);
+        let now = outputs(&out);
         if now == expected[target] {
             current = target;
         } else {
-            assert_eq!(now, expected[current], "step {step}: neither the old nor the new outputs");
+            assert!(now == expected[current], "step {step}: neither the old nor the new outputs");
         }
     }
     // (How many finish depends on the machine's load; the last build below always does.)
@@ -310,4 +304,38 @@ fn a_killed_build_leaves_the_previous_outputs_or_the_new_ones() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(hidden.is_empty(), "{hidden:?}");
+}
+
+#[test]
+fn an_unchanged_project_is_up_to_date_until_an_output_is_touched() {
+    let project = copy_example("hypar-110");
+    let dir = project.path();
+    build(dir, &[]);
+    let first = outputs(&dir.join("out"));
+    let run = twofold(dir, &["build", "twofold.toml"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.contains("up to date, nothing built"), "{}", run.stderr);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/report.json")).unwrap()).unwrap();
+    assert!(built(&report).is_empty());
+    assert!(report["stages"].as_array().unwrap().iter().all(|s| s["ms"] == 0.0));
+    assert!(outputs(&dir.join("out")) == first, "the same outputs");
+
+    // A sheet edited or deleted by hand: the next build puts it back (from the stage cache).
+    let sheet = dir.join("out/sheets/S1-A.svg");
+    std::fs::write(&sheet, "edited").unwrap();
+    std::fs::remove_file(dir.join("out/sheets/S2-B.pdf")).unwrap();
+    let run = twofold(dir, &["build", "twofold.toml"]);
+    assert!(!run.stderr.contains("up to date"), "{}", run.stderr);
+    assert!(run.stderr.contains("stages from the cache"), "{}", run.stderr);
+    assert!(outputs(&dir.join("out")) == first, "the same outputs");
+    // An input changed back and forth: not up to date while it differs.
+    let mesh = dir.join("hypar.obj");
+    let text = std::fs::read_to_string(&mesh).unwrap();
+    std::fs::write(&mesh, text.replacen("\nv -100 -100 40\n", "\nv -101 -100 40\n", 1)).unwrap();
+    assert_eq!(built(&build(dir, &[]))[0], "hypar/load");
+    std::fs::write(&mesh, &text).unwrap();
+    let back = build(dir, &[]);
+    assert!(built(&back).is_empty(), "every stage of the first version is still cached");
+    assert!(outputs(&dir.join("out")) == first, "the same outputs");
 }
