@@ -29,8 +29,9 @@ fn full_build(c: &mut Criterion) {
     }
 }
 
-/// What `twofold build` does after parsing its arguments: read and resolve the manifest, run
-/// the pipeline through the cache, write the outputs.
+/// What `twofold build` does after parsing its arguments: read and resolve the manifest;
+/// stop there if nothing changed since the last build (writing only `report.json`), else run
+/// the pipeline through the stage cache, write the outputs and remember them.
 fn cli_build(manifest: &Path, out: &Path, cache: &Path) -> usize {
     let quiet = |_: &str| {};
     let files = Files::new();
@@ -38,9 +39,13 @@ fn cli_build(manifest: &Path, out: &Path, cache: &Path) -> usize {
     let mut project = twofold::manifest::load_manifest(manifest, &text).expect("valid manifest");
     project.out_dir = out.to_path_buf();
     let (cache, _) = Cache::open(cache);
+    if let Some(last) = pipeline::fresh::up_to_date(&project, &files, &cache) {
+        return pipeline::fresh::confirm(&project, &last).expect("writes").stages.len();
+    }
     let build = pipeline::build_cached(&project, &files, &cache, &quiet).expect("builds");
     pipeline::write::write_outputs(out, &build.outputs).expect("writes");
-    build.outputs.len()
+    pipeline::fresh::remember(&project, &files, &cache, &build);
+    build.report.stages.len()
 }
 
 fn rebuild(c: &mut Criterion) {
@@ -58,6 +63,14 @@ fn rebuild(c: &mut Criterion) {
     cli_build(&manifest, &out, &cache);
     c.bench_function("twofold build sine-wave, no-op rebuild", |b| {
         b.iter(|| cli_build(&manifest, &out, &cache))
+    });
+    // Every stage from the cache (the outputs were touched, so the build is not up to date).
+    c.bench_function("twofold build sine-wave, every stage cached", |b| {
+        b.iter_batched(
+            || std::fs::write(out.join("layout.json"), b"touched").expect("writable"),
+            |()| cli_build(&manifest, &out, &cache),
+            BatchSize::PerIteration,
+        )
     });
 }
 

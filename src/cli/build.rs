@@ -201,22 +201,13 @@ fn up_to_date(
     quiet: bool,
     explain: bool,
 ) -> u8 {
-    let Some(mut report) = last.report() else {
-        return super::EXIT_INTERNAL;
+    let report = match pipeline::fresh::confirm(project, &last) {
+        Ok(report) => report,
+        Err(e) => {
+            eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
+            return super::EXIT_USAGE_OR_IO;
+        }
     };
-    for stage in &mut report.stages {
-        stage.status = crate::output::StageStatus::Cached;
-        stage.ms = crate::output::Mm(0.0);
-        stage.because.clear();
-    }
-    let file = pipeline::OutputFile {
-        path: "report.json".into(),
-        bytes: crate::output::to_json(&report, true).into_bytes(),
-    };
-    if let Err(e) = pipeline::write::replace_output(&project.out_dir, &file) {
-        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
-        return super::EXIT_USAGE_OR_IO;
-    }
     if !quiet {
         summary(project, &last.warnings, &report, started);
     }

@@ -81,3 +81,22 @@ pub fn up_to_date(project: &Project, files: &Files, cache: &Cache) -> Option<Rem
     let same_outputs = write::outputs_unchanged(&project.out_dir, &remembered.outputs);
     (same_inputs && same_outputs).then_some(remembered)
 }
+
+/// Marks every stage of the remembered build cached and not run, and writes its `report.json`
+/// again (the one output that changes); returns the report.
+pub fn confirm(project: &Project, remembered: &Remembered) -> std::io::Result<Report> {
+    let mut report = remembered
+        .report()
+        .ok_or_else(|| std::io::Error::other("the remembered report does not read back"))?;
+    for stage in &mut report.stages {
+        stage.status = crate::output::StageStatus::Cached;
+        stage.ms = crate::output::Mm(0.0);
+        stage.because.clear();
+    }
+    let file = super::OutputFile {
+        path: "report.json".into(),
+        bytes: crate::output::to_json(&report, true).into_bytes(),
+    };
+    write::replace_output(&project.out_dir, &file)?;
+    Ok(report)
+}
