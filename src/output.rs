@@ -24,6 +24,9 @@ pub fn round6(x: f64) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
+/// Bump when `layout.json` changes for the same inputs (it keys the cached layout).
+pub const LAYOUT_VERSION: u32 = 1;
+
 /// `layout.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Layout {

@@ -503,7 +503,8 @@ pub fn finish_cached(
     // `layout.json`, checked as written (not the values before they were rounded and
     // serialised): a function of the models' meshes, offsets and final strips, the nesting and
     // the spacing it is checked against.
-    let mut layout_key = StageKey::new("layout", crate::verify::VERSION);
+    let mut layout_key = StageKey::new("layout", output::LAYOUT_VERSION)
+        .option("twofold's checks", &crate::verify::VERSION);
     for m in &models {
         layout_key = layout_key
             .input(format!("mesh of {}", m.name), m.hashes.mesh)
