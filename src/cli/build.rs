@@ -24,7 +24,6 @@ pub(super) struct PipelineRun {
     /// Built or failed.
     pub outcome: BuildOutcome,
     /// Paths read, whether or not the build succeeded.
-    #[expect(dead_code, reason = "read by `twofold watch`, next")]
     pub inputs: Vec<PathBuf>,
 }
 

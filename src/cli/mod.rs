@@ -6,6 +6,7 @@ mod check;
 mod init;
 mod report;
 mod schema;
+mod watch;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -52,6 +53,28 @@ enum Command {
         #[arg(long)]
         no_cache: bool,
     },
+    /// Build, then rebuild whenever the manifest or a file it names changes, until Ctrl-C.
+    Watch {
+        /// The project manifest, or a folder holding a `twofold.toml`.
+        #[arg(default_value = crate::manifest::FILE_NAME)]
+        manifest: PathBuf,
+        /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print only the summary line of each build and errors.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Stage cache directory (default: `.twofold/cache/` beside the manifest).
+        #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
+        cache: Option<PathBuf>,
+        /// Build every stage, reading and writing no cache.
+        #[arg(long)]
+        no_cache: bool,
+        /// Look at the files twice a second instead of waiting for change events (network
+        /// drives, some containers).
+        #[arg(long)]
+        poll: bool,
+    },
     /// Remove the stage cache (`.twofold/cache/` beside the manifest, or `--cache DIR`).
     Clean {
         /// The project manifest, or a folder holding a `twofold.toml`.
@@ -78,6 +101,15 @@ enum Command {
     },
     /// Print the manifest's JSON schema.
     Schema,
+}
+
+/// The stage cache that `--cache DIR` and `--no-cache` ask for.
+fn cache_choice(cache: Option<&std::path::Path>, no_cache: bool) -> build::CacheChoice<'_> {
+    match (cache, no_cache) {
+        (_, true) => build::CacheChoice::Off,
+        (Some(dir), false) => build::CacheChoice::In(dir),
+        (None, false) => build::CacheChoice::Default,
+    }
 }
 
 /// `twofold clean`: removes the stage cache, only a directory that is one (has a
@@ -119,12 +151,17 @@ pub fn main() -> ExitCode {
     };
     let code = match cli.command {
         Command::Build { manifest, out, quiet, compare_algorithms, cache, no_cache } => {
-            let cache = match (&cache, no_cache) {
-                (_, true) => build::CacheChoice::Off,
-                (Some(dir), false) => build::CacheChoice::In(dir),
-                (None, false) => build::CacheChoice::Default,
-            };
+            let cache = cache_choice(cache.as_deref(), no_cache);
             build::run(&manifest, out.as_deref(), cache, quiet, compare_algorithms)
+        }
+        Command::Watch { manifest, out, quiet, cache, no_cache, poll } => {
+            watch::run(&watch::Settings {
+                manifest: &manifest,
+                out: out.as_deref(),
+                cache: cache_choice(cache.as_deref(), no_cache),
+                poll,
+                quiet,
+            })
         }
         Command::Clean { manifest, cache } => {
             let choice =

@@ -10,6 +10,7 @@
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
+//! - `watch`: `twofold watch` on real file changes: one rebuild per save, broken saves, Ctrl-C.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
 #![allow(clippy::unwrap_used)]
 
@@ -20,3 +21,4 @@ mod examples;
 mod incremental;
 mod shapes_build;
 mod strip_properties;
+mod watch;
