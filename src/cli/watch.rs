@@ -18,9 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::time::{Duration, Instant};
 
-use notify_debouncer_full::notify::{
-    self, EventKind, EventKindMask, PollWatcher, RecommendedWatcher, RecursiveMode, Watcher,
-};
+use notify::{EventKind, EventKindMask, PollWatcher, RecommendedWatcher, RecursiveMode, Watcher};
 use notify_debouncer_full::{
     Config, DebounceEventResult, Debouncer, RecommendedCache, new_debouncer_opt,
 };
