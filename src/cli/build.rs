@@ -26,7 +26,6 @@ pub(super) struct PipelineRun {
     /// Built or failed.
     pub outcome: BuildOutcome,
     /// Paths read, whether or not the build succeeded.
-    #[expect(dead_code, reason = "read by `twofold watch`, next")]
     pub inputs: Vec<PathBuf>,
     /// The seam the run read through (what it read, and the hashes of what it read).
     pub files: Files,
