@@ -82,8 +82,18 @@ pub fn cutter_profile(name: &str) -> Option<CutterProfile> {
 /// output directory are resolved against its directory.
 pub fn load_manifest(path: &Path, text: &str) -> Result<Project, Vec<Diagnostic>> {
     let source: Arc<str> = Arc::from(text);
-    let raw = parse(path, &source)?;
-    resolve(raw, path, source)
+    let (raw, mut problems) = parse(path, &source);
+    let Some(raw) = raw else { return Err(problems) };
+    // Unknown keys alone do not stop the check: the rest is resolved without them, so one run
+    // reports every problem.
+    match resolve(raw, path, source) {
+        Ok(project) if problems.is_empty() => Ok(project),
+        Ok(_) => Err(problems),
+        Err(more) => {
+            problems.extend(more);
+            Err(problems)
+        }
+    }
 }
 
 /// Validates a raw manifest read from `source` (the text its spans point into) and applies
@@ -151,8 +161,9 @@ fn manifest_dir(path: &Path) -> PathBuf {
 
 /// Reads the raw manifest. On failure, reports every syntax error, or else the type errors of
 /// each table separately (serde stops at the first error of the document, which would hide the
-/// rest).
-fn parse(path: &Path, source: &Arc<str>) -> Result<raw::Manifest, Vec<Diagnostic>> {
+/// rest). Where the only problems are unknown keys, it also returns the manifest read without
+/// them, so that resolution can report the other problems in the same run.
+fn parse(path: &Path, source: &Arc<str>) -> (Option<raw::Manifest>, Vec<Diagnostic>) {
     let mut report = Report { path, source: source.clone(), diagnostics: Vec::new() };
     let (root, syntax_errors) = DeTable::parse_recoverable(source);
     if !syntax_errors.is_empty() {
@@ -165,17 +176,22 @@ fn parse(path: &Path, source: &Arc<str>) -> Result<raw::Manifest, Vec<Diagnostic
             }
             last_line = line;
         }
-        return Err(report.finish());
+        return (None, report.finish());
     }
     let whole = raw::Manifest::deserialize(toml::Deserializer::from(root.clone()));
     match whole {
-        Ok(manifest) => Ok(manifest),
+        Ok(manifest) => (Some(manifest), Vec::new()),
         Err(error) => {
-            report.check_tables(root.get_ref());
+            let mut cleaned = root.clone();
+            let only_unknown_keys = report.check_tables(cleaned.get_mut());
             if report.diagnostics.is_empty() {
                 report.toml_error(&error, None);
+                return (None, report.finish());
             }
-            Err(report.finish())
+            let manifest = only_unknown_keys
+                .then(|| raw::Manifest::deserialize(toml::Deserializer::from(cleaned)).ok())
+                .flatten();
+            (manifest, report.finish())
         }
     }
 }
@@ -260,30 +276,39 @@ impl Report<'_> {
 
     /// Checks the top-level tables one by one: missing or misspelt tables, and each table's own
     /// type errors.
-    fn check_tables(&mut self, root: &DeTable<'_>) {
-        for (key, value) in root.iter() {
+    ///
+    /// Unknown keys are removed from `root` as they are reported; returns whether they were the
+    /// only problems.
+    fn check_tables(&mut self, root: &mut DeTable<'_>) -> bool {
+        let mut clean = true;
+        for (key, value) in root.iter_mut() {
             let name = key.get_ref().as_ref();
-            match name {
+            clean &= match name {
                 "project" => self.check_table::<raw::Project>(value, "[project]"),
                 "paper" => self.check_table::<raw::Paper>(value, "[paper]"),
                 "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
                 "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
                 "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
                 "assembly" => self.check_table::<raw::Assembly>(value, "[assembly]"),
-                "model" => match value.get_ref() {
+                "model" => match value.get_mut() {
                     DeValue::Array(models) => {
-                        for model in models.iter() {
-                            self.check_table::<raw::Model>(model, "[[model]]");
+                        let mut all = true;
+                        for model in models.iter_mut() {
+                            all &= self.check_table::<raw::Model>(model, "[[model]]");
                         }
+                        all
                     }
-                    _ => self.error(
-                        key.span(),
-                        "`model` must be a list of tables",
-                        Some(
-                            "write each model as its own `[[model]]` table (double brackets)"
-                                .into(),
-                        ),
-                    ),
+                    _ => {
+                        self.error(
+                            key.span(),
+                            "`model` must be a list of tables",
+                            Some(
+                                "write each model as its own `[[model]]` table (double brackets)"
+                                    .into(),
+                            ),
+                        );
+                        false
+                    }
                 },
                 _ => {
                     let help = match closest(name, &raw::TOP_LEVEL_KEYS) {
@@ -291,6 +316,7 @@ impl Report<'_> {
                         None => format!("the tables are {}", list(&raw::TOP_LEVEL_KEYS, "and")),
                     };
                     self.error(key.span(), format!("unknown table `{name}`"), Some(help));
+                    false
                 }
             }
         }
@@ -303,28 +329,54 @@ impl Report<'_> {
                 };
                 let help = format!("add\n\n{}\n", table_snippet(key));
                 self.error(0..0, format!("the manifest has {what}"), Some(help));
+                clean = false;
             }
         }
+        clean
     }
 
-    /// Records the type errors of one table (serde stops at the first).
+    /// Records the type errors of one table (serde stops at the first, so each unknown key is
+    /// removed from the table as it is reported, and the table read again). Returns whether
+    /// unknown keys were its only problems.
     fn check_table<T: for<'de> Deserialize<'de>>(
         &mut self,
-        value: &Spanned<DeValue<'_>>,
+        value: &mut Spanned<DeValue<'_>>,
         name: &str,
-    ) {
-        let DeValue::Table(table) = value.get_ref() else {
+    ) -> bool {
+        let span = value.span();
+        let DeValue::Table(table) = value.get_mut() else {
             self.error(
-                value.span(),
+                span,
                 format!("`{}` must be a table", name.trim_matches(['[', ']'])),
                 Some(format!("write `{name}` on a line of its own, followed by its keys")),
             );
-            return;
+            return false;
         };
-        let table = Spanned::new(value.span(), table.clone());
-        if let Err(error) = T::deserialize(toml::Deserializer::from(table)) {
+        // At most one round per key, and one more for another kind of error.
+        let mut removed_one = false;
+        for _ in 0..=table.len() {
+            let Err(error) =
+                T::deserialize(toml::Deserializer::from(Spanned::new(span.clone(), table.clone())))
+            else {
+                return true;
+            };
+            // A key missing once a misspelt one is removed is most likely that one: its
+            // "did you mean" already says so.
+            if removed_one && error.message().starts_with("missing field ") {
+                return false;
+            }
             self.toml_error(&error, Some(name));
+            let unknown = error
+                .message()
+                .strip_prefix("unknown field `")
+                .and_then(|rest| rest.split_once('`'))
+                .map(|(key, _)| key.to_owned());
+            match unknown {
+                Some(key) if table.remove(key.as_str()).is_some() => removed_one = true,
+                _ => return false,
+            }
         }
+        false
     }
 
     /// A string that must not be empty (or only spaces).
@@ -1002,6 +1054,18 @@ mesh = "m.obj"
         assert_eq!(d.location.expect("location").column, 1);
         assert!(d.message.contains("thikness"), "{d:#?}");
         assert!(help(&d).contains("`thickness`"), "{d:#?}");
+    }
+
+    #[test]
+    fn unknown_keys_and_wrong_values_are_reported_in_one_run() {
+        let text = "[project]\nname = \"p\"\ncolour = 1\n[paper]\nthickness = -1\nsheet = \"A9\"\n\
+                    spacin = 2\n[[model]]\nmesh = \"m.obj\"\nscal = 2\n";
+        let diagnostics = errors(text);
+        let lines: Vec<usize> = diagnostics.iter().map(line).collect();
+        assert_eq!(lines, [3, 7, 10, 5, 6], "{diagnostics:#?}");
+        assert!(diagnostics[1].message.contains("spacin"));
+        assert!(diagnostics[3].message.contains("thickness must be more than 0"));
+        assert!(diagnostics[4].message.contains("A9"));
     }
 
     #[test]
