@@ -339,3 +339,58 @@ fn an_unchanged_project_is_up_to_date_until_an_output_is_touched() {
     assert!(built(&back).is_empty(), "every stage of the first version is still cached");
     assert!(outputs(&dir.join("out")) == first, "the same outputs");
 }
+
+#[test]
+fn two_builds_of_one_project_at_once_leave_one_of_them_whole() {
+    let project = copy_example("hypar-110");
+    let dir = project.path();
+    // Two manifests of one project writing to one output folder through one cache.
+    let manifest = std::fs::read_to_string(dir.join("twofold.toml")).unwrap();
+    let variants = [
+        manifest.replacen("spacing = 2.0", "spacing = 2.5", 1),
+        manifest.replacen("spacing = 2.0", "spacing = 3.5", 1),
+    ];
+    let mut expected = Vec::new();
+    for (k, text) in variants.iter().enumerate() {
+        std::fs::write(dir.join(format!("v{k}.toml")), text).unwrap();
+        let out = format!("reference-{k}");
+        let run =
+            twofold(dir, &["build", &format!("v{k}.toml"), "-q", "--no-cache", "--out", &out]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        expected.push(outputs(&dir.join(out)));
+    }
+    assert!(expected[0] != expected[1]);
+    let cache = dir.join("shared-cache");
+    for round in 0..4 {
+        let children: Vec<_> = (0..2)
+            .map(|k| {
+                std::process::Command::new(env!("CARGO_BIN_EXE_twofold"))
+                    .args(["build", &format!("v{k}.toml"), "-q", "--out", "out", "--cache"])
+                    .arg(&cache)
+                    .current_dir(dir)
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for mut child in children {
+            assert!(child.wait().unwrap().success(), "round {round}");
+        }
+        let now = outputs(&dir.join("out"));
+        assert!(now == expected[0] || now == expected[1], "round {round}: a mix of two builds");
+        let hidden: Vec<_> = std::fs::read_dir(dir.join("out/sheets"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with('.'))
+            .collect();
+        assert!(hidden.is_empty(), "round {round}: {hidden:?}");
+    }
+    // Whichever won, each manifest now builds its own outputs, whether up to date or not.
+    for (k, want) in expected.iter().enumerate() {
+        let run = twofold(
+            dir,
+            &["build", &format!("v{k}.toml"), "-q", "--out", "out", "--cache", "shared-cache"],
+        );
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        assert!(outputs(&dir.join("out")) == *want, "manifest {k}");
+    }
+}
