@@ -35,7 +35,7 @@ impl FaceId {
 ///
 /// Faces are stored flat (`face_start[f]..face_start[f + 1]` indexes `face_vertices`) so a
 /// million-face mesh is three allocations, not a million. Only validation makes a `Mesh`; the
-/// stage cache reads one back through [`MeshParts`], which checks that the indices hold.
+/// stage cache reads one back through `MeshParts`, which checks that the indices hold.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "MeshParts")]
 pub struct Mesh {
