@@ -1,5 +1,5 @@
-//! Plane geometry shared by the stages: robust orientation tests, convex overlap, hulls, and
-//! the rotations used to fit a piece on a sheet.
+//! Plane geometry shared by the stages: robust orientation tests, convex overlap, hulls,
+//! distances, and the rotations used to fit a piece on a sheet.
 //!
 //! Everything here uses only `+ - * / sqrt`, which IEEE 754 rounds the same on every machine, and
 //! Shewchuk's adaptive predicates (the `robust` crate) where a sign decides topology. That is
@@ -138,6 +138,73 @@ impl Rotation {
     pub fn apply(self, p: DVec2) -> DVec2 {
         DVec2::new(self.cos * p.x - self.sin * p.y, self.sin * p.x + self.cos * p.y)
     }
+
+    /// This rotation followed by `other`.
+    pub fn then(self, other: Rotation) -> Rotation {
+        Rotation {
+            cos: other.cos * self.cos - other.sin * self.sin,
+            sin: other.sin * self.cos + other.cos * self.sin,
+        }
+    }
+
+    /// The rotation by `k / n` of a full turn, counter-clockwise (`n` > 0).
+    ///
+    /// Computed from Taylor series with `+ - * /` only, so it is the same on every machine
+    /// (the platform's `sin` and `cos` need not be); exact at multiples of a quarter turn.
+    pub fn turn(k: u32, n: u32) -> Rotation {
+        assert!(n > 0, "a turn in zero parts");
+        // Reduce to a quadrant exactly, in integers: k / n = (quadrant + r / (4n)) / 4.
+        let k = u64::from(k % n);
+        let n = u64::from(n);
+        let quadrant = 4 * k / n;
+        let rest = 4 * k - quadrant * n;
+        let angle = std::f64::consts::FRAC_PI_2 * (rest as f64 / n as f64);
+        let (sin, cos) = sin_cos_quadrant(angle);
+        match quadrant {
+            0 => Rotation { cos, sin },
+            1 => Rotation { cos: -sin, sin: cos },
+            2 => Rotation { cos: -cos, sin: -sin },
+            _ => Rotation { cos: sin, sin: -cos },
+        }
+    }
+}
+
+/// Sine and cosine of an angle in [0, π/2], from their Taylor series to the 25th power (the
+/// first term left out is below 1e-18 there), evaluated by Horner's rule.
+fn sin_cos_quadrant(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    let mut sin = 0.0;
+    let mut cos = 0.0;
+    // Terms from the highest down: sin = x Σ (−x²)^j / (2j+1)!, cos = Σ (−x²)^j / (2j)!.
+    for j in (0..13).rev() {
+        let j = j as f64;
+        sin = 1.0 - x2 * sin / ((2.0 * j + 2.0) * (2.0 * j + 3.0));
+        cos = 1.0 - x2 * cos / ((2.0 * j + 1.0) * (2.0 * j + 2.0));
+    }
+    (x * sin, cos)
+}
+
+/// Smallest distance between the boundaries of two polygons (each a closed ring of points).
+/// For polygons that do not overlap this is the distance between them.
+pub fn boundary_distance(p: &[DVec2], q: &[DVec2]) -> f64 {
+    let segment_distance = |x: DVec2, a: DVec2, b: DVec2| {
+        let d = b - a;
+        let t = if d.length_squared() == 0.0 {
+            0.0
+        } else {
+            ((x - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
+        };
+        x.distance(a + d * t)
+    };
+    let mut best = f64::INFINITY;
+    for (s, t) in [(p, q), (q, p)] {
+        for &x in s {
+            for i in 0..t.len() {
+                best = best.min(segment_distance(x, t[i], t[(i + 1) % t.len()]));
+            }
+        }
+    }
+    best
 }
 
 /// Axis-aligned bounding box.
@@ -286,6 +353,38 @@ mod tests {
         assert!(fit_rotation(&convex_hull(&bar), 80.0, 80.0).is_none());
         let (_, bounds) = fit_rotation_any_angle(&convex_hull(&bar), 80.0, 80.0).unwrap();
         assert!(bounds.size().x <= 80.0 && bounds.size().y <= 80.0);
+    }
+
+    #[test]
+    fn turns_are_exact_at_quarters_and_accurate_between() {
+        assert_eq!(Rotation::turn(0, 4), Rotation::IDENTITY);
+        assert_eq!(Rotation::turn(1, 4), Rotation { cos: 0.0, sin: 1.0 });
+        assert_eq!(Rotation::turn(2, 4), Rotation { cos: -1.0, sin: 0.0 });
+        assert_eq!(Rotation::turn(3, 4), Rotation { cos: 0.0, sin: -1.0 });
+        assert_eq!(Rotation::turn(6, 8), Rotation::turn(3, 4));
+        assert_eq!(Rotation::turn(5, 4), Rotation::turn(1, 4));
+        // Against exactly known values: cos 60° = 1/2, sin 45° = √½, sin 30° = 1/2.
+        let close = |a: f64, b: f64| (a - b).abs() < 4e-16;
+        assert!(close(Rotation::turn(1, 6).cos, 0.5));
+        assert!(close(Rotation::turn(1, 8).sin, 0.5f64.sqrt()));
+        assert!(close(Rotation::turn(1, 12).sin, 0.5));
+        for (k, n) in [(1, 7), (3, 720), (719, 720), (5, 9)] {
+            let r = Rotation::turn(k, n);
+            assert!(close(r.cos * r.cos + r.sin * r.sin, 1.0), "{k}/{n}");
+            // Turning n times by 1/n comes back to the start.
+            let mut total = Rotation::IDENTITY;
+            for _ in 0..n {
+                total = total.then(Rotation::turn(1, n));
+            }
+            assert!((total.cos - 1.0).abs() < 1e-12 && total.sin.abs() < 1e-12, "{n}");
+        }
+    }
+
+    #[test]
+    fn boundary_distance_of_squares() {
+        assert_eq!(boundary_distance(&square(0.0, 0.0, 1.0), &square(3.0, 0.0, 1.0)), 2.0);
+        let d = boundary_distance(&square(0.0, 0.0, 1.0), &square(2.0, 2.0, 1.0));
+        assert!((d - 2f64.sqrt()).abs() < 1e-15);
     }
 
     #[test]

@@ -281,6 +281,75 @@ pub struct BuildReport {
     pub fold_length: Mm,
     /// Placed face area over total sheet area.
     pub utilisation: Mm,
+    /// How the sheets were nested, and each sheet's figures.
+    pub nesting: NestingReport,
+}
+
+/// How the sheets were nested.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NestingReport {
+    /// The packer whose sheets each layer got (`"true-shape"`, or `"shelf"` when it asked for
+    /// the shelves or when they needed fewer sheets).
+    pub packer: PerLayer<&'static str>,
+    /// Sheets the shelf packer needs per layer (the floor of the true-shape nester).
+    pub shelf_sheets: PerLayer<usize>,
+    /// Face area of all sheets over the sum of their pieces' bounding box areas: how tightly
+    /// the pieces are nested, even where the sheet count cannot change.
+    pub density: Mm,
+    /// Every sheet's figures, in sheet order.
+    pub sheets: Vec<SheetReport>,
+}
+
+impl NestingReport {
+    /// The report of a nesting.
+    pub fn new(nesting: &crate::stage::nest::Nesting) -> Self {
+        let [a, b] = nesting.packers.map(|p| p.name());
+        let [shelf_a, shelf_b] = nesting.shelf_sheets;
+        let figures: Vec<(f64, f64)> = nesting
+            .sheets
+            .iter()
+            .map(|sheet| {
+                let points = sheet.pieces.iter().flat_map(|p| &p.faces).flat_map(|f| &f.points);
+                let used = crate::geom::Bounds::of(points.copied()).size();
+                (sheet.face_area(), if sheet.pieces.is_empty() { 0.0 } else { used.x * used.y })
+            })
+            .collect();
+        let ratio = |a: f64, b: f64| Mm(if b > 0.0 { a / b } else { 0.0 });
+        let (area, used) = figures.iter().fold((0.0, 0.0), |(a, u), f| (a + f.0, u + f.1));
+        NestingReport {
+            packer: PerLayer { a, b },
+            shelf_sheets: PerLayer { a: shelf_a, b: shelf_b },
+            density: ratio(area, used),
+            sheets: nesting
+                .sheets
+                .iter()
+                .zip(&figures)
+                .map(|(sheet, &(area, used))| SheetReport {
+                    id: sheet.id(),
+                    layer: sheet.layer.letter(),
+                    pieces: sheet.pieces.len(),
+                    utilisation: ratio(area, sheet.width * sheet.height),
+                    density: ratio(area, used),
+                })
+                .collect(),
+        }
+    }
+}
+
+/// One sheet's figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SheetReport {
+    /// `S1`.
+    pub id: String,
+    /// `"A"` or `"B"`.
+    pub layer: &'static str,
+    /// Pieces on it.
+    pub pieces: usize,
+    /// Its pieces' face area over the sheet's area.
+    pub utilisation: Mm,
+    /// Its pieces' face area over the area of their bounding box: how tightly they are nested,
+    /// whatever the sheet's size (the rest of the sheet is one free offcut).
+    pub density: Mm,
 }
 
 /// JSON text of a value: compact for the layout (large), pretty for the report (read by

@@ -10,7 +10,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use crate::geom::{Bounds, DVec2, DVec3, convex_separated_by, net_faces_overlap, signed_area};
+use crate::geom::{
+    Bounds, DVec2, DVec3, boundary_distance, convex_separated_by, net_faces_overlap, signed_area,
+};
 use crate::output::Layout;
 
 /// A strip's faces and folds, by (model, strip id).
@@ -289,7 +291,7 @@ fn check_sheet_overlaps(
             } else if different_pieces
                 && spacing > 0.0
                 && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
-                && polygon_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
+                && boundary_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
             {
                 Some("are closer than the spacing")
             } else {
@@ -307,26 +309,4 @@ fn check_sheet_overlaps(
         }
         open.push(i);
     }
-}
-
-/// Distance between two disjoint polygons' boundaries.
-fn polygon_distance(p: &[DVec2], q: &[DVec2]) -> f64 {
-    let segment_distance = |x: DVec2, a: DVec2, b: DVec2| {
-        let d = b - a;
-        let t = if d.length_squared() == 0.0 {
-            0.0
-        } else {
-            ((x - a).dot(d) / d.length_squared()).clamp(0.0, 1.0)
-        };
-        x.distance(a + d * t)
-    };
-    let mut best = f64::INFINITY;
-    for (s, t) in [(p, q), (q, p)] {
-        for &x in s {
-            for i in 0..t.len() {
-                best = best.min(segment_distance(x, t[i], t[(i + 1) % t.len()]));
-            }
-        }
-    }
-    best
 }

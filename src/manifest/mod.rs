@@ -10,6 +10,7 @@ use std::path::PathBuf;
 pub use resolve::{load_manifest, resolve};
 
 pub use crate::stage::assembly::Order as AssemblyOrder;
+pub use crate::stage::nest::{Packer as NestPacker, Strategy as NestStrategy};
 pub use crate::stage::strips::{Algorithm as StripAlgorithm, Direction, Shape as StripShape};
 
 /// The manifest's file name, looked for when a command is given a folder or nothing.
@@ -31,6 +32,8 @@ pub struct Project {
     pub cutter: CutterProfile,
     /// `[tags]`.
     pub tags: Tags,
+    /// `[nesting]`.
+    pub nesting: NestStrategy,
     /// `[assembly] order`.
     pub assembly: AssemblyOrder,
     /// `[[model]]` entries in manifest order; names are unique.

@@ -16,8 +16,8 @@ use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde_json::Value;
 
 /// The top-level keys of a manifest, in schema order (resolution checks them one by one).
-pub const TOP_LEVEL_KEYS: [&str; 7] =
-    ["project", "paper", "cutter", "tags", "strips", "assembly", "model"];
+pub const TOP_LEVEL_KEYS: [&str; 8] =
+    ["project", "paper", "cutter", "tags", "strips", "nesting", "assembly", "model"];
 
 /// A `twofold.toml` manifest: one paper model project.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
@@ -34,6 +34,8 @@ pub struct Manifest {
     pub tags: Option<Tags>,
     /// How faces are grouped into strips. Optional; defaults to `algorithm = "auto"`.
     pub strips: Option<Strips>,
+    /// How the strips are laid out on the sheets. Optional; defaults to the true-shape nester.
+    pub nesting: Option<Nesting>,
     /// The order of assembly on the assembly sheet. Optional; defaults to `order = "zigzag"`.
     pub assembly: Option<Assembly>,
     /// The 3D models to unfold, one `[[model]]` table each. At least one is required.
@@ -127,6 +129,34 @@ pub struct Strips {
     /// `"u"`, the direction with the fewest strips, or `"v"`, the other one. Default: `"u"`.
     #[schemars(extend("enum" = ["u", "v"], "default" = "u"))]
     pub direction: Option<Located<String>>,
+}
+
+/// `[nesting]`: how the strips are laid out on the sheets. Whatever the settings, the same
+/// manifest gives the same sheets on every machine.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Nesting {
+    /// `"true-shape"`: the strips' real outlines nested into each other (jagua-rs collision
+    /// detection), never using more sheets than the shelves. `"shelf"`: each strip's bounding
+    /// box on shelves, fast but loose. Default: `"true-shape"`.
+    #[schemars(extend("enum" = ["true-shape", "shelf"], "default" = "true-shape"))]
+    pub packer: Option<Located<String>>,
+    /// How many ways a strip may be turned: by multiples of 360° / `rotations`, counted from
+    /// the strip's smallest bounding rectangle laid along the sheet's width. 1 keeps that
+    /// rectangle's orientation, 2 adds the half turn, 4 the quarter turns. A strip that fits the
+    /// sheet in none of them is still turned diagonally to fit. From 1 to 64. Default: 4.
+    #[schemars(extend("default" = 4, "minimum" = 1, "maximum" = 64))]
+    pub rotations: Option<Located<u32>>,
+    /// Seed of the true-shape nester's pseudo-random choices: another seed gives another,
+    /// equally valid nest. A whole number, 0 or more. Default: 0.
+    #[schemars(extend("default" = 0, "minimum" = 0))]
+    pub seed: Option<Located<u64>>,
+    /// How hard the true-shape nester searches: the number of complete nests it makes (the
+    /// first by decreasing strip area, the others in orders varied by the seed), keeping the
+    /// best. Time grows with it; the result does not depend on the machine's speed. From 1 to
+    /// 100. Default: 4.
+    #[schemars(extend("default" = 4, "minimum" = 1, "maximum" = 100))]
+    pub effort: Option<Located<u32>>,
 }
 
 /// `[assembly]`: how the assembly sheet orders the strips.

@@ -19,8 +19,9 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, Paper, Project,
-    SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke, TagStyle, Tags,
+    AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
+    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke,
+    TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -107,6 +108,7 @@ pub fn resolve(
     let strips = raw.strips.as_ref().map_or(Some(StripChoice::default()), |s| {
         report.strip_choice(StripChoice::default(), &s.algorithm, &s.shape, &s.direction)
     });
+    let nesting = report.nesting(raw.nesting.as_ref());
     let assembly = match raw.assembly.as_ref().and_then(|a| a.order.as_ref()) {
         Some(order) => {
             report.choice(order, "assembly order", &AssemblyOrder::ALL, AssemblyOrder::name)
@@ -115,13 +117,14 @@ pub fn resolve(
     };
     let models = strips.and_then(|strips| report.models(&raw.models, &dir, strips));
 
-    match (name, out, paper, cutter, tags, assembly, models) {
+    match (name, out, paper, cutter, tags, nesting, assembly, models) {
         (
             Some(name),
             Some(out_dir),
             Some(paper),
             Some(cutter),
             Some(tags),
+            Some(nesting),
             Some(assembly),
             Some(models),
         ) if report.diagnostics.is_empty() => Ok(Project {
@@ -131,6 +134,7 @@ pub fn resolve(
             paper,
             cutter,
             tags,
+            nesting,
             assembly,
             models,
         }),
@@ -269,6 +273,7 @@ impl Report<'_> {
                 "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
                 "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
                 "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
+                "nesting" => self.check_table::<raw::Nesting>(value, "[nesting]"),
                 "assembly" => self.check_table::<raw::Assembly>(value, "[assembly]"),
                 "model" => match value.get_ref() {
                     DeValue::Array(models) => {
@@ -512,6 +517,40 @@ impl Report<'_> {
         Some(Tags { style: style?, size: size? })
     }
 
+    /// `[nesting]`.
+    fn nesting(&mut self, raw: Option<&raw::Nesting>) -> Option<NestStrategy> {
+        let defaults = NestStrategy::default();
+        let Some(raw) = raw else { return Some(defaults) };
+        let packer = match &raw.packer {
+            Some(name) => self.choice(name, "packer", &NestPacker::ALL, NestPacker::name),
+            None => Some(defaults.packer),
+        };
+        let rotations = match &raw.rotations {
+            Some(value) => self.count(value, "rotations", NestStrategy::MAX_ROTATIONS),
+            None => Some(defaults.rotations),
+        };
+        let effort = match &raw.effort {
+            Some(value) => self.count(value, "effort", NestStrategy::MAX_EFFORT),
+            None => Some(defaults.effort),
+        };
+        let seed = raw.seed.as_ref().map_or(defaults.seed, |s| *s.get());
+        Some(NestStrategy { packer: packer?, rotations: rotations?, seed, effort: effort? })
+    }
+
+    /// A whole number from 1 to `max`.
+    fn count(&mut self, value: &Located<u32>, what: &str, max: u32) -> Option<u32> {
+        let n = *value.get();
+        if (1..=max).contains(&n) {
+            return Some(n);
+        }
+        self.error(
+            value.span(),
+            format!("{what} must be from 1 to {max} (it is {n})"),
+            number_help(what),
+        );
+        None
+    }
+
     /// `[[model]]` entries.
     fn models(
         &mut self,
@@ -694,6 +733,8 @@ fn number_help(what: &str) -> Option<String> {
             "margin" => "the free band in mm along each sheet edge",
             "spacing" => "the gap in mm between pieces",
             "tag size" => "the tags' largest letter height in mm",
+            "rotations" => "how many ways a strip may be turned: 4 for quarter turns, 1 for none",
+            "effort" => "how many whole nests the nester tries, keeping the best; 4 is the default",
             "scale" => "millimetres per mesh unit: 1 for a mesh in mm, 10 for cm, 1000 for m",
             _ => return None,
         }
@@ -728,7 +769,8 @@ fn explain_toml_message(message: &str, table: Option<&str>) -> (String, Option<S
         let Some(rest) = message.strip_prefix(prefix) else { continue };
         let rest = rest
             .replace("expected f64", "expected a number")
-            .replace("expected u32", "expected a whole number, 0 or more");
+            .replace("expected u32", "expected a whole number, 0 or more")
+            .replace("expected u64", "expected a whole number, 0 or more");
         let help = rest
             .contains("expected a number")
             .then(|| "numbers are written without quotes, for example `0.38`".to_owned());
@@ -955,6 +997,40 @@ mesh = "m.obj"
         assert!(problems.iter().any(|p| p.message.contains("grid direction `w`")));
         let order = problems.iter().find(|p| p.message.contains("assembly order `pair`"));
         assert!(order.and_then(|p| p.help.as_deref()).unwrap_or("").contains("`pairs`"));
+    }
+
+    #[test]
+    fn nesting_defaults_and_choices() {
+        assert_eq!(ok(MINIMAL).nesting, NestStrategy::default());
+        assert_eq!(NestStrategy::default().packer, NestPacker::TrueShape);
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[nesting]\npacker = \"shelf\"\nrotations = 8\nseed = 42\neffort = 2\n[[model]]",
+        );
+        assert_eq!(
+            ok(&text).nesting,
+            NestStrategy { packer: NestPacker::Shelf, rotations: 8, seed: 42, effort: 2 }
+        );
+    }
+
+    #[test]
+    fn nesting_mistakes_are_all_reported() {
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[nesting]\npacker = \"true_shape\"\nrotations = 0\neffort = 1000\n[[model]]",
+        );
+        let problems = errors(&text);
+        assert_eq!(problems.iter().map(line).collect::<Vec<_>>(), vec![7, 8, 9], "{problems:#?}");
+        assert!(help(&problems[0]).contains("did you mean `true-shape`?"), "{problems:#?}");
+        assert!(problems[1].message.contains("rotations must be from 1 to 64"));
+        assert!(problems[2].message.contains("effort must be from 1 to 100"));
+        let d = error(&MINIMAL.replace("[[model]]", "[nesting]\nrotation = 4\n[[model]]"));
+        assert!(d.message.contains("unknown key `rotation` in [nesting]"), "{d:#?}");
+        assert!(help(&d).contains("`rotations`"), "{d:#?}");
+        let d = error(&MINIMAL.replace("[[model]]", "[nesting]\nseed = -1\n[[model]]"));
+        assert!(d.message.contains("whole number"), "{d:#?}");
+        let d = error(&format!("{MINIMAL}[nestng]\n"));
+        assert!(help(&d).contains("`nesting`"), "{d:#?}");
     }
 
     #[test]

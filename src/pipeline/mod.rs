@@ -335,6 +335,7 @@ pub fn finish_cached(
             height: paper.sheet.height,
             margin: paper.margin,
             spacing: paper.spacing,
+            strategy: project.nesting,
         },
     )?;
     stages.push(StageRun::new(None, "nest", StageStatus::Built, begun.elapsed()));
@@ -563,6 +564,7 @@ fn report(
             cut_length: Mm(cut_length),
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
+            nesting: output::NestingReport::new(nesting),
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use twofold::manifest::NestPacker;
 use twofold::output::Layout;
 
 use crate::common::{example_manifests, twofold};
@@ -64,6 +65,19 @@ fn check_example(manifest: &Path) {
         assert!((figures["coverage"].as_f64().unwrap() - coverage).abs() < 1e-6);
     }
     assert_eq!(report["build"]["sheets"], layout.sheets.len());
+    let nesting = &report["build"]["nesting"];
+    let sheets = nesting["sheets"].as_array().unwrap();
+    assert_eq!(sheets.len(), layout.sheets.len());
+    for (figures, sheet) in sheets.iter().zip(&layout.sheets) {
+        assert_eq!(figures["id"], sheet.id);
+        assert_eq!(figures["pieces"], sheet.pieces.len());
+        let utilisation = figures["utilisation"].as_f64().unwrap();
+        assert!(utilisation > 0.0 && utilisation <= figures["density"].as_f64().unwrap());
+    }
+    for layer in ["A", "B"] {
+        let sheets = layout.sheets.iter().filter(|s| s.layer == layer).count();
+        assert!(sheets as u64 <= nesting["shelf_sheets"][layer].as_u64().unwrap(), "{name}");
+    }
 }
 
 #[test]
@@ -72,6 +86,40 @@ fn every_example_project_builds_and_verifies() {
     assert!(manifests.len() >= 6, "the examples are there: {manifests:?}");
     for manifest in manifests {
         check_example(&manifest);
+    }
+}
+
+/// Issue 5: on every example the true-shape nester needs no more sheets per layer than the shelf
+/// packer, and packs tighter: fewer sheets (so a higher utilisation), or the same sheets with a
+/// higher density (face area over the pieces' bounding boxes). The shelves run on the same nets.
+#[test]
+fn true_shape_nesting_beats_the_shelves_on_every_example() {
+    let quiet = |_: &str| {};
+    for manifest in example_manifests() {
+        let name = manifest.parent().and_then(|p| p.file_name()).unwrap().to_string_lossy();
+        let text = std::fs::read_to_string(&manifest).unwrap();
+        let project = twofold::manifest::load_manifest(&manifest, &text).unwrap();
+        assert_eq!(project.nesting.packer, NestPacker::TrueShape, "{name}: the default");
+        let files = twofold::pipeline::Files::new();
+        let nested = twofold::pipeline::build(&project, &files, &quiet).unwrap();
+        let mut shelf_project = project.clone();
+        shelf_project.nesting.packer = NestPacker::Shelf;
+        let shelves =
+            twofold::pipeline::finish(&shelf_project, nested.models.clone(), Vec::new(), &quiet)
+                .unwrap();
+        let (t, s) = (&nested.report.build, &shelves.report.build);
+        let per_layer =
+            |b: &twofold::output::BuildReport| [b.sheets_per_layer.a, b.sheets_per_layer.b];
+        for layer in 0..2 {
+            assert!(per_layer(t)[layer] <= per_layer(s)[layer], "{name}: {t:?} vs {s:?}");
+        }
+        assert_eq!([t.nesting.shelf_sheets.a, t.nesting.shelf_sheets.b], per_layer(s), "{name}");
+        if t.sheets < s.sheets {
+            assert!(t.utilisation.0 > s.utilisation.0, "{name}");
+        } else {
+            assert!(t.utilisation.0 == s.utilisation.0, "{name}");
+            assert!(t.nesting.density.0 > s.nesting.density.0, "{name}: {t:?} vs {s:?}");
+        }
     }
 }
 

@@ -1,0 +1,226 @@
+//! Tests of the nest stage on hand-made nets: both packers' sheets checked with the exact
+//! predicates of [`super::invariants`], every placement a rigid motion without mirroring, the
+//! true-shape nester deterministic and never above the shelves' sheet count.
+
+use super::invariants::sheet_is_valid;
+use super::*;
+use crate::geom::{Rotation, signed_area};
+use crate::mesh::FaceId;
+
+/// A net of convex faces (counter-clockwise, y up); folds and cuts are left empty, which the
+/// nester does not read.
+fn net(faces: Vec<Vec<DVec2>>) -> Net {
+    let centre = faces[0].iter().copied().sum::<DVec2>() / faces[0].len() as f64;
+    Net {
+        faces: faces
+            .into_iter()
+            .enumerate()
+            .map(|(k, points)| NetFace { face: FaceId(k as u32), points })
+            .collect(),
+        cuts: Vec::new(),
+        folds: Vec::new(),
+        tag: TagAnchor { position: centre, direction: DVec2::X, max_height: 1.0, max_width: 1.0 },
+    }
+}
+
+/// A right triangle with legs `a` along x and `b` along y, turned by `turn`.
+fn triangle(a: f64, b: f64, turn: Rotation) -> Net {
+    let points = [DVec2::ZERO, DVec2::new(a, 0.0), DVec2::new(0.0, b)];
+    net(vec![points.iter().map(|&p| turn.apply(p)).collect()])
+}
+
+/// An L of three unit squares of side `s`, at `origin`.
+fn l_shape(s: f64, origin: DVec2) -> Net {
+    let square = |x: f64, y: f64| {
+        [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            .iter()
+            .map(|&(dx, dy)| origin + DVec2::new((x + dx) * s, (y + dy) * s))
+            .collect()
+    };
+    net(vec![square(0.0, 0.0), square(1.0, 0.0), square(0.0, 1.0)])
+}
+
+/// A bar `length` × `width` made of `n` squares-ish quads, along x.
+fn bar(length: f64, width: f64, n: usize) -> Net {
+    let step = length / n as f64;
+    net((0..n)
+        .map(|k| {
+            let x = k as f64 * step;
+            vec![
+                DVec2::new(x, 0.0),
+                DVec2::new(x + step, 0.0),
+                DVec2::new(x + step, width),
+                DVec2::new(x, width),
+            ]
+        })
+        .collect())
+}
+
+fn options(width: f64, height: f64, packer: Packer) -> NestOptions {
+    NestOptions {
+        width,
+        height,
+        margin: 5.0,
+        spacing: 2.0,
+        strategy: Strategy { packer, ..Strategy::default() },
+    }
+}
+
+fn items<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'a>> {
+    nets.iter()
+        .enumerate()
+        .map(|(k, net)| NestItem {
+            model: 0,
+            layer: if k % 3 == 2 { Layer::B } else { Layer::A },
+            strip: k,
+            label: &labels[k],
+            net,
+        })
+        .collect()
+}
+
+/// Everything a nesting must be: each item on exactly one sheet of its layer, sheets valid
+/// (inside the margins, `spacing` apart; exactly for the true-shape nester, whose own check is
+/// exact), each piece a rigid motion of its net that keeps the picture unmirrored, and no more
+/// sheets per layer than the shelves.
+fn check(nets: &[Net], nesting: &Nesting, options: &NestOptions) {
+    let mut seen = vec![0; nets.len()];
+    for sheet in &nesting.sheets {
+        let tolerance = match nesting.packers[sheet.layer.index()] {
+            Packer::TrueShape => 0.0,
+            Packer::Shelf => 1e-6,
+        };
+        assert!(sheet_is_valid(sheet, options.spacing, tolerance), "sheet {}", sheet.number);
+        for piece in &sheet.pieces {
+            seen[piece.strip] += 1;
+            let layer = if piece.strip % 3 == 2 { Layer::B } else { Layer::A };
+            assert_eq!(sheet.layer, layer);
+            let net = &nets[piece.strip];
+            let from: Vec<DVec2> = net.faces.iter().flat_map(|f| f.points.clone()).collect();
+            let to: Vec<DVec2> = piece.faces.iter().flat_map(|f| f.points.clone()).collect();
+            for i in 0..from.len() {
+                for j in i + 1..from.len() {
+                    let (d, e) = (from[i].distance(from[j]), to[i].distance(to[j]));
+                    assert!((d - e).abs() < 1e-9, "strip {}: not rigid", piece.strip);
+                }
+            }
+            // Counter-clockwise in the net (y up) is clockwise on the sheet (y down).
+            for (f, g) in net.faces.iter().zip(&piece.faces) {
+                assert!(signed_area(&f.points) > 0.0 && signed_area(&g.points) < 0.0);
+            }
+        }
+    }
+    assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
+    for layer in Layer::BOTH {
+        let count = nesting.sheets.iter().filter(|s| s.layer == layer).count();
+        assert!(count <= nesting.shelf_sheets[layer.index()], "{layer:?}: {count} sheets");
+    }
+    let numbers: Vec<usize> = nesting.sheets.iter().map(|s| s.number).collect();
+    assert_eq!(numbers, (1..=nesting.sheets.len()).collect::<Vec<_>>());
+    assert!(nesting.sheets.iter().all(|s| s.width == options.width && s.margin == options.margin));
+}
+
+fn mixed_nets() -> Vec<Net> {
+    let mut nets = Vec::new();
+    for k in 0..12 {
+        let turn = Rotation::turn(k * 5, 36);
+        nets.push(triangle(60.0 + 7.0 * k as f64, 30.0 + 3.0 * k as f64, turn));
+        nets.push(l_shape(15.0 + k as f64, DVec2::new(k as f64 * 3.0, -40.0)));
+    }
+    nets.push(bar(180.0, 12.0, 6));
+    nets.push(bar(150.0, 9.0, 5));
+    nets
+}
+
+fn labels(n: usize) -> Vec<String> {
+    (0..n).map(|k| format!("S{k}")).collect()
+}
+
+#[test]
+fn both_packers_place_every_net_inside_apart_and_unmirrored() {
+    let nets = mixed_nets();
+    let labels = labels(nets.len());
+    let items = items(&nets, &labels);
+    for packer in Packer::ALL {
+        let options = options(297.0, 210.0, packer);
+        let nesting = nest(&items, &options).unwrap();
+        check(&nets, &nesting, &options);
+        if packer == Packer::Shelf {
+            assert_eq!(nesting.packers, [Packer::Shelf; 2]);
+        }
+    }
+}
+
+#[test]
+fn the_true_shape_nester_uses_fewer_sheets_where_shapes_interlock() {
+    // Right triangles 100 × 50: their boxes go two to a shelf of a 220 × 60 printable area, so
+    // four need two sheets; turned half a turn they pair into rectangles, and four fit one.
+    let nets: Vec<Net> = (0..4).map(|_| triangle(100.0, 50.0, Rotation::IDENTITY)).collect();
+    let labels = labels(nets.len());
+    let items: Vec<NestItem<'_>> = items(&nets, &labels)
+        .into_iter()
+        .map(|item| NestItem { layer: Layer::A, ..item })
+        .collect();
+    let options = options(230.0, 70.0, Packer::TrueShape);
+    let nesting = nest(&items, &options).unwrap();
+    assert_eq!(nesting.shelf_sheets, [2, 0]);
+    assert_eq!(nesting.sheets.len(), 1);
+    assert_eq!(nesting.packers[0], Packer::TrueShape);
+    assert!(sheet_is_valid(&nesting.sheets[0], options.spacing, 0.0));
+}
+
+#[test]
+fn bars_that_fit_only_diagonally_are_turned_and_share_a_sheet() {
+    // 150 × 6 bars on a 140 × 100 printable area: no quarter turn fits, the diagonals do; two
+    // bars fit side by side along a diagonal, which the shelves cannot see.
+    let nets: Vec<Net> = (0..4).map(|_| bar(150.0, 6.0, 10)).collect();
+    let labels = labels(nets.len());
+    let items: Vec<NestItem<'_>> = items(&nets, &labels)
+        .into_iter()
+        .map(|item| NestItem { layer: Layer::A, ..item })
+        .collect();
+    let options = options(150.0, 110.0, Packer::TrueShape);
+    let nesting = nest(&items, &options).unwrap();
+    assert_eq!(nesting.shelf_sheets[0], 4);
+    assert_eq!(nesting.sheets.len(), 2);
+    for sheet in &nesting.sheets {
+        assert!(sheet_is_valid(sheet, options.spacing, 0.0));
+    }
+}
+
+#[test]
+fn the_same_inputs_give_the_same_nest_on_any_number_of_threads() {
+    let nets = mixed_nets();
+    let labels = labels(nets.len());
+    let items = items(&nets, &labels);
+    let options = options(297.0, 210.0, Packer::TrueShape);
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| nest(&items, &options).unwrap())
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    // Another seed is another nest, just as valid.
+    let other = Strategy { seed: 7, ..options.strategy };
+    let reseeded = nest(&items, &NestOptions { strategy: other, ..options }).unwrap();
+    check(&nets, &reseeded, &options);
+}
+
+#[test]
+fn a_net_too_large_for_the_sheet_is_an_error() {
+    let nets = vec![bar(400.0, 30.0, 4)];
+    let labels = labels(1);
+    let items = items(&nets, &labels);
+    for packer in Packer::ALL {
+        let error = nest(&items, &options(297.0, 210.0, packer)).unwrap_err();
+        assert!(error.message.contains("does not fit the printable area"), "{error:?}");
+    }
+}
+
+#[test]
+fn no_nets_no_sheets() {
+    let nesting = nest(&[], &options(297.0, 210.0, Packer::TrueShape)).unwrap();
+    assert!(nesting.sheets.is_empty());
+    assert_eq!(nesting.shelf_sheets, [0, 0]);
+}

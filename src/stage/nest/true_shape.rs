@@ -1,0 +1,655 @@
+//! The true-shape nester: each net's outline, grown by half the spacing, nested on sheets with
+//! jagua-rs's collision detection engine; a constructive bottom-left fill, sheet by sheet.
+//!
+//! - **Shapes.** Every orientation of a net is its own jagua item, turned here in f64 by an
+//!   exact [`Rotation`] (jagua turns items with the platform's `sin`/`cos`, which are not the
+//!   same on every machine); jagua only translates. The item is the outline of
+//!   [`outline::grown_outline`], grown by `spacing / 2 + CLEARANCE`; the container is the
+//!   printable area grown by `spacing / 2`. Non-overlapping items then keep their nets
+//!   `spacing + 2 CLEARANCE` apart and inside the margins, with `CLEARANCE` to spare for jagua's
+//!   f32 arithmetic.
+//! - **Exact check.** jagua's answer is a search heuristic, not the proof: every placement is
+//!   rechecked on the net's own faces, moved in f64 exactly as they will be written, with the
+//!   exact predicates of [`super::invariants`], and rejected if it fails.
+//! - **Search.** Parts by decreasing area; each sheet is filled from the parts left, each part
+//!   in its best position over its orientations: candidate positions (the sheet's corners,
+//!   beside and above every piece on it, seeded random ones) each pushed down and left as far as
+//!   it goes, the lowest (then leftmost) kept. The part that opens a sheet tries each of its
+//!   orientations with a short look-ahead fill and keeps the one that fills most.
+//! - **Effort.** `effort` whole nests are made, the first in order of decreasing area and the
+//!   others in orders perturbed by the seed; the one with fewest sheets (then the most compact)
+//!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
+//!   their results picked by index, so the outcome is the same on every machine and thread count.
+
+use std::sync::Arc;
+
+use jagua_rs::collision_detection::hazards::filter::NoFilter;
+use jagua_rs::collision_detection::hazards::{Hazard, HazardEntity};
+use jagua_rs::collision_detection::{CDEConfig, CDEngine};
+use jagua_rs::geometry::Transformation;
+use jagua_rs::geometry::fail_fast::SPSurrogateConfig;
+use jagua_rs::geometry::geo_enums::GeoPosition;
+use jagua_rs::geometry::geo_traits::{Transformable, TransformableFrom};
+use jagua_rs::geometry::primitives::{Point, Rect, SPolygon};
+use rayon::prelude::*;
+
+use super::invariants::{PlacedFace, faces_apart, inside};
+use super::{NestItem, NestOptions, Placement, SheetPlan, outline, shelf};
+use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area};
+
+/// Extra growth of every outline beyond half the spacing, mm: room for jagua's f32 rounding
+/// (about 1e-4 mm on a metre-wide sheet) and its removal of very short edges.
+const CLEARANCE: f64 = 0.05;
+
+/// Directions scanned for a net that fits the sheet in none of its regular orientations.
+const SCAN_STEPS: u32 = 720;
+
+/// Random candidate positions per part, orientation and sheet.
+const SAMPLES: usize = 24;
+
+/// A slide stops when it knows the free distance to this, mm.
+const SLIDE_PRECISION: f32 = 0.02;
+
+/// Most down-and-left rounds of one candidate's compaction.
+const COMPACTION_ROUNDS: usize = 8;
+
+/// Parts the look-ahead fill of a new sheet tries, after the part that opens it.
+const LOOKAHEAD: usize = 8;
+
+/// What a hazard on a sheet is: the outside of the container, or a piece placed on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum SheetHazard {
+    Outside,
+    Piece(usize),
+}
+
+impl HazardEntity for SheetHazard {
+    fn scope(&self) -> GeoPosition {
+        match self {
+            SheetHazard::Outside => GeoPosition::Exterior,
+            SheetHazard::Piece(_) => GeoPosition::Interior,
+        }
+    }
+}
+
+/// A net in one orientation, as a jagua shape.
+struct Orientation {
+    /// Net coordinates to the turned frame.
+    rotation: Rotation,
+    /// The grown outline in the turned frame, moved by `shift` to be centred on the origin
+    /// (where f32 is finest).
+    shape: Arc<SPolygon>,
+    /// Turned frame to the shape's: a point q of the turned net is at q + shift.
+    shift: DVec2,
+}
+
+/// A net ready to nest.
+struct Part {
+    /// Face area, mm².
+    area: f64,
+    /// Its orientations, at least one.
+    orientations: Vec<Orientation>,
+}
+
+/// One sheet being filled.
+#[derive(Clone)]
+struct SheetState {
+    engine: CDEngine<SheetHazard>,
+    plan: SheetPlan,
+    /// Faces of every piece placed, in sheet coordinates, for the exact check.
+    faces: Vec<PlacedFace>,
+    /// Bounds of the shapes placed, for candidate positions.
+    boxes: Vec<Rect>,
+    /// Face area placed, mm².
+    area: f64,
+}
+
+/// A position found for a part.
+#[derive(Clone, Copy)]
+struct Candidate {
+    orientation: usize,
+    translation: (f32, f32),
+    score: f32,
+}
+
+/// One whole nest's choices.
+struct Attempt {
+    number: u32,
+    /// How much a position's right edge counts against it, per mm of its top edge.
+    lean: f32,
+    /// Whether the order of decreasing area is perturbed.
+    shuffled: bool,
+}
+
+/// The leans attempts cycle through: bottom first (rows), left first (columns), and between.
+const LEANS: [f32; 3] = [1e-3, 10.0, 0.1];
+
+impl Attempt {
+    fn new(number: u32) -> Attempt {
+        let cycle = number as usize;
+        Attempt { number, lean: LEANS[cycle % LEANS.len()], shuffled: cycle >= LEANS.len() }
+    }
+}
+
+/// The nest of one layer's nets, shared by every search.
+struct Nester<'a> {
+    items: &'a [&'a NestItem<'a>],
+    parts: Vec<Part>,
+    /// The collision engine of an empty sheet: the container's outside its only hazard.
+    empty: CDEngine<SheetHazard>,
+    /// The container: the printable area grown by half the spacing, origin at its bottom-left
+    /// corner's inner side (printable coordinates, y up).
+    room: Rect,
+    options: &'a NestOptions,
+}
+
+/// Nests one layer's nets; one plan per sheet, or `None` when some net cannot be nested (too
+/// tight a fit for the grown outline, or an outline jagua rejects): the shelves take over.
+pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec<SheetPlan>> {
+    if items.is_empty() {
+        return Some(Vec::new());
+    }
+    let printable = options.printable();
+    let half = options.spacing / 2.0;
+    let room = Rect::try_new(
+        -half as f32,
+        -half as f32,
+        (printable.x + half) as f32,
+        (printable.y + half) as f32,
+    )
+    .ok()?;
+    let container = Arc::new(SPolygon::try_from(room).ok()?);
+    // No fail-fast surrogates: building their poles costs more than they save here.
+    let config = CDEConfig { item_surrogate_config: SPSurrogateConfig::none() };
+    let empty = CDEngine::new(
+        room.inflate_to_square(),
+        vec![Hazard::new(SheetHazard::Outside, container)],
+        config,
+    );
+    let parts: Option<Vec<Part>> =
+        items.par_iter().map(|item| prepare(item, options, room)).collect();
+    let nester = Nester { items, parts: parts?, empty, room, options };
+
+    let effort = options.strategy.effort.max(1);
+    let nests: Vec<Option<Vec<SheetState>>> =
+        (0..effort).into_par_iter().map(|number| nester.nest(&Attempt::new(number))).collect();
+    // Fewest sheets, then the smallest total of the sheets' used bounding boxes; ties to the
+    // earlier attempt.
+    let best = nests
+        .into_iter()
+        .flatten()
+        .map(|sheets| (sheets.len(), used_area(&sheets), sheets))
+        .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))?;
+    Some(best.2.into_iter().map(|s| s.plan).collect())
+}
+
+/// Sum over sheets of the area of the bounding box of the shapes on it.
+fn used_area(sheets: &[SheetState]) -> f64 {
+    sheets
+        .iter()
+        .map(|s| {
+            let b = Bounds::of(s.boxes.iter().flat_map(|r| {
+                [
+                    DVec2::new(r.x_min.into(), r.y_min.into()),
+                    DVec2::new(r.x_max.into(), r.y_max.into()),
+                ]
+            }));
+            b.size().x * b.size().y
+        })
+        .sum()
+}
+
+/// A net's orientations as jagua shapes, those whose grown outline fits the container; `None`
+/// when none does.
+fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect) -> Option<Part> {
+    let faces: Vec<&[DVec2]> = item.net.faces.iter().map(|f| f.points.as_slice()).collect();
+    let area = faces.iter().map(|f| signed_area(f).abs()).sum();
+    let grow = options.spacing / 2.0 + CLEARANCE;
+    let mut result = Vec::new();
+    for rotation in orientations(item, options)? {
+        let turned: Vec<Vec<DVec2>> =
+            faces.iter().map(|f| f.iter().map(|&p| rotation.apply(p)).collect()).collect();
+        let outline = outline::grown_outline(&turned, grow);
+        let bounds = Bounds::of(outline.iter().copied());
+        let shift = -(bounds.min + bounds.max) / 2.0;
+        let polygon = |points: &[DVec2]| {
+            let points = points.iter().map(|&p| p + shift).map(|p| Point(p.x as f32, p.y as f32));
+            SPolygon::new(points.collect())
+        };
+        // An outline jagua rejects (it checks simplicity in f32) is replaced by its hull.
+        let Ok(shape) = polygon(&outline).or_else(|_| polygon(&convex_hull(&outline))) else {
+            continue;
+        };
+        let b = shape.bbox();
+        if b.x_max - b.x_min > room.x_max - room.x_min
+            || b.y_max - b.y_min > room.y_max - room.y_min
+        {
+            continue;
+        }
+        result.push(Orientation { rotation, shape: Arc::new(shape), shift });
+    }
+    (!result.is_empty()).then_some(Part { area, orientations: result })
+}
+
+/// The rotations a net is tried in: k × 360° / `rotations` from its smallest bounding rectangle
+/// (long side along x), those that fit the printable area. A net that fits in none is turned
+/// to the middle of each window of directions (over a scan of 720) where it fits: a long strip
+/// fits a sheet's diagonals, both of them, either way round.
+fn orientations(item: &NestItem<'_>, options: &NestOptions) -> Option<Vec<Rotation>> {
+    let printable = options.printable() - 2.0 * CLEARANCE;
+    let points: Vec<DVec2> = item.net.faces.iter().flat_map(|f| f.points.iter().copied()).collect();
+    let hull = convex_hull(&points);
+    let size = |r: Rotation| Bounds::of(hull.iter().map(|&p| r.apply(p))).size();
+    let fits = |r: Rotation| {
+        let s = size(r);
+        s.x <= printable.x && s.y <= printable.y
+    };
+    // The smallest bounding rectangle is aligned with a hull edge.
+    let mut base = Rotation::IDENTITY;
+    let mut best = f64::INFINITY;
+    for i in 0..hull.len() {
+        let d = hull[(i + 1) % hull.len()] - hull[i];
+        if d.length_squared() == 0.0 {
+            continue;
+        }
+        let r = Rotation::aligning(d);
+        let s = size(r);
+        if s.x * s.y < best * (1.0 - 1e-12) {
+            best = s.x * s.y;
+            base = r;
+        }
+    }
+    if size(base).y > size(base).x {
+        base = base.quarter_turn();
+    }
+    let n = options.strategy.rotations.max(1);
+    let regular: Vec<Rotation> =
+        (0..n).map(|k| base.then(Rotation::turn(k, n))).filter(|&r| fits(r)).collect();
+    if !regular.is_empty() {
+        return Some(regular);
+    }
+    let scan: Vec<bool> =
+        (0..SCAN_STEPS).map(|j| fits(base.then(Rotation::turn(j, SCAN_STEPS)))).collect();
+    let windows = windows(&scan);
+    if windows.is_empty() {
+        // Narrower than the scan: the shelf packer's own choice.
+        return shelf::fitting_rotation(item, options.printable()).ok().map(|(r, _)| vec![r]);
+    }
+    Some(windows.into_iter().map(|j| base.then(Rotation::turn(j, SCAN_STEPS))).collect())
+}
+
+/// The middle step of every run of `true` in a cyclic scan.
+fn windows(scan: &[bool]) -> Vec<u32> {
+    let n = scan.len();
+    let Some(start) = scan.iter().position(|&f| !f) else {
+        return vec![0];
+    };
+    let mut middles = Vec::new();
+    let mut run: Option<usize> = None;
+    for step in 1..=n {
+        let j = (start + step) % n;
+        match (scan[j], run) {
+            (true, None) => run = Some(step),
+            (false, Some(first)) => {
+                let middle = (start + (first + step - 1) / 2) % n;
+                middles.push(middle as u32);
+                run = None;
+            }
+            _ => {}
+        }
+    }
+    middles.sort_unstable();
+    middles
+}
+
+/// A small, fast, seedable generator (SplitMix64), so nests do not depend on a library's
+/// choice of algorithm.
+struct Random(u64);
+
+impl Random {
+    /// A generator for one search, from the seed and everything that names the search.
+    fn new(keys: &[u64]) -> Random {
+        let mut state = 0x243f_6a88_85a3_08d3;
+        for &k in keys {
+            state = Random(state ^ k).next();
+        }
+        Random(state)
+    }
+
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn unit(&mut self) -> f32 {
+        (self.next() >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+impl Nester<'_> {
+    /// The order parts are placed in: by decreasing area, perturbed by the seed after the
+    /// first attempt.
+    fn order(&self, attempt: &Attempt) -> Vec<usize> {
+        let mut random = Random::new(&[self.options.strategy.seed, u64::from(attempt.number)]);
+        let mut keys: Vec<(f64, usize)> = self
+            .parts
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let noise =
+                    if attempt.shuffled { 0.6 + 0.8 * f64::from(random.unit()) } else { 1.0 };
+                (p.area * noise, k)
+            })
+            .collect();
+        keys.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        keys.into_iter().map(|(_, k)| k).collect()
+    }
+
+    /// A whole nest in this order, or `None` when a part fits no empty sheet.
+    /// A whole nest in this attempt's order, or `None` when a part fits no empty sheet.
+    fn nest(&self, attempt: &Attempt) -> Option<Vec<SheetState>> {
+        let mut left = self.order(attempt);
+        let mut sheets = Vec::new();
+        while !left.is_empty() {
+            let salt = [u64::from(attempt.number), sheets.len() as u64];
+            let sheet = self.open(&left, attempt, salt)?;
+            left.retain(|k| !sheet.plan.iter().any(|(placed, _)| placed == k));
+            sheets.push(sheet);
+        }
+        self.tighten(&mut sheets, attempt);
+        Some(sheets)
+    }
+
+    /// A new sheet filled from `queue` (in order): its first part opens it in the orientation
+    /// that lets a short look-ahead fill most, then every part that fits goes on. `None` when
+    /// the first part fits no empty sheet.
+    fn open(&self, queue: &[usize], attempt: &Attempt, salt: [u64; 2]) -> Option<SheetState> {
+        let (&opener, rest) = queue.split_first()?;
+        let empty = self.empty_sheet();
+        let mut openings: Vec<SheetState> = (0..self.parts[opener].orientations.len())
+            .filter_map(|o| {
+                let candidate = self.search(&empty, opener, o, attempt, salt)?;
+                let mut sheet = empty.clone();
+                self.commit(&mut sheet, opener, candidate).then_some(sheet)
+            })
+            .collect();
+        let best = if openings.len() > 1 {
+            let ahead: Vec<usize> = rest.iter().copied().take(LOOKAHEAD).collect();
+            let values: Vec<f64> = openings
+                .par_iter()
+                .map(|sheet| {
+                    let mut trial = sheet.clone();
+                    self.fill(&mut trial, &ahead, attempt, salt);
+                    trial.area
+                })
+                .collect();
+            // The first of the best, so ties go to the earlier orientation.
+            (0..values.len()).fold(0, |best, k| if values[k] > values[best] { k } else { best })
+        } else {
+            0
+        };
+        if best >= openings.len() {
+            return None;
+        }
+        let mut sheet = openings.swap_remove(best);
+        self.fill(&mut sheet, rest, attempt, salt);
+        Some(sheet)
+    }
+
+    /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto
+    /// the other sheets, then by nesting them afresh together with another sheet's on one.
+    fn tighten(&self, sheets: &mut Vec<SheetState>, attempt: &Attempt) {
+        for round in 0.. {
+            if sheets.len() < 2 {
+                return;
+            }
+            let salt = |j: usize| [u64::from(attempt.number), (1 + round) << 32 | j as u64];
+            // The least filled sheet; ties to the later one.
+            let emptiest = (0..sheets.len())
+                .fold(0, |e, k| if sheets[k].area <= sheets[e].area { k } else { e });
+            let pieces = self.by_area(sheets[emptiest].plan.iter().map(|(k, _)| *k));
+            let mut others: Vec<SheetState> = sheets.clone();
+            others.remove(emptiest);
+            let moved = pieces.iter().all(|&part| {
+                others.iter_mut().enumerate().any(|(j, sheet)| {
+                    let before = sheet.plan.len();
+                    self.fill(sheet, &[part], attempt, salt(j));
+                    sheet.plan.len() > before
+                })
+            });
+            if moved {
+                *sheets = others;
+                continue;
+            }
+            let mut partners: Vec<usize> = (0..sheets.len()).filter(|&j| j != emptiest).collect();
+            partners.sort_by(|&a, &b| sheets[a].area.total_cmp(&sheets[b].area).then(a.cmp(&b)));
+            let merged = partners.into_iter().find_map(|j| {
+                let queue = self
+                    .by_area(pieces.iter().copied().chain(sheets[j].plan.iter().map(|(k, _)| *k)));
+                let sheet = self.open(&queue, attempt, salt(sheets.len() + j))?;
+                (sheet.plan.len() == queue.len()).then_some((j, sheet))
+            });
+            let Some((j, sheet)) = merged else { return };
+            sheets[j] = sheet;
+            sheets.remove(emptiest);
+        }
+    }
+
+    /// Parts by decreasing area, ties by index.
+    fn by_area(&self, parts: impl Iterator<Item = usize>) -> Vec<usize> {
+        let mut parts: Vec<usize> = parts.collect();
+        parts.sort_by(|&a, &b| self.parts[b].area.total_cmp(&self.parts[a].area).then(a.cmp(&b)));
+        parts
+    }
+
+    fn empty_sheet(&self) -> SheetState {
+        SheetState {
+            engine: self.empty.clone(),
+            plan: Vec::new(),
+            faces: Vec::new(),
+            boxes: Vec::new(),
+            area: 0.0,
+        }
+    }
+
+    /// Places each part of `queue` that fits, in order, at its best position.
+    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, salt: [u64; 2]) {
+        for &part in queue {
+            let found: Vec<Candidate> = (0..self.parts[part].orientations.len())
+                .into_par_iter()
+                .filter_map(|o| self.search(sheet, part, o, attempt, salt))
+                .collect();
+            let mut found = found;
+            found.sort_by(|a, b| {
+                a.score.total_cmp(&b.score).then(a.orientation.cmp(&b.orientation))
+            });
+            for candidate in found {
+                if self.commit(sheet, part, candidate) {
+                    break;
+                }
+            }
+        }
+    }
+
+    /// The exact motion of a part's net for a jagua translation of orientation `o`.
+    fn placement(&self, part: usize, o: usize, (tx, ty): (f32, f32)) -> Placement {
+        let orientation = &self.parts[part].orientations[o];
+        let options = self.options;
+        // Printable-area coordinates (y up) of a turned net point q: q + shift + t; the sheet's
+        // are (margin + x, margin + printable height − y).
+        let local = DVec2::new(tx.into(), ty.into()) + orientation.shift;
+        let printable = options.printable();
+        Placement {
+            rotation: orientation.rotation,
+            offset: DVec2::new(options.margin + local.x, options.margin + printable.y - local.y),
+        }
+    }
+
+    /// Places the candidate if the exact check passes; says whether it did.
+    fn commit(&self, sheet: &mut SheetState, part: usize, candidate: Candidate) -> bool {
+        let placement = self.placement(part, candidate.orientation, candidate.translation);
+        let faces: Vec<PlacedFace> = self.items[part]
+            .net
+            .faces
+            .iter()
+            .map(|f| {
+                let points: Vec<DVec2> = f.points.iter().map(|&p| placement.apply(p)).collect();
+                PlacedFace::new(&points)
+            })
+            .collect();
+        let options = self.options;
+        let lo = DVec2::splat(options.margin);
+        let hi = DVec2::new(options.width - options.margin, options.height - options.margin);
+        let apart =
+            faces.iter().all(|f| sheet.faces.iter().all(|g| faces_apart(f, g, options.spacing)));
+        if !inside(&faces, lo, hi) || !apart {
+            return false;
+        }
+        let orientation = &self.parts[part].orientations[candidate.orientation];
+        let moved = orientation
+            .shape
+            .transform_clone(&Transformation::from_translation(candidate.translation));
+        sheet.boxes.push(moved.bbox());
+        sheet
+            .engine
+            .register_hazard(Hazard::new(SheetHazard::Piece(sheet.plan.len()), Arc::new(moved)));
+        sheet.faces.extend(faces);
+        sheet.plan.push((part, placement));
+        sheet.area += self.parts[part].area;
+        true
+    }
+
+    /// The best position of orientation `o` of a part on a sheet, if it fits anywhere.
+    fn search(
+        &self,
+        sheet: &SheetState,
+        part: usize,
+        o: usize,
+        attempt: &Attempt,
+        salt: [u64; 2],
+    ) -> Option<Candidate> {
+        let orientation = &self.parts[part].orientations[o];
+        let b = orientation.shape.bbox();
+        let room = self.room;
+        // Translations that keep the shape's bounds in the container.
+        let (x0, x1) = (room.x_min - b.x_min, room.x_max - b.x_max);
+        let (y0, y1) = (room.y_min - b.y_min, room.y_max - b.y_max);
+        if x0 > x1 || y0 > y1 {
+            return None;
+        }
+        let clamp = |(x, y): (f32, f32)| (x.clamp(x0, x1), y.clamp(y0, y1));
+        let mut starts = vec![(x0, y0), (x1, y0), (x0, y1), (x1, y1)];
+        for r in &sheet.boxes {
+            starts.push(clamp((r.x_max - b.x_min, r.y_min - b.y_min)));
+            starts.push(clamp((r.x_min - b.x_min, r.y_max - b.y_min)));
+        }
+        let mut random = Random::new(&[
+            self.options.strategy.seed,
+            salt[0],
+            salt[1],
+            part as u64,
+            o as u64,
+            sheet.plan.len() as u64,
+        ]);
+        for _ in 0..SAMPLES {
+            starts.push((x0 + (x1 - x0) * random.unit(), y0 + (y1 - y0) * random.unit()));
+        }
+        let mut probe = Probe::new(&sheet.engine, &orientation.shape);
+        let mut best: Option<Candidate> = None;
+        for start in starts {
+            if !probe.free(start) {
+                continue;
+            }
+            let t = probe.compact(start, (x0, y0));
+            let score = (b.y_max + t.1) + attempt.lean * (b.x_max + t.0);
+            if best.is_none_or(|c| score < c.score) {
+                best = Some(Candidate { orientation: o, translation: t, score });
+            }
+        }
+        best
+    }
+}
+
+/// Collision queries for one shape on one sheet.
+struct Probe<'a> {
+    engine: &'a CDEngine<SheetHazard>,
+    shape: &'a SPolygon,
+    buffer: SPolygon,
+}
+
+impl<'a> Probe<'a> {
+    fn new(engine: &'a CDEngine<SheetHazard>, shape: &'a SPolygon) -> Probe<'a> {
+        Probe { engine, shape, buffer: shape.clone() }
+    }
+
+    /// Whether the shape moved by `t` collides with nothing.
+    fn free(&mut self, t: (f32, f32)) -> bool {
+        self.buffer.transform_from(self.shape, &Transformation::from_translation(t));
+        !self.engine.detect_poly_collision(&self.buffer, &NoFilter)
+    }
+
+    /// From a free position, down as far as it goes, then left, until neither moves; `min`
+    /// is the lowest translation in x and y that keeps the shape in the container.
+    fn compact(&mut self, mut t: (f32, f32), min: (f32, f32)) -> (f32, f32) {
+        for _ in 0..COMPACTION_ROUNDS {
+            let down = self.slide(t, (0.0, -1.0), t.1 - min.1);
+            let left = self.slide(down, (-1.0, 0.0), down.0 - min.0);
+            let moved = (t.0 - left.0).abs() + (t.1 - left.1).abs();
+            t = left;
+            if moved < SLIDE_PRECISION {
+                break;
+            }
+        }
+        t
+    }
+
+    /// The free position furthest along `direction`, up to `reach`, found by halving.
+    fn slide(&mut self, t: (f32, f32), direction: (f32, f32), reach: f32) -> (f32, f32) {
+        let at = |d: f32| (t.0 + direction.0 * d, t.1 + direction.1 * d);
+        if reach <= 0.0 {
+            return t;
+        }
+        if self.free(at(reach)) {
+            return at(reach);
+        }
+        let (mut free, mut blocked) = (0.0, reach);
+        while blocked - free > SLIDE_PRECISION {
+            let middle = 0.5 * (free + blocked);
+            if self.free(at(middle)) {
+                free = middle;
+            } else {
+                blocked = middle;
+            }
+        }
+        at(free)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_are_the_middles_of_runs() {
+        let scan = |s: &str| s.chars().map(|c| c == '1').collect::<Vec<bool>>();
+        assert_eq!(windows(&scan("0011100000")), vec![3]);
+        assert_eq!(windows(&scan("1100000011")), vec![9]);
+        assert_eq!(windows(&scan("0110001110")), vec![1, 7]);
+        assert_eq!(windows(&scan("0000000000")), Vec::<u32>::new());
+        assert_eq!(windows(&scan("1111")), vec![0]);
+    }
+
+    #[test]
+    fn random_streams_depend_on_every_key() {
+        let a = Random::new(&[1, 2, 3]).next();
+        assert_ne!(a, Random::new(&[1, 2, 4]).next());
+        assert_ne!(a, Random::new(&[2, 1, 3]).next());
+        assert_eq!(a, Random::new(&[1, 2, 3]).next());
+        let mut r = Random::new(&[7]);
+        assert!((0..1000).map(|_| r.unit()).all(|u| (0.0..1.0).contains(&u)));
+    }
+}
