@@ -15,7 +15,8 @@
 //! 4. [`stage::offset::offset`]: mesh → [`stage::offset::OffsetMeshes`], layer A at
 //!    +compensation/2 along the vertex normals, layer B at −compensation/2.
 //! 5. [`stage::unfold::unfold`]: strips + offset meshes → [`stage::unfold::Net`]s.
-//! 6. [`stage::nest::nest`]: nets of every model → [`stage::nest::Nesting`], sheets per layer.
+//! 6. [`stage::nest::nest`]: nets of every model → [`stage::nest::Nesting`], sheets per layer,
+//!    the nets' outlines nested (jagua-rs collision detection), the shelf packer as the floor.
 //! 7. [`stage::assembly::plan`] and [`stage::render`]: sheets and the assembly plan → SVG and
 //!    PDF bytes; [`output`] builds `layout.json` and `report.json`.
 //!

@@ -212,6 +212,16 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "shape = \"chain\"", "\"chain\" (no branches) or \"tree\" (fewer strips)");
     line(&mut t, "direction = \"u\"", "grids: \"u\" gives layer A fewer strips, \"v\" swaps");
 
+    t.push_str("\n[nesting]\n");
+    line(
+        &mut t,
+        "packer = \"true-shape\"",
+        "\"true-shape\" (outlines nested) or \"shelf\" (boxes)",
+    );
+    line(&mut t, "rotations = 4", "turns allowed: multiples of 360° / rotations");
+    line(&mut t, "seed = 0", "another seed gives another, equally valid nest");
+    line(&mut t, "effort = 4", "whole nests tried, the best kept; same on every machine");
+
     t.push_str("\n[assembly]\n");
     line(
         &mut t,

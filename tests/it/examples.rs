@@ -117,7 +117,8 @@ fn true_shape_nesting_beats_the_shelves_on_every_example() {
         if t.sheets < s.sheets {
             assert!(t.utilisation.0 > s.utilisation.0, "{name}");
         } else {
-            assert!(t.utilisation.0 == s.utilisation.0, "{name}");
+            // The same face area (up to rounding: the faces are moved differently).
+            assert!((t.utilisation.0 - s.utilisation.0).abs() < 1e-9, "{name}");
             assert!(t.nesting.density.0 > s.nesting.density.0, "{name}: {t:?} vs {s:?}");
         }
     }

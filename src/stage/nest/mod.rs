@@ -1,9 +1,10 @@
 //! Stage 5, `nest`: every net placed on sheets of its own layer, inside the margins, at least
 //! `spacing` apart, turned but never mirrored.
 //!
-//! Two packers: [`shelf`] puts each net's smallest bounding box on shelves (fast, and the floor),
-//! [`true_shape`] nests the nets' real outlines with jagua-rs's collision detection. Both run
-//! per layer and the true-shape result is kept only when it uses no more sheets than the shelves.
+//! Two packers: `shelf.rs` puts each net's smallest bounding box on shelves (fast, and the
+//! floor), `true_shape.rs` nests the nets' real outlines with jagua-rs's collision detection
+//! (see `docs/architecture.md`). Both run per layer and the true-shape result is kept only when
+//! it uses no more sheets than the shelves.
 
 mod outline;
 mod shelf;
