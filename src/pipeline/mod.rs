@@ -479,6 +479,7 @@ pub fn finish_cached(
         height: paper.sheet.height,
         margin: paper.margin,
         spacing: paper.spacing,
+        strategy: project.nesting,
     };
     // Nesting reads every model's nets and labels, in order; the assembly plan also reads the
     // meshes (the dual graphs are functions of them) and the final strips.
@@ -495,7 +496,7 @@ pub fn finish_cached(
             .input(format!("strips of {}", m.name), m.hashes.strips)
             .option(format!("labels of {}", m.name), &m.labels);
     }
-    let nest_key = nest_key.option("[paper] sheet, margin and spacing", &nest_options);
+    let nest_key = nest_key.option("[paper] sheet, margin and spacing, [nesting]", &nest_options);
     let (nesting, nesting_hash) =
         runner.stage("nest", nest_key, || nest::nest(&items, &nest_options))?;
     stages.append(&mut runner.runs);
@@ -756,6 +757,7 @@ fn report(
             cut_length: Mm(cut_length),
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
+            nesting: output::NestingReport::new(nesting),
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings
