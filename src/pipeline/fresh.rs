@@ -44,7 +44,25 @@ impl Remembered {
 /// Where a project's memory is kept: its manifest and output directory (two builds of one
 /// manifest into two directories are remembered apart).
 fn key(project: &Project) -> Key {
-    KeyBuilder::new("remembered build", VERSION)
+    use crate::stage::{assembly, dual, load, nest, offset, render, strips, unfold};
+    // Every stage's version too: a stage whose output changed must not leave a build fresh.
+    let versions = [
+        load::VERSION,
+        dual::VERSION,
+        strips::VERSION,
+        offset::VERSION,
+        unfold::VERSION,
+        nest::VERSION,
+        assembly::VERSION,
+        render::VERSION,
+        crate::output::LAYOUT_VERSION,
+        crate::verify::VERSION,
+    ];
+    let mut builder = KeyBuilder::new("remembered build", VERSION);
+    for version in versions {
+        builder.u64(u64::from(version));
+    }
+    builder
         .str(&project.manifest_path.to_string_lossy())
         .str(&project.out_dir.to_string_lossy())
         .finish()
