@@ -41,6 +41,11 @@ impl Key {
     /// No key: never found, never stored.
     pub const NONE: Key = Key([0; 32]);
 
+    /// BLAKE3 of raw bytes (a file's content).
+    pub fn of(bytes: &[u8]) -> Key {
+        Key(*blake3::hash(bytes).as_bytes())
+    }
+
     /// The key as 64 hex digits.
     pub fn hex(&self) -> String {
         self.0.iter().map(|b| format!("{b:02x}")).collect()

@@ -22,10 +22,17 @@ impl Files {
     /// Reads a whole file, recording its path and the hash of its bytes (none if it could
     /// not be read).
     pub fn read(&self, path: &Path) -> std::io::Result<Vec<u8>> {
-        let bytes = std::fs::read(path);
-        let hash = bytes.as_ref().ok().map(|b| Key(*blake3::hash(b).as_bytes()));
-        self.read.borrow_mut().push((path.to_path_buf(), hash));
-        bytes
+        self.read_hashed(path).map(|(bytes, _)| bytes)
+    }
+
+    /// [`Files::read`], also returning the hash of the bytes (computed once, for the record).
+    pub fn read_hashed(&self, path: &Path) -> std::io::Result<(Vec<u8>, Key)> {
+        let read = std::fs::read(path).map(|bytes| {
+            let hash = Key::of(&bytes);
+            (bytes, hash)
+        });
+        self.read.borrow_mut().push((path.to_path_buf(), read.as_ref().ok().map(|(_, h)| *h)));
+        read
     }
 
     /// Every path read so far, sorted, without duplicates.

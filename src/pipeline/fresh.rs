@@ -75,7 +75,7 @@ pub fn remember(project: &Project, files: &Files, cache: &Cache, build: &Build) 
         .outputs
         .iter()
         .filter(|f| f.path.as_os_str() != "report.json")
-        .map(|f| (f.path.clone(), write::hash(&f.bytes)))
+        .map(|f| (f.path.clone(), Key::of(&f.bytes)))
         .collect();
     let remembered = Remembered {
         inputs,
@@ -95,7 +95,7 @@ pub fn up_to_date(project: &Project, files: &Files, cache: &Cache) -> Option<Rem
     let same_inputs = remembered
         .inputs
         .iter()
-        .all(|(path, hash)| files.read(path).is_ok_and(|bytes| write::hash(&bytes) == *hash));
+        .all(|(path, hash)| files.read_hashed(path).is_ok_and(|(_, read)| read == *hash));
     let same_outputs = write::outputs_unchanged(&project.out_dir, &remembered.outputs);
     (same_inputs && same_outputs).then_some(remembered)
 }

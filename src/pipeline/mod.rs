@@ -165,25 +165,25 @@ fn load_stage(
     files: &Files,
     runner: &mut Runner<'_>,
 ) -> Result<(load::Loaded, Key), BuildError> {
-    let bytes = files.read(&spec.mesh).map_err(|e| {
+    let (bytes, bytes_hash) = files.read_hashed(&spec.mesh).map_err(|e| {
         Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
             .in_file(&spec.mesh_display)
     })?;
     let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
     let options = LoadOptions { format: spec.format, scale: spec.scale };
     let key = StageKey::new("load", load::VERSION)
-        .input("mesh file", content_hash(&bytes))
+        .input("mesh file", bytes_hash)
         .option("format and scale", &options);
     let unchanged = |entry: &LoadEntry| {
         entry.resources.iter().all(|(uri, hash)| {
-            files.read(&base.join(uri)).is_ok_and(|bytes| content_hash(&bytes) == *hash)
+            files.read_hashed(&base.join(uri)).is_ok_and(|(_, read)| read == *hash)
         })
     };
     let (entry, hash) = runner.stage_checked("load", key, unchanged, || {
         let read = std::cell::RefCell::new(Vec::new());
         let resources = |uri: &str| {
-            let bytes = files.read(&base.join(uri))?;
-            read.borrow_mut().push((uri.to_owned(), content_hash(&bytes)));
+            let (bytes, hash) = files.read_hashed(&base.join(uri))?;
+            read.borrow_mut().push((uri.to_owned(), hash));
             Ok(bytes)
         };
         let loaded = load::load(&bytes, &resources, &options)
@@ -191,11 +191,6 @@ fn load_stage(
         Ok::<_, BuildError>(LoadEntry { loaded, resources: read.into_inner() })
     })?;
     Ok((entry.loaded, hash))
-}
-
-/// BLAKE3 of raw bytes (a file's content).
-fn content_hash(bytes: &[u8]) -> Key {
-    Key(*blake3::hash(bytes).as_bytes())
 }
 
 /// Runs stages through the cache and records each run: built or cached, its time, and why it

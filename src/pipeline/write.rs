@@ -65,7 +65,7 @@ pub fn write_outputs(out_dir: &Path, outputs: &[OutputFile]) -> std::io::Result<
     }
     recover(out_dir)?;
     let stamp: Vec<(PathBuf, Key)> =
-        outputs.iter().map(|f| (f.path.clone(), hash(&f.bytes))).collect();
+        outputs.iter().map(|f| (f.path.clone(), Key::of(&f.bytes))).collect();
     write_stamp(out_dir, &stamp);
     Ok(())
 }
@@ -83,7 +83,7 @@ pub fn replace_output(out_dir: &Path, file: &OutputFile) -> std::io::Result<()> 
     let mut stamp = read_stamp(out_dir).unwrap_or_default();
     stamp.retain(|(path, _)| *path != file.path);
     let mut entries: Vec<(PathBuf, Key)> = stamp.into_iter().map(|(p, s)| (p, s.hash)).collect();
-    entries.push((file.path.clone(), hash(&file.bytes)));
+    entries.push((file.path.clone(), Key::of(&file.bytes)));
     write_stamp(out_dir, &entries);
     Ok(())
 }
@@ -98,11 +98,6 @@ pub fn outputs_unchanged(out_dir: &Path, expected: &[(PathBuf, Key)]) -> bool {
             p == path && s.hash == *hash && file_state(&out_dir.join(path)) == Some(s.state)
         })
     })
-}
-
-/// An output file's content hash.
-pub fn hash(bytes: &[u8]) -> Key {
-    Key(*blake3::hash(bytes).as_bytes())
 }
 
 /// A stamp entry.
