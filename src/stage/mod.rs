@@ -32,7 +32,9 @@ impl Layer {
         }
     }
 
-    /// The id of this layer's strip at index `k`: `A1` for the first strip of layer A.
+    /// The id of this layer's strip at index `k`: `A1` for the first strip of layer A. Strip
+    /// selection orders each layer by where its strips lie, so that ids survive small edits of
+    /// the mesh (`docs/architecture.md`, strip ids).
     pub fn strip_id(self, k: usize) -> String {
         format!("{}{}", self.letter(), k + 1)
     }

@@ -8,6 +8,7 @@
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
 //!   sheets, every algorithm and shape.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
@@ -19,4 +20,5 @@ mod common;
 mod examples;
 mod incremental;
 mod shapes_build;
+mod strip_ids;
 mod strip_properties;

@@ -43,7 +43,8 @@ fn icosphere_builds_on_a3_in_chains() {
 #[test]
 fn a_six_quad_cube_leaves_the_optimal_two_connections_unfolded() {
     // Figure 7: each layer folds at most five of the cube's twelve connections. The paper's
-    // algorithm leaves four.
+    // algorithm leaves four in the paper; ours leaves three on the canonical order of the
+    // faces (four on the order `shapes::cube` lists them; issue 4), still short of the optimum.
     let cube = [("cube", shapes::cube(40.0))];
     let build = build_shapes(project(297.0, 210.0), &cube);
     let m = &build.report.models[0];
@@ -51,7 +52,7 @@ fn a_six_quad_cube_leaves_the_optimal_two_connections_unfolded() {
     assert_eq!((m.unconnected_optimum, m.unconnected_optimum_proven), (2, true));
     let paper = StripChoice { algorithm: StripAlgorithm::Paper, ..StripChoice::default() };
     let build = build_shapes_with(project(297.0, 210.0), &cube, paper);
-    assert_eq!(build.report.models[0].unconnected, 4);
+    assert_eq!(build.report.models[0].unconnected, 3);
 }
 
 /// Splits every quad of a shape along its first diagonal.

@@ -22,13 +22,17 @@
 //! The whole runs for two peelings (the paper's rings, and fronts from a peripheral face, which
 //! suit open sheets) and keeps the better result.
 
-use crate::diagnostic::Diagnostic;
+use rayon::prelude::*;
+
+use crate::geom::DVec3;
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::layer::{Chains, Layer, share_ends};
 use super::patch::Patches;
-use super::{Algorithm, StripOptions, StripSets, face_rings, finish, patch_rules, singletons};
+use super::{
+    Algorithm, StripOptions, StripSets, TooLarge, face_rings, finish, patch_rules, singletons,
+};
 
 /// Moves the topological repair may make per violating face before it gives up (the face's
 /// connections then reach the geometry step as they are, and the checks there decide).
@@ -38,32 +42,63 @@ const REPAIR_STEPS: usize = 64;
 /// faces); one misplaced cut rarely needs more than two.
 const RETRY_ROUNDS: usize = 4;
 
-/// Selects both layers as chains that cover every connection where possible.
+/// Both layers as chains that cover every connection where possible, once per peeling, in
+/// the order of the peelings ([`super::select`] keeps the best).
 ///
-/// Two peelings are tried and the better result kept (more connections folded, then fewer
-/// strips): the paper's (rings from the boundary, or from the seed face on closed parts), and
-/// fronts swept from one peripheral face per part (the face farthest from the part's first
-/// face), whose parallel rings suit open sheets such as grids better than concentric ones.
-pub fn select_cover(
+/// The peelings: the paper's (rings from the boundary, or from a seed face on closed parts),
+/// and fronts swept from one peripheral face per part (the face farthest from the part's first
+/// face), whose parallel rings suit open sheets such as grids better than concentric ones. On a
+/// closed part the result depends much on the seed (on the 1280-face icosphere, 31 to 44 strips
+/// in all over a dozen seeds), so unless the manifest names one, each extreme face of the mesh
+/// (the farthest along −x, +x, −y, +y, −z, +z) seeds a peeling: a choice of positions, not of
+/// the faces' order in the file. Peelings that come out the same (every seed on an open part,
+/// which peels from its boundary) run once.
+pub(super) fn select_cover(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
-) -> Result<StripSets, Diagnostic> {
-    let peelings = [
-        face_rings(mesh, dual, options.seed_face.as_slice(), true),
-        face_rings(mesh, dual, &peripheral_faces(dual), false),
-    ];
-    // Every face laid flat once; each folding round starts from a copy.
-    let singles = singletons(mesh, dual, patch_rules(mesh, options), options)?;
-    let mut best: Option<StripSets> = None;
-    for rings in &peelings {
-        let sets = cover_with(mesh, dual, &singles, rings)?;
-        let score = |s: &StripSets| (s.unconnected.len(), s.layers[0].len() + s.layers[1].len());
-        if best.as_ref().is_none_or(|b| score(&sets) < score(b)) {
-            best = Some(sets);
+) -> Result<Vec<StripSets>, TooLarge> {
+    let seeds: Vec<FaceId> = match options.seed_face {
+        Some(f) => vec![f],
+        None => extreme_faces(mesh),
+    };
+    let mut peelings: Vec<Vec<u32>> = Vec::new();
+    let candidates = seeds.iter().map(|&f| face_rings(mesh, dual, &[f], true)).chain([face_rings(
+        mesh,
+        dual,
+        &peripheral_faces(dual),
+        false,
+    )]);
+    for rings in candidates {
+        if !peelings.contains(&rings) {
+            peelings.push(rings);
         }
     }
-    Ok(best.expect("at least one peeling"))
+    // Every face laid flat once; each folding round starts from a copy.
+    let singles = singletons(mesh, dual, patch_rules(mesh, options))?;
+    peelings.par_iter().map(|rings| cover_with(mesh, dual, &singles, rings)).collect()
+}
+
+/// The faces whose centroids reach farthest along −x, +x, −y, +y, −z and +z (the first such
+/// face on a tie), without repeats, in that order.
+fn extreme_faces(mesh: &Mesh) -> Vec<FaceId> {
+    let centroids: Vec<DVec3> = mesh.face_ids().map(|f| mesh.face_centroid(f)).collect();
+    let mut extremes = Vec::with_capacity(6);
+    for axis in 0..3 {
+        for sign in [-1.0, 1.0] {
+            let reach = |f: usize| sign * centroids[f][axis];
+            let best = (0..centroids.len()).fold(None, |best: Option<usize>, f| match best {
+                Some(b) if reach(b) >= reach(f) => Some(b),
+                _ => Some(f),
+            });
+            if let Some(f) = best.map(|f| FaceId(f as u32))
+                && !extremes.contains(&f)
+            {
+                extremes.push(f);
+            }
+        }
+    }
+    extremes
 }
 
 /// Per part of the dual graph, the face a breadth-first search from the part's first face
@@ -101,7 +136,7 @@ fn cover_with<'m>(
     dual: &'m DualGraph,
     singles: &Patches<'m>,
     rings: &[u32],
-) -> Result<StripSets, Diagnostic> {
+) -> Result<StripSets, TooLarge> {
     let n = dual.connections.len();
 
     // Inside-ring connections first (the orange peel's long parallel chains), ring by ring.

@@ -41,17 +41,49 @@
 
 use rayon::prelude::*;
 
-use crate::diagnostic::Diagnostic;
 use crate::mesh::{FaceId, Mesh, VertexId};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::layer::{Layer, share_ends};
 use super::patch::Patches;
-use super::{Algorithm, Direction, StripOptions, StripSets, finish, patch_rules, singletons};
+use super::{
+    Algorithm, Direction, StripOptions, StripSets, TooLarge, finish, patch_rules, singletons,
+};
 
 /// The share of faces where a family's spreading rules may disagree, or two families agree,
 /// for the mesh to count as a grid.
 const IRREGULAR_SHARE: f64 = 0.05;
+
+/// Why a mesh is not a grid.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum NotAGrid {
+    /// Some face has neither three nor four corners.
+    Polygons,
+    /// Triangles and quadrilaterals mixed.
+    Mixed,
+    /// Every family's grid lines disagree at too many faces.
+    Disagree {
+        /// The faces where the best family disagrees.
+        at: Vec<FaceId>,
+        /// Faces of the mesh.
+        of: usize,
+    },
+}
+
+impl NotAGrid {
+    /// Why, in words, naming a face by `name` (the mesh's id for the one the algorithm saw).
+    pub(super) fn describe(&self, name: impl Fn(FaceId) -> FaceId) -> String {
+        match self {
+            NotAGrid::Polygons => "its faces are not triangles or quadrilaterals".into(),
+            NotAGrid::Mixed => "it mixes triangles and quadrilaterals".into(),
+            NotAGrid::Disagree { at, of } => format!(
+                "its grid lines disagree at {} of {of} faces, the first face {}",
+                at.len(),
+                at.iter().map(|&f| name(f).0).min().unwrap_or(0)
+            ),
+        }
+    }
+}
 
 /// Each face's edges as connections (`None` on the boundary), in the face's vertex order:
 /// edge `i` runs from vertex `i` to vertex `i + 1`.
@@ -62,16 +94,16 @@ struct FaceEdges {
 }
 
 impl FaceEdges {
-    fn new(mesh: &Mesh, dual: &DualGraph) -> Result<Self, String> {
+    fn new(mesh: &Mesh, dual: &DualGraph) -> Result<Self, NotAGrid> {
         let corners = mesh.face_ids().next().map_or(3, |f| mesh.face(f).len());
         if !matches!(corners, 3 | 4) {
-            return Err("its faces are not triangles or quadrilaterals".into());
+            return Err(NotAGrid::Polygons);
         }
         let mut edges = Vec::with_capacity(mesh.face_count());
         for f in mesh.face_ids() {
             let face = mesh.face(f);
             if face.len() != corners {
-                return Err("it mixes triangles and quadrilaterals".into());
+                return Err(NotAGrid::Mixed);
             }
             let mut row = [None; 4];
             for (i, slot) in row.iter_mut().enumerate().take(corners) {
@@ -333,11 +365,11 @@ fn fold_pair<'m>(
 }
 
 /// The two layers as rows of the mesh's grid, or (inner `Err`) why the mesh is not a grid.
-pub fn select_regular(
+pub(super) fn select_regular(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
-) -> Result<Result<StripSets, String>, Diagnostic> {
+) -> Result<Result<StripSets, NotAGrid>, TooLarge> {
     let edges = match FaceEdges::new(mesh, dual) {
         Ok(edges) => edges,
         Err(why) => return Ok(Err(why)),
@@ -365,15 +397,13 @@ pub fn select_regular(
     }
     if pairs.is_empty() {
         let best = families.iter().min_by_key(|f| f.disagreements.len()).expect("a family");
-        return Ok(Err(format!(
-            "its grid lines disagree at {} of {} faces, the first face {}",
-            best.disagreements.len(),
-            mesh.face_count(),
-            best.disagreements.first().map_or(0, |f| f.0)
-        )));
+        return Ok(Err(NotAGrid::Disagree {
+            at: best.disagreements.clone(),
+            of: mesh.face_count(),
+        }));
     }
 
-    let singles = singletons(mesh, dual, patch_rules(mesh, options), options)?;
+    let singles = singletons(mesh, dual, patch_rules(mesh, options))?;
     let crossed: Vec<Vec<bool>> = families.iter().map(|f| f.crossed(&edges, dual)).collect();
     let fold = |(i, j): (usize, Option<usize>)| {
         fold_pair(dual, &singles, &crossed[i], j.map(|j| crossed[j].as_slice()))
