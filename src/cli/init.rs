@@ -254,7 +254,11 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     }
     line(&mut t, "scale = 1.0", "mm per mesh unit: 10 for cm, 1000 for m, 25.4 for inches");
     line(&mut t, "# format = \"obj\"", "\"obj\", \"stl\" or \"gltf\"; default: from the extension");
-    line(&mut t, "# seed_face = 0", "closed meshes: where unfolding starts; default: first face");
+    line(
+        &mut t,
+        "# seed_face = 0",
+        "closed meshes: where unfolding starts; default: chosen by position",
+    );
     line(&mut t, "# algorithm = \"auto\"", "this model's own [strips] keys; default: [strips]");
     line(&mut t, "# shape = \"chain\"", "see [strips]");
     line(&mut t, "# direction = \"u\"", "see [strips]");

@@ -191,7 +191,8 @@ pub struct Model {
     #[schemars(extend("enum" = ["obj", "stl", "gltf"]))]
     pub format: Option<Located<String>>,
     /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
-    /// Default: each closed part's first face.
+    /// Default: chosen by position, not by the file's order (`cover` tries the faces reaching
+    /// farthest along each axis and keeps the best; `paper` starts at the lowest face).
     pub seed_face: Option<Located<u32>>,
     /// The strip algorithm for this model (see `[strips]`). Default: the `[strips]` one.
     #[schemars(extend("enum" = ["auto", "paper", "regular", "cover"]))]

@@ -9,7 +9,7 @@
 //! 1. Cells are as wide as the power of two nearest the mesh's mean edge length, laid from the
 //!    origin (shifted by [`CELL_OFFSET`] of a cell, so that centres on round coordinates, 0 or
 //!    a multiple of half a cell, lie well inside one).
-//! 2. Strips are compared by their cells along x, then y, then z, skipping every *flat* axis:
+//! 2. Strips are compared by their cells along y, then x, then z, skipping every *flat* axis:
 //!    one along which the layer's centres all lie within one mean edge length of each other
 //!    (rows of a grid all centred at the same x, say), whose differences are only the noise of
 //!    a slightly irregular mesh.
@@ -60,7 +60,7 @@ pub(super) fn order(mesh: &Mesh, strips: &[Strip]) -> Vec<usize> {
     let centres: Vec<DVec3> = strips.iter().map(|s| centre(mesh, &s.faces)).collect();
     let edge = mesh.average_edge_length();
     let width = cell_width(edge);
-    // The axes the centres spread along (x, y, z order), then the flat ones.
+    // The axes the centres spread along (in `AXES` order), then the flat ones.
     let (lo, hi) = centres
         .iter()
         .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &c| {
