@@ -15,7 +15,12 @@ pub(super) enum BuildOutcome {
     /// Built in memory.
     Built { project: Box<Project>, build: Box<Build> },
     /// Nothing changed since the last build into the same output directory: its outputs stand.
-    UpToDate { project: Box<Project>, last: Box<pipeline::fresh::Remembered> },
+    /// `report.json` is written again with every stage cached (`report`).
+    UpToDate {
+        project: Box<Project>,
+        last: Box<pipeline::fresh::Remembered>,
+        report: Box<crate::output::Report>,
+    },
     /// Failed; the problem was printed; the exit code.
     Failed(u8),
 }
@@ -128,7 +133,21 @@ fn run_with(
             .unwrap_or_else(|_| ProgressStyle::default_spinner()),
     );
     if skip_if_fresh && let Some(last) = pipeline::fresh::up_to_date(&project, files, cache) {
-        return BuildOutcome::UpToDate { project: Box::new(project), last: Box::new(last) };
+        match pipeline::fresh::confirm(&project, &last) {
+            Ok(Some(report)) => {
+                return BuildOutcome::UpToDate {
+                    project: Box::new(project),
+                    last: Box::new(last),
+                    report: Box::new(report),
+                };
+            }
+            // Another build wrote the outputs after they were looked at: build after all.
+            Ok(None) => {}
+            Err(e) => {
+                eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
+                return BuildOutcome::Failed(super::EXIT_USAGE_OR_IO);
+            }
+        }
     }
     bar.enable_steady_tick(Duration::from_millis(120));
     let result =
@@ -171,8 +190,8 @@ pub(super) fn run(
     let run = run_pipeline(manifest_path, out, cache, !quiet, !compare);
     let (project, build) = match run.outcome {
         BuildOutcome::Built { project, build } => (project, build),
-        BuildOutcome::UpToDate { project, last } => {
-            return up_to_date(&project, *last, started, quiet, explain);
+        BuildOutcome::UpToDate { project, last, report } => {
+            return up_to_date(&project, &last, &report, started, quiet, explain);
         }
         BuildOutcome::Failed(code) => return code,
     };
@@ -192,23 +211,17 @@ pub(super) fn run(
     super::EXIT_OK
 }
 
-/// A build whose outputs stand: `report.json` is written again with every stage cached.
+/// A build whose outputs stand (`report.json` was written again with every stage cached).
 fn up_to_date(
     project: &Project,
-    last: pipeline::fresh::Remembered,
+    last: &pipeline::fresh::Remembered,
+    report: &crate::output::Report,
     started: Instant,
     quiet: bool,
     explain: bool,
 ) -> u8 {
-    let report = match pipeline::fresh::confirm(project, &last) {
-        Ok(report) => report,
-        Err(e) => {
-            eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
-            return super::EXIT_USAGE_OR_IO;
-        }
-    };
     if !quiet {
-        summary(project, &last.warnings, &report, started);
+        summary(project, &last.warnings, report, started);
     }
     if explain {
         println!("nothing changed since the last build: its outputs stand");

@@ -240,11 +240,8 @@ fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
         );
         let (project, build) = match run.outcome {
             BuildOutcome::Built { project, build } => (project, build),
-            BuildOutcome::UpToDate { project, last } => {
+            BuildOutcome::UpToDate { project, report, .. } => {
                 // Nothing changed (a save that put back what was built last): the outputs stand.
-                let Ok(report) = crate::pipeline::fresh::confirm(&project, &last) else {
-                    return Attempt::Failed { inputs: run.inputs };
-                };
                 let figures =
                     Figures { built: 0, stages: report.stages.len(), sheets: report.build.sheets };
                 return Attempt::Built {

@@ -101,8 +101,10 @@ pub fn up_to_date(project: &Project, files: &Files, cache: &Cache) -> Option<Rem
 }
 
 /// Marks every stage of the remembered build cached and not run, and writes its `report.json`
-/// again (the one output that changes); returns the report.
-pub fn confirm(project: &Project, remembered: &Remembered) -> std::io::Result<Report> {
+/// again (the one output that changes); returns the report. `None` when the outputs changed
+/// after [`up_to_date`] looked (another build wrote them meanwhile: this one must build), which
+/// is checked again under the output directory's lock.
+pub fn confirm(project: &Project, remembered: &Remembered) -> std::io::Result<Option<Report>> {
     let mut report = remembered
         .report()
         .ok_or_else(|| std::io::Error::other("the remembered report does not read back"))?;
@@ -115,6 +117,6 @@ pub fn confirm(project: &Project, remembered: &Remembered) -> std::io::Result<Re
         path: "report.json".into(),
         bytes: crate::output::to_json(&report, true).into_bytes(),
     };
-    write::replace_output(&project.out_dir, &file)?;
-    Ok(report)
+    let written = write::replace_output_if(&project.out_dir, &file, &remembered.outputs)?;
+    Ok(written.then_some(report))
 }

@@ -70,10 +70,19 @@ pub fn write_outputs(out_dir: &Path, outputs: &[OutputFile]) -> std::io::Result<
     Ok(())
 }
 
-/// Replaces one output file (atomically, under the lock), leaving every other as it is.
-pub fn replace_output(out_dir: &Path, file: &OutputFile) -> std::io::Result<()> {
+/// Replaces one output file (atomically, under the lock), leaving every other as it is, if
+/// every `(path, hash)` of `unchanged` is still as the last write left it ([`outputs_unchanged`],
+/// checked under the lock, so a build writing in between is seen); returns whether it did.
+pub fn replace_output_if(
+    out_dir: &Path,
+    file: &OutputFile,
+    unchanged: &[(PathBuf, Key)],
+) -> std::io::Result<bool> {
     let _lock = lock(out_dir)?;
     recover(out_dir)?;
+    if !outputs_unchanged(out_dir, unchanged) {
+        return Ok(false);
+    }
     let target = out_dir.join(&file.path);
     let dir = target.parent().unwrap_or(out_dir);
     let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
@@ -85,7 +94,7 @@ pub fn replace_output(out_dir: &Path, file: &OutputFile) -> std::io::Result<()> 
     let mut entries: Vec<(PathBuf, Key)> = stamp.into_iter().map(|(p, s)| (p, s.hash)).collect();
     entries.push((file.path.clone(), Key::of(&file.bytes)));
     write_stamp(out_dir, &entries);
-    Ok(())
+    Ok(true)
 }
 
 /// Whether every `(path, hash)` is in the output directory as the last write left it: the
@@ -345,6 +354,22 @@ mod tests {
         fs::write(&twin, b"SAME").unwrap();
         assert_eq!(fs::read(&report).unwrap(), b"SAME", "still the same file: not rewritten");
         assert!(!out.join(JOURNAL).exists());
+    }
+
+    #[test]
+    fn a_report_is_replaced_only_while_the_outputs_it_stands_for_are_unchanged() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path();
+        write_outputs(out, &[file("report.json", b"first"), file("layout.json", b"first")])
+            .unwrap();
+        let layout = [(PathBuf::from("layout.json"), Key::of(b"first"))];
+        assert!(replace_output_if(out, &file("report.json", b"again"), &layout).unwrap());
+        assert_eq!(fs::read(out.join("report.json")).unwrap(), b"again");
+        // Another build wrote in between: the report of the first must not join its outputs.
+        write_outputs(out, &[file("report.json", b"other"), file("layout.json", b"other")])
+            .unwrap();
+        assert!(!replace_output_if(out, &file("report.json", b"stale"), &layout).unwrap());
+        assert_eq!(fs::read(out.join("report.json")).unwrap(), b"other");
     }
 
     #[test]
