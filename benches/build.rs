@@ -39,8 +39,10 @@ fn cli_build(manifest: &Path, out: &Path, cache: &Path) -> usize {
     let mut project = twofold::manifest::load_manifest(manifest, &text).expect("valid manifest");
     project.out_dir = out.to_path_buf();
     let (cache, _) = Cache::open(cache);
-    if let Some(last) = pipeline::fresh::up_to_date(&project, &files, &cache) {
-        return pipeline::fresh::confirm(&project, &last).expect("writes").stages.len();
+    if let Some(last) = pipeline::fresh::up_to_date(&project, &files, &cache)
+        && let Some(report) = pipeline::fresh::confirm(&project, &last).expect("writes")
+    {
+        return report.stages.len();
     }
     let build = pipeline::build_cached(&project, &files, &cache, &quiet).expect("builds");
     pipeline::write::write_outputs(out, &build.outputs).expect("writes");
