@@ -107,6 +107,10 @@ pub struct LayoutSheet {
     pub svg: String,
     /// PDF file, relative to the output directory.
     pub pdf: String,
+    /// DXF file, relative to the output directory, when `[output] formats` has `"dxf"` (left
+    /// out otherwise, so layouts without DXF read as before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dxf: Option<String>,
     /// Pieces.
     pub pieces: Vec<LayoutPiece>,
 }

@@ -229,6 +229,9 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
         "\"zigzag\" (strip by strip) or \"pairs\" (A+B pairs first)",
     );
 
+    t.push_str("\n[output]\n");
+    line(&mut t, "formats = [\"svg\", \"pdf\"]", "add \"dxf\" for a DXF of each sheet too");
+
     t.push_str("\n[[model]]\n");
     match model {
         Some(model) => {

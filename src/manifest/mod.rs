@@ -38,6 +38,8 @@ pub struct Project {
     pub assembly: AssemblyOrder,
     /// `[[model]]` entries in manifest order; names are unique.
     pub models: Vec<ModelSpec>,
+    /// `[output]`.
+    pub output: Output,
 }
 
 /// Paper and sheet settings, millimetres.
@@ -169,4 +171,53 @@ pub struct FaceChoice {
     pub face: u32,
     /// Where the manifest says so.
     pub location: crate::diagnostic::Location,
+}
+
+// ---------------------------------------------------------------------------------------------
+// `[output]`: which files each sheet gets.
+
+/// `[output]`, resolved.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct Output {
+    /// `formats`: each at most once, in [`OutputFormat::ALL`] order. SVG and PDF are written
+    /// whatever the list says (the layout, the verifier and `check` read them); `dxf` adds a DXF
+    /// file per sheet.
+    pub formats: Vec<OutputFormat>,
+}
+
+impl Output {
+    /// The default, `formats = ["svg", "pdf"]`.
+    pub fn svg_and_pdf() -> Output {
+        Output { formats: vec![OutputFormat::Svg, OutputFormat::Pdf] }
+    }
+
+    /// Whether `format` was asked for.
+    pub fn has(&self, format: OutputFormat) -> bool {
+        self.formats.contains(&format)
+    }
+}
+
+/// A sheet file format, `[output] formats`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+pub enum OutputFormat {
+    /// `sheets/S1-A.svg`, Inkscape layers per operation.
+    Svg,
+    /// `sheets/S1-A.pdf`, optional content groups per operation.
+    Pdf,
+    /// `sheets/S1-A.dxf`: DXF R12, millimetres, one layer per operation.
+    Dxf,
+}
+
+impl OutputFormat {
+    /// Every format, in manifest-documentation order.
+    pub const ALL: [OutputFormat; 3] = [OutputFormat::Svg, OutputFormat::Pdf, OutputFormat::Dxf];
+
+    /// Its name in the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            OutputFormat::Svg => "svg",
+            OutputFormat::Pdf => "pdf",
+            OutputFormat::Dxf => "dxf",
+        }
+    }
 }

@@ -16,8 +16,8 @@ use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde_json::Value;
 
 /// The top-level keys of a manifest, in schema order (resolution checks them one by one).
-pub const TOP_LEVEL_KEYS: [&str; 8] =
-    ["project", "paper", "cutter", "tags", "strips", "nesting", "assembly", "model"];
+pub const TOP_LEVEL_KEYS: [&str; 9] =
+    ["project", "paper", "cutter", "tags", "strips", "nesting", "assembly", "model", "output"];
 
 /// A `twofold.toml` manifest: one paper model project.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
@@ -42,6 +42,8 @@ pub struct Manifest {
     #[serde(rename = "model")]
     #[schemars(extend("minItems" = 1))]
     pub models: Vec<Model>,
+    /// Which files each sheet gets. Optional; defaults to `formats = ["svg", "pdf"]`.
+    pub output: Option<Output>,
 }
 
 /// `[project]`: the project's name and output directory.
@@ -205,6 +207,21 @@ pub struct Model {
     /// Default: the `[strips]` one.
     #[schemars(extend("enum" = ["u", "v"]))]
     pub direction: Option<Located<String>>,
+}
+
+/// `[output]`: the files written for each sheet.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Sheet file formats: `"svg"`, `"pdf"` and `"dxf"` (DXF R12 in millimetres, one layer per
+    /// operation: `cut`, `fold`, `engrave`). SVG and PDF are always written; add `"dxf"` for a
+    /// `sheets/S1-A.dxf` beside them. Default: `["svg", "pdf"]`.
+    #[schemars(extend(
+        "items" = { "type": "string", "enum": ["svg", "pdf", "dxf"] },
+        "uniqueItems" = true,
+        "default" = ["svg", "pdf"]
+    ))]
+    pub formats: Option<Vec<Located<String>>>,
 }
 
 /// The JSON schema of [`Manifest`] (what `schemas/twofold.schema.json` holds).

@@ -20,7 +20,8 @@ use toml::de::{DeTable, DeValue};
 use super::raw::{self, Located};
 use super::{
     AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
-    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke,
+    NestStrategy, Output, OutputFormat, Paper, Project, SheetSize, StripAlgorithm, StripChoice,
+    StripShape, Stroke,
     TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
@@ -126,8 +127,9 @@ pub fn resolve(
         None => Some(AssemblyOrder::Zigzag),
     };
     let models = strips.and_then(|strips| report.models(&raw.models, &dir, strips));
+    let output = report.output(raw.output.as_ref());
 
-    match (name, out, paper, cutter, tags, nesting, assembly, models) {
+    match (name, out, paper, cutter, tags, nesting, assembly, models, output) {
         (
             Some(name),
             Some(out_dir),
@@ -137,6 +139,7 @@ pub fn resolve(
             Some(nesting),
             Some(assembly),
             Some(models),
+            Some(output),
         ) if report.diagnostics.is_empty() => Ok(Project {
             manifest_path: path.to_owned(),
             name: name.to_owned(),
@@ -147,6 +150,7 @@ pub fn resolve(
             nesting,
             assembly,
             models,
+            output,
         }),
         _ => Err(report.finish()),
     }
@@ -295,6 +299,7 @@ impl Report<'_> {
                 "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
                 "nesting" => self.check_table::<raw::Nesting>(value, "[nesting]"),
                 "assembly" => self.check_table::<raw::Assembly>(value, "[assembly]"),
+                "output" => self.check_table::<raw::Output>(value, "[output]"),
                 "model" => match value.get_mut() {
                     DeValue::Array(models) => {
                         let mut all = true;
@@ -708,6 +713,36 @@ impl Report<'_> {
             None => Some(inherited.direction),
         };
         Some(StripChoice { algorithm: algorithm?, shape: shape?, direction: direction? })
+    }
+
+    /// `[output]`: formats checked by name, each once, kept in [`OutputFormat::ALL`] order.
+    fn output(&mut self, raw: Option<&raw::Output>) -> Option<Output> {
+        let Some(names) = raw.and_then(|o| o.formats.as_ref()) else {
+            return Some(Output::svg_and_pdf());
+        };
+        let mut formats = Vec::new();
+        let mut valid = true;
+        for (index, name) in names.iter().enumerate() {
+            let Some(format) =
+                self.choice(name, "output format", &OutputFormat::ALL, OutputFormat::name)
+            else {
+                valid = false;
+                continue;
+            };
+            if let Some(first) = names[..index].iter().find(|n| n.get() == name.get()) {
+                let first_line = self.line_of(&first.span());
+                self.error(
+                    name.span(),
+                    format!("`{}` is listed twice in `formats`", name.get()),
+                    Some(format!("the first one is on line {first_line}; keep one of them")),
+                );
+                valid = false;
+                continue;
+            }
+            formats.push(format);
+        }
+        formats.sort_unstable();
+        valid.then_some(Output { formats })
     }
 
     /// One of a fixed set of names (`what` for the message), or the error listing them.
@@ -1341,6 +1376,29 @@ mesh = "m.obj"
                  margins (2 × 200 mm)\n  help: make `margin` smaller or `sheet` larger",
             ]
         );
+    }
+
+    // `[output]`.
+
+    #[test]
+    fn output_formats_default_to_svg_and_pdf() {
+        assert_eq!(ok(MINIMAL).output, Output::svg_and_pdf());
+        let text = format!("{MINIMAL}[output]\nformats = [\"dxf\", \"svg\"]\n");
+        assert_eq!(ok(&text).output.formats, [OutputFormat::Svg, OutputFormat::Dxf]);
+        assert!(ok(&text).output.has(OutputFormat::Dxf));
+        assert!(!ok(MINIMAL).output.has(OutputFormat::Dxf));
+    }
+
+    #[test]
+    fn unknown_and_repeated_output_formats_are_reported() {
+        let text = format!("{MINIMAL}[output]\nformats = [\"svg\", \"dfx\", \"svg\"]\n");
+        let problems = errors(&text);
+        assert_eq!(problems.len(), 2, "{problems:#?}");
+        assert!(problems[0].message.contains("output format `dfx`"), "{problems:#?}");
+        assert!(help(&problems[0]).contains("`dxf`"), "{problems:#?}");
+        assert!(problems[1].message.contains("`svg` is listed twice"), "{problems:#?}");
+        let d = error(&format!("{MINIMAL}[output]\nformat = [\"dxf\"]\n"));
+        assert!(help(&d).contains("`formats`"), "{d:#?}");
     }
 
     #[test]

@@ -507,10 +507,12 @@ pub fn finish_cached(
             .input(format!("offsets of {}", m.name), m.hashes.offsets)
             .input(format!("strips of {}", m.name), m.hashes.strips);
     }
-    let layout_key =
-        layout_key.input("nesting", nesting_hash).option("[paper] spacing", &paper.spacing);
+    let layout_key = layout_key
+        .input("nesting", nesting_hash)
+        .option("[paper] spacing", &paper.spacing)
+        .option("[output]", &project.output);
     let (layout_text, _) = runner.stage("layout", layout_key, || {
-        let text = output::to_json(&layout(&models, &nesting), false);
+        let text = output::to_json(&layout(&models, &nesting, &project.output), false);
         let problems = match serde_json::from_str::<Layout>(&text) {
             Ok(written) => crate::verify::check_layout(&written, paper.spacing),
             Err(e) => vec![format!("layout.json does not read back: {e}")],
@@ -536,10 +538,11 @@ pub fn finish_cached(
     let sheets_key = StageKey::new("sheets", render::VERSION)
         .input("nesting", nesting_hash)
         .option("[cutter]", &project.cutter)
-        .option("[tags]", &project.tags);
+        .option("[tags]", &project.tags)
+        .option("[output]", &project.output);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
-    let render_sheets = || -> (Vec<([OutputFile; 2], bool)>, Vec<Key>) {
+    let render_sheets = || -> (Vec<(Vec<OutputFile>, bool)>, Vec<Key>) {
         nesting
             .sheets
             .par_iter()
@@ -549,21 +552,26 @@ pub fn finish_cached(
                     Some(keys) => keys[k],
                     None if !cache.is_enabled() => Key::NONE,
                     None => KeyBuilder::new("sheet", render::VERSION)
-                        .serialized(&(sheet, &project.cutter, &project.tags))
+                        .serialized(&(sheet, &project.cutter, &project.tags, &project.output))
                         .finish(),
                 };
                 let (drawing, cached) = match cache.get::<render::Drawing>(key) {
                     Some(drawing) => (drawing, true),
                     None => {
-                        let drawing = render::sheet(sheet, &project.cutter, &project.tags);
+                        let drawing =
+                            render::sheet(sheet, &project.cutter, &project.tags, &project.output);
                         cache.put(key, &drawing);
                         (drawing, false)
                     }
                 };
-                let files = [
+                let mut files = vec![
                     OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
                     OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
                 ];
+                files.extend(drawing.dxf.map(|dxf| OutputFile {
+                    path: sheet.dxf_path().into(),
+                    bytes: dxf.into_bytes(),
+                }));
                 ((files, cached), key)
             })
             .unzip()
@@ -619,7 +627,7 @@ fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
 }
 
 /// `layout.json` from the build.
-fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
+fn layout(models: &[ModelBuild], nesting: &Nesting, formats: &crate::manifest::Output) -> Layout {
     use output::{
         LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
     };
@@ -668,6 +676,7 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
                 margin: Mm(sheet.margin),
                 svg: sheet.svg_path(),
                 pdf: sheet.pdf_path(),
+                dxf: formats.has(crate::manifest::OutputFormat::Dxf).then(|| sheet.dxf_path()),
                 pieces: sheet
                     .pieces
                     .iter()

@@ -298,7 +298,8 @@ fn stage_all(
 
 /// Whether `name` is one of twofold's sheet files: `S<number>-<A|B>.<svg|pdf>`.
 fn is_sheet_file(name: &str) -> bool {
-    let Some(stem) = name.strip_suffix(".svg").or_else(|| name.strip_suffix(".pdf")) else {
+    let Some(stem) = [".svg", ".pdf", ".dxf"].iter().find_map(|suffix| name.strip_suffix(suffix))
+    else {
         return false;
     };
     let Some(rest) = stem.strip_prefix('S') else { return false };
@@ -328,10 +329,12 @@ mod tests {
 
     #[test]
     fn only_sheet_files_count_as_stale() {
-        for name in ["S1-A.svg", "S12-B.pdf"] {
+        for name in ["S1-A.svg", "S12-B.pdf", "S3-A.dxf"] {
             assert!(is_sheet_file(name), "{name}");
         }
-        for name in ["Sketch.svg", "S1-C.svg", "S-A.svg", "S1-A.png", "notes.pdf", "S1A.svg"] {
+        for name in
+            ["Sketch.svg", "S1-C.svg", "S-A.svg", "S1-A.png", "notes.pdf", "S1A.svg", "S1-C.dxf"]
+        {
             assert!(!is_sheet_file(name), "{name}");
         }
     }

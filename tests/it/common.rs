@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Paper, Project, SheetSize,
+    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Output, Paper, Project,
+    SheetSize,
     StripChoice, Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
@@ -33,6 +34,7 @@ pub fn project(width: f64, height: f64) -> Project {
         nesting: NestStrategy::default(),
         assembly: AssemblyOrder::Zigzag,
         models: Vec::new(),
+        output: Output::svg_and_pdf(),
     }
 }
 

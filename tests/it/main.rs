@@ -11,6 +11,8 @@
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
+//! - `dxf`: DXF sheets read back with the `dxf` crate (millimetres, layers per operation,
+//!   the SVG's lengths), and no DXF unless `[output] formats` asks for it.
 //! - `watch`: `twofold watch` on real file changes: one rebuild per save, broken saves, Ctrl-C.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
 #![allow(clippy::unwrap_used)]
@@ -18,6 +20,7 @@
 mod assembly_order;
 mod cli;
 mod common;
+mod dxf;
 mod examples;
 mod incremental;
 mod shapes_build;

@@ -72,6 +72,11 @@ impl Sheet {
         format!("sheets/{}.pdf", self.file_stem())
     }
 
+    /// Its DXF file, relative to the output directory: `sheets/S3-A.dxf`.
+    pub fn dxf_path(&self) -> String {
+        format!("sheets/{}.dxf", self.file_stem())
+    }
+
     /// Area of its pieces' faces, mm².
     pub fn face_area(&self) -> f64 {
         self.pieces

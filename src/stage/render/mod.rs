@@ -1,30 +1,32 @@
-//! Stage 6b, `render`: sheets and the assembly plan to SVG and PDF bytes.
+//! Stage 6b, `render`: sheets and the assembly plan to SVG and PDF bytes (and sheets to DXF
+//! text when `[output] formats` asks for it).
 //!
 //! Each output is first built as one `Page` of stroked polylines (millimetres, origin top-left,
 //! y down) in named groups: a sheet here (`sheet_page`), the assembly sheet in the private
-//! `assembly` module. The writers in `svg` and `pdf` only serialise a page, so the SVG and the
-//! PDF of a sheet always carry the same lines. All text, tags included, is stroked with the
+//! `assembly` module. The writers in `svg`, `pdf` and `dxf` only serialise a page, so the SVG,
+//! the PDF and the DXF of a sheet always carry the same lines. All text, tags included, is stroked with the
 //! vector font in `text`: a cutter engraves it as lines and no font is embedded anywhere.
 //!
 //! Everything is pure and deterministic: no clock, no randomness, pieces and segments in input
 //! order, fixed number formatting.
 
 mod assembly;
+mod dxf;
 mod pdf;
 mod svg;
 mod text;
 
 use crate::geom::DVec2;
-use crate::manifest::{CutterProfile, Stroke, TagStyle, Tags};
+use crate::manifest::{CutterProfile, Output, OutputFormat, Stroke, TagStyle, Tags};
 use crate::stage::assembly::AssemblyPlan;
 use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
-/// One drawing in both formats, from the same page.
+/// One drawing in every format asked for, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Drawing {
     /// SVG text.
@@ -32,17 +34,22 @@ pub struct Drawing {
     /// PDF bytes (stored as one byte string, so the cache reads them back in one copy).
     #[serde(with = "serde_bytes")]
     pub pdf: Vec<u8>,
+    /// DXF text, when `[output] formats` has `"dxf"` (sheets only).
+    pub dxf: Option<String>,
 }
 
 impl Drawing {
     fn of(page: &Page) -> Drawing {
-        Drawing { svg: svg::write(page), pdf: pdf::write(page) }
+        Drawing { svg: svg::write(page), pdf: pdf::write(page), dxf: None }
     }
 }
 
-/// A sheet as SVG and PDF (the page is laid out once for both).
-pub fn sheet(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Drawing {
-    Drawing::of(&sheet_page(sheet, cutter, tags))
+/// A sheet as SVG and PDF, and as DXF when `output` asks for it (the page is laid out once for
+/// all of them).
+pub fn sheet(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags, output: &Output) -> Drawing {
+    let page = sheet_page(sheet, cutter, tags);
+    let dxf = output.has(OutputFormat::Dxf).then(|| dxf::write(&page));
+    Drawing { dxf, ..Drawing::of(&page) }
 }
 
 /// The assembly sheet as SVG and PDF.
@@ -59,6 +66,12 @@ pub fn sheet_svg(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
 /// optional content group (PDF layer) per operation.
 pub fn sheet_pdf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Vec<u8> {
     pdf::write(&sheet_page(sheet, cutter, tags))
+}
+
+/// The DXF of one sheet: R12 in millimetres, the same lines as [`sheet_svg`] with y pointing
+/// up, layers `cut`, `fold` and `engrave` in the nearest AutoCAD colours of the profile's.
+pub fn sheet_dxf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
+    dxf::write(&sheet_page(sheet, cutter, tags))
 }
 
 /// The SVG of the assembly sheet: per model the numbered steps and drawings of both layers.
