@@ -214,7 +214,7 @@ pub struct Model {
 #[serde(deny_unknown_fields)]
 pub struct Output {
     /// Sheet file formats: `"svg"`, `"pdf"` and `"dxf"` (DXF R12 in millimetres, one layer per
-    /// operation: `cut`, `fold`, `engrave`). SVG and PDF are always written; add `"dxf"` for a
+    /// operation, named as the SVG's layers). SVG and PDF are always written; add `"dxf"` for a
     /// `sheets/S1-A.dxf` beside them. Default: `["svg", "pdf"]`.
     #[schemars(extend(
         "items" = { "type": "string", "enum": ["svg", "pdf", "dxf"] },

@@ -21,8 +21,7 @@ use super::raw::{self, Located};
 use super::{
     AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
     NestStrategy, Output, OutputFormat, Paper, Project, SheetSize, StripAlgorithm, StripChoice,
-    StripShape, Stroke,
-    TagStyle, Tags,
+    StripShape, Stroke, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 

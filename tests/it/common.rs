@@ -4,8 +4,7 @@ use std::path::PathBuf;
 
 use twofold::manifest::{
     AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Output, Paper, Project,
-    SheetSize,
-    StripChoice, Stroke, TagStyle, Tags,
+    SheetSize, StripChoice, Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;

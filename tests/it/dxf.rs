@@ -9,8 +9,17 @@ use twofold::output::Layout;
 
 use crate::common::{copy_example, snapshot, twofold};
 
-/// The operation layers of a sheet.
-const OPERATIONS: [&str; 3] = ["cut", "fold", "engrave"];
+/// The operation layers of a sheet's SVG (its Inkscape layers), in document order: the DXF
+/// must have the same ones, whatever the render stage calls its operations.
+fn svg_layers(svg: &str) -> Vec<String> {
+    let document = roxmltree::Document::parse(svg).unwrap();
+    let inkscape = "http://www.inkscape.org/namespaces/inkscape";
+    document
+        .descendants()
+        .filter(|n| n.attribute((inkscape, "groupmode")) == Some("layer"))
+        .map(|n| n.attribute("id").expect("a layer has an id").to_owned())
+        .collect()
+}
 
 /// Builds the copied project in `dir` into `dir/out`, with `output` appended to its manifest.
 fn build(dir: &Path, output: &str) -> Layout {
@@ -96,20 +105,27 @@ fn dxf_sheets_are_millimetres_with_one_layer_per_operation() {
             .unwrap_or_else(|e| panic!("{path}: {e}"));
         assert_eq!(drawing.header.default_drawing_units, dxf::enums::Units::Millimeters, "{path}");
 
+        let svg = std::fs::read_to_string(dir.path().join("out").join(&sheet.svg)).unwrap();
+        let operations = svg_layers(&svg);
+        assert!(operations.len() >= 2, "{path}: SVG layers {operations:?}");
+        // One DXF layer per SVG layer, by name and in order, after AutoCAD's layer 0.
+        let names: Vec<&str> = drawing.layers().map(|l| l.name.as_str()).collect();
+        assert_eq!(names[0], "0", "{path}");
+        assert_eq!(names[1..], operations, "{path}");
         let layers: BTreeMap<&str, &dxf::tables::Layer> =
             drawing.layers().map(|l| (l.name.as_str(), l)).collect();
-        for operation in OPERATIONS {
-            assert!(layers.contains_key(operation), "{path}: no layer {operation}");
-        }
-        // The laser profile's red cuts and blue folds.
+        // The laser profile's red cuts; every layer in one of AutoCAD's first seven colours.
         assert_eq!(layers["cut"].color.index(), Some(1), "{path}");
-        assert_eq!(layers["fold"].color.index(), Some(5), "{path}");
+        for operation in &operations {
+            let color = layers[operation.as_str()].color.index();
+            assert!(color.is_some_and(|c| (1..=7).contains(&c)), "{path} {operation}: {color:?}");
+        }
 
         let (width, height) = (sheet.width.0, sheet.height.0);
         let mut lengths: BTreeMap<&str, f64> = BTreeMap::new();
         for entity in drawing.entities() {
             let layer = entity.common.layer.as_str();
-            assert!(OPERATIONS.contains(&layer), "{path}: an entity on layer {layer}");
+            assert!(operations.iter().any(|o| o == layer), "{path}: an entity on layer {layer}");
             let dxf::entities::EntityType::Polyline(polyline) = &entity.specific else {
                 panic!("{path}: unexpected entity {:?}", entity.specific);
             };
@@ -127,10 +143,11 @@ fn dxf_sheets_are_millimetres_with_one_layer_per_operation() {
             *lengths.entry(layer).or_default() += length;
         }
 
-        let svg = std::fs::read_to_string(dir.path().join("out").join(&sheet.svg)).unwrap();
-        for operation in ["cut", "fold"] {
-            let (dxf_length, svg_length) = (lengths[operation], svg_length(&svg, operation));
-            assert!(svg_length > 0.0, "{path}: no {operation} lines");
+        // Every layer carries the SVG layer's lines: the same total length.
+        assert!(svg_length(&svg, "cut") > 0.0, "{path}: no cut lines");
+        for operation in &operations {
+            let dxf_length = lengths.get(operation.as_str()).copied().unwrap_or(0.0);
+            let svg_length = svg_length(&svg, operation);
             assert!(
                 (dxf_length - svg_length).abs() <= 1e-3 * svg_length,
                 "{path} {operation}: DXF {dxf_length} mm, SVG {svg_length} mm"

@@ -222,6 +222,11 @@ fn outputs(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
 fn outputs_do_not_depend_on_cache_output_directory_or_threads() {
     let project = copy_example("two-models");
     let dir = project.path();
+    // With every format, so the DXF sheets are compared too.
+    let manifest = dir.join("twofold.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    std::fs::write(&manifest, format!("{text}\n[output]\nformats = [\"svg\", \"pdf\", \"dxf\"]\n"))
+        .unwrap();
     let runs = [("out-a", "cache-a", "1"), ("out-b", "cache-b", "2"), ("out-b", "cache-a", "4")];
     let mut seen = Vec::new();
     for (out, cache, threads) in runs {
@@ -234,7 +239,60 @@ fn outputs_do_not_depend_on_cache_output_directory_or_threads() {
         seen.push(outputs(&dir.join(out)));
     }
     assert!(seen[0].len() > 4);
+    let dxf = seen[0].keys().filter(|p| p.extension().is_some_and(|e| e == "dxf")).count();
+    let svg =
+        seen[0].keys().filter(|p| p.starts_with("sheets") && p.extension() == Some("svg".as_ref()));
+    assert_eq!(dxf, svg.count(), "a DXF per sheet: {:?}", seen[0].keys());
     assert!(seen.iter().all(|s| *s == seen[0]), "the same bytes from every build");
+}
+
+/// The `.dxf` sheets in `dir/out/sheets`.
+fn dxf_sheets(dir: &Path) -> Vec<PathBuf> {
+    let files = snapshot(&dir.join("out"));
+    files.into_keys().filter(|p| p.extension().is_some_and(|e| e == "dxf")).collect()
+}
+
+#[test]
+fn turning_dxf_on_and_off_redraws_only_the_sheets() {
+    let project = copy_example("hypar-110");
+    let dir = project.path();
+    let manifest = dir.join("twofold.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    assert!(!text.contains("[output]"));
+    let report = build(dir, &[]);
+    let sheets = report["build"]["sheets"].as_u64().unwrap() as usize;
+    assert!(sheets > 0);
+    assert!(dxf_sheets(dir).is_empty());
+    let without = outputs(&dir.join("out"));
+
+    // On: the layout names the DXF files and the sheets are drawn again; nothing else runs.
+    std::fs::write(&manifest, format!("{text}\n[output]\nformats = [\"svg\", \"pdf\", \"dxf\"]\n"))
+        .unwrap();
+    let report = build(dir, &[]);
+    assert_eq!(built(&report), ["layout", "sheets"], "DXF on");
+    let sheets_run = report["stages"].as_array().unwrap().iter().find(|s| s["stage"] == "sheets");
+    let because = sheets_run.unwrap()["because"].to_string();
+    assert!(because.contains("[output]"), "{because}");
+    let dxf = dxf_sheets(dir);
+    assert_eq!(dxf.len(), sheets, "{dxf:?}");
+    let with = outputs(&dir.join("out"));
+    for (path, bytes) in &without {
+        if path != Path::new("layout.json") && path != Path::new("report.json") {
+            assert!(with.get(path) == Some(bytes), "{} changed", path.display());
+        }
+    }
+
+    // Off: both stages come back from the cache, and the DXF files of the last build go.
+    std::fs::write(&manifest, &text).unwrap();
+    assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "DXF off");
+    assert!(dxf_sheets(dir).is_empty());
+    assert!(outputs(&dir.join("out")) == without, "the outputs of the first build");
+
+    // On again: from the cache too, the same DXF bytes.
+    std::fs::write(&manifest, format!("{text}\n[output]\nformats = [\"dxf\", \"svg\", \"pdf\"]\n"))
+        .unwrap();
+    assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "DXF on again");
+    assert!(outputs(&dir.join("out")) == with, "the outputs of the DXF build");
 }
 
 #[test]

@@ -73,19 +73,20 @@ impl Dxf {
 }
 
 /// An operation layer: its name and the pen it is drawn with (its first path's), if any.
-struct Layer {
-    /// `cut`, `fold`, `engrave`, …
-    name: &'static str,
+struct Layer<'a> {
+    /// The operation group's name as the page gives it (`cut`, `fold`, `engrave`, … whatever
+    /// the render stage names its groups; nothing here lists them).
+    name: &'a str,
     /// The first pen in the group; `None` for an empty group.
     pen: Option<Pen>,
 }
 
 /// The operation groups of `nodes`, depth first, each name once.
-fn collect_layers(nodes: &[Node], layers: &mut Vec<Layer>) {
+fn collect_layers<'a>(nodes: &'a [Node], layers: &mut Vec<Layer<'a>>) {
     for node in nodes {
         let Node::Group(group) = node else { continue };
-        if let GroupKind::Layer(name) = group.kind
-            && !layers.iter().any(|l| l.name == name)
+        if let GroupKind::Layer(name) = &group.kind
+            && !layers.iter().any(|l| l.name == *name)
         {
             layers.push(Layer { name, pen: first_pen(&group.nodes).cloned() });
         }
@@ -103,7 +104,7 @@ fn first_pen(nodes: &[Node]) -> Option<&Pen> {
 }
 
 /// The distinct dash patterns of the layers' pens, in layer order.
-fn dash_patterns(layers: &[Layer]) -> Vec<[f64; 2]> {
+fn dash_patterns(layers: &[Layer<'_>]) -> Vec<[f64; 2]> {
     let mut dashes: Vec<[f64; 2]> = Vec::new();
     for dash in layers.iter().filter_map(|l| l.pen.as_ref()?.dash) {
         if !dashes.contains(&dash) {
@@ -143,7 +144,7 @@ fn write_header(out: &mut Dxf, page: &Page) {
 
 /// `TABLES`: the linetypes (`CONTINUOUS` and each dash pattern) and the layers (`0` and one
 /// per operation).
-fn write_tables(out: &mut Dxf, layers: &[Layer], dashes: &[[f64; 2]]) {
+fn write_tables(out: &mut Dxf, layers: &[Layer<'_>], dashes: &[[f64; 2]]) {
     out.section("TABLES");
 
     out.pair(0, "TABLE");
@@ -202,7 +203,7 @@ fn write_entities(out: &mut Dxf, nodes: &[Node], layer: &str, height: f64) {
     for node in nodes {
         match node {
             Node::Group(group) => {
-                let inner = match group.kind {
+                let inner: &str = match &group.kind {
                     GroupKind::Layer(name) => name,
                     GroupKind::Class(_) => layer,
                 };
@@ -373,6 +374,32 @@ mod tests {
             .map(|(at, _)| entities[at + 1..].iter().find(|p| p.0 == 70).expect("flags").1)
             .collect();
         assert_eq!(flags, ["1", "0"]);
+    }
+
+    #[test]
+    fn layers_follow_the_page_groups_by_name() {
+        // Whatever the operations are called and however many there are: one layer each, in
+        // page order, a repeated name once, nested groups too.
+        let line = || Polyline::open(vec![v(1.0, 1.0), v(2.0, 2.0)]);
+        let names = ["score", "perforate", "mountain", "valley"];
+        let mut nodes: Vec<Node> =
+            names.iter().map(|&n| layer(n, pen([0, 160, 0], None), vec![line()])).collect();
+        nodes.push(layer("score", pen([255, 0, 0], None), vec![line()]));
+        nodes.push(Node::Group(Group {
+            kind: GroupKind::Class("piece"),
+            nodes: vec![layer("engrave", pen([0, 0, 0], None), vec![line()])],
+        }));
+        let page = Page { nodes, ..page() };
+        let text = write(&page);
+        let pairs = pairs(&text);
+        let tables = section(&pairs, "TABLES");
+        let layers: Vec<&str> =
+            tables.windows(2).filter(|w| w[0] == (0, "LAYER")).map(|w| w[1].1).collect();
+        assert_eq!(layers, ["0", "score", "perforate", "mountain", "valley", "engrave"]);
+        let entities = section(&pairs, "ENTITIES");
+        let on: Vec<&str> =
+            entities.windows(2).filter(|w| w[0] == (0, "POLYLINE")).map(|w| w[1].1).collect();
+        assert_eq!(on, ["score", "perforate", "mountain", "valley", "score", "engrave"]);
     }
 
     #[test]

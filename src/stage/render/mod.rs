@@ -4,8 +4,9 @@
 //! Each output is first built as one `Page` of stroked polylines (millimetres, origin top-left,
 //! y down) in named groups: a sheet here (`sheet_page`), the assembly sheet in the private
 //! `assembly` module. The writers in `svg`, `pdf` and `dxf` only serialise a page, so the SVG,
-//! the PDF and the DXF of a sheet always carry the same lines. All text, tags included, is stroked with the
-//! vector font in `text`: a cutter engraves it as lines and no font is embedded anywhere.
+//! the PDF and the DXF of a sheet always carry the same lines. All text, tags included, is
+//! stroked with the vector font in `text`: a cutter engraves it as lines and no font is embedded
+//! anywhere.
 //!
 //! Everything is pure and deterministic: no clock, no randomness, pieces and segments in input
 //! order, fixed number formatting.
@@ -69,7 +70,8 @@ pub fn sheet_pdf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Vec<u8> 
 }
 
 /// The DXF of one sheet: R12 in millimetres, the same lines as [`sheet_svg`] with y pointing
-/// up, layers `cut`, `fold` and `engrave` in the nearest AutoCAD colours of the profile's.
+/// up, one layer per operation group of the page (by its name, as the SVG's layers), in the
+/// nearest AutoCAD colour of its pen.
 pub fn sheet_dxf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
     dxf::write(&sheet_page(sheet, cutter, tags))
 }
