@@ -25,7 +25,7 @@ pub fn round6(x: f64) -> f64 {
 }
 
 /// Bump when `layout.json` changes for the same inputs (it keys the cached layout).
-pub const LAYOUT_VERSION: u32 = 1;
+pub const LAYOUT_VERSION: u32 = 2;
 
 /// `layout.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -120,6 +120,30 @@ pub struct LayoutPiece {
     pub strip: String,
     /// Placed faces.
     pub placed: Vec<LayoutFace>,
+    /// Its engraved tag, if it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tag: Option<LayoutText>,
+    /// Its engraved mating marks, each naming the strip across the edge it lies beside.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub marks: Vec<LayoutText>,
+}
+
+/// A line of engraved text on a piece (a tag or a mating mark): its box is `height` × `width`
+/// mm, centred at `position`, its baseline along `direction`; sheet mm, y down.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutText {
+    /// The mesh face it lies in.
+    pub face: u32,
+    /// What it says.
+    pub text: String,
+    /// Centre of its box.
+    pub position: [Mm; 2],
+    /// Unit direction of its baseline, reading left to right.
+    pub direction: [Mm; 2],
+    /// Letter height.
+    pub height: Mm,
+    /// Width of its box.
+    pub width: Mm,
 }
 
 /// A placed face: one point per face vertex, in the face's vertex order; sheet mm, y down.
@@ -302,6 +326,18 @@ pub struct BuildReport {
     pub utilisation: Mm,
     /// How the sheets were nested, and each sheet's figures.
     pub nesting: NestingReport,
+    /// Mating marks drawn and left off for want of room.
+    #[serde(default)]
+    pub marks: MarksReport,
+}
+
+/// Mating marks of a build (`[tags] marks`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MarksReport {
+    /// Marks drawn.
+    pub placed: usize,
+    /// Marks left off: no room beside their edge.
+    pub skipped: usize,
 }
 
 /// How the sheets were nested.

@@ -6,7 +6,8 @@
 //! dual edge folded or reported unconnected; layers about `compensation` apart; every placed
 //! face isometric to its offset face, one handedness per piece, folds coinciding in 2D; faces
 //! inside the margins, not overlapping (exact predicates), pieces at least `spacing` apart; every
-//! strip placed once on a sheet of its layer. Every build runs it before writing anything.
+//! strip placed once on a sheet of its layer; every tag's and mating mark's text box inside its
+//! face. Every build runs it before writing anything.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -22,7 +23,7 @@ type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
 type SheetFace = (usize, Vec<u32>, Vec<DVec2>);
 
 /// Bump when the checks change: a layout passed by an earlier version is checked again.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
@@ -205,6 +206,7 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                 }
                 polygons.push((pi, fv.clone(), pts));
             }
+            check_texts(piece, &mut errors);
             if let Some((sfaces, folds)) = strip_faces.get(&key) {
                 let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
                 if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(sfaces.iter())
@@ -238,6 +240,45 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
         }
     }
     errors
+}
+
+/// Every tag's and mark's text box (`height` × `width` around `position`, the baseline along
+/// a unit `direction`) lies inside the placed face it names.
+fn check_texts(piece: &crate::output::LayoutPiece, errors: &mut Vec<String>) {
+    let what = |i: usize| if i == 0 { "tag" } else { "mark" };
+    let texts = piece.tag.iter().map(|t| (0, t)).chain(piece.marks.iter().map(|t| (1, t)));
+    for (kind, t) in texts {
+        let name = format!("{}/{}: {} `{}`", piece.model, piece.strip, what(kind), t.text);
+        let Some(face) = piece.placed.iter().find(|f| f.face == t.face) else {
+            errors.push(format!("{name} names face {}, not of the piece", t.face));
+            continue;
+        };
+        let pts: Vec<DVec2> = face.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+        let direction = DVec2::new(t.direction[0].0, t.direction[1].0);
+        let centre = DVec2::new(t.position[0].0, t.position[1].0);
+        let (height, width) = (t.height.0, t.width.0);
+        let finite = centre.is_finite() && height.is_finite() && width.is_finite();
+        if !finite || (direction.length() - 1.0).abs() > 1e-4 || height <= 0.0 || width < 0.0 {
+            errors.push(format!("{name} has a bad box"));
+            continue;
+        }
+        let along = direction * (width / 2.0);
+        let up = DVec2::new(direction.y, -direction.x) * (height / 2.0);
+        let corners =
+            [centre - along - up, centre + along - up, centre + along + up, centre - along + up];
+        let sign = if signed_area(&pts) < 0.0 { -1.0 } else { 1.0 };
+        let n = pts.len();
+        let outside = corners.iter().any(|&c| {
+            (0..n).any(|i| {
+                let (a, b) = (pts[i], pts[(i + 1) % n]);
+                let length = a.distance(b);
+                length > 0.0 && sign * (b - a).perp_dot(c - a) / length < -TOL_ABS
+            })
+        });
+        if outside {
+            errors.push(format!("{name} leaves face {}", t.face));
+        }
+    }
 }
 
 fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {

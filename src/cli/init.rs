@@ -199,6 +199,11 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "sheet = \"A3\"", "required: A4, A3, A2, A1, letter, tabloid, or [width, height]");
     line(&mut t, "margin = 5.0", "mm kept free along every sheet edge");
     line(&mut t, "spacing = 2.0", "smallest gap in mm between two pieces");
+    line(
+        &mut t,
+        "# side_up = \"gluing\"",
+        "side facing the cutter: \"gluing\", \"exposed\", \"same\"",
+    );
 
     t.push_str("\n[cutter]\n");
     line(&mut t, "profile = \"laser\"", "\"laser\" or \"drag-knife\"");
@@ -206,6 +211,8 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     t.push_str("\n[tags]\n");
     line(&mut t, "style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\"");
     line(&mut t, "size = 4.0", "mm, the tallest letters");
+    line(&mut t, "# marks = true", "mating marks: beside each edge, the id of the strip across");
+    line(&mut t, "# mark_size = 2.0", "mm, the tallest letters of mating marks");
 
     t.push_str("\n[strips]\n");
     line(&mut t, "algorithm = \"auto\"", "\"auto\", \"regular\" (grids), \"cover\" or \"paper\"");

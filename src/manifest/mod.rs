@@ -11,6 +11,7 @@ pub use resolve::{load_manifest, resolve};
 
 pub use crate::stage::assembly::Order as AssemblyOrder;
 pub use crate::stage::nest::{Packer as NestPacker, Strategy as NestStrategy};
+pub use crate::stage::sides::SideUp;
 pub use crate::stage::strips::{Algorithm as StripAlgorithm, Direction, Shape as StripShape};
 
 /// The manifest's file name, looked for when a command is given a folder or nothing.
@@ -54,6 +55,8 @@ pub struct Paper {
     pub margin: f64,
     /// Minimum distance between pieces.
     pub spacing: f64,
+    /// Which side of each layer faces up on the cutter.
+    pub side_up: SideUp,
 }
 
 /// A sheet's size.
@@ -98,6 +101,10 @@ pub struct Tags {
     pub style: TagStyle,
     /// Largest letter height in mm (smaller where the face is small).
     pub size: f64,
+    /// Whether mating marks are drawn where two strips of a layer meet.
+    pub marks: bool,
+    /// Largest letter height of mating marks, mm.
+    pub mark_size: f64,
 }
 
 /// `[tags] style`.

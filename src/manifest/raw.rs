@@ -81,6 +81,15 @@ pub struct Paper {
     /// width. Default: 2.
     #[schemars(extend("default" = 2.0, "minimum" = 0))]
     pub spacing: Option<Located<f64>>,
+    /// Which side of the paper faces up on the cutter, for both layers. Every strip has a
+    /// gluing side (glued to the other layer) and an exposed side (seen on the finished model).
+    /// `"gluing"`: the gluing sides face up, so tags and marks are drawn there and hidden in the
+    /// model (a laser's char then lands on the exposed sides). `"exposed"`: the exposed sides
+    /// face up (cleaner on a laser, but engraved tags would show; use `[tags] style = "none"`).
+    /// `"same"`: both layers the same way up, the model's outer side up (the paper's Figure 8).
+    /// Default: `"gluing"`.
+    #[schemars(extend("enum" = ["gluing", "exposed", "same"], "default" = "gluing"))]
+    pub side_up: Option<Located<String>>,
 }
 
 /// `[cutter]`: which machine the cut files are for.
@@ -107,6 +116,15 @@ pub struct Tags {
     /// Default: 4.
     #[schemars(extend("default" = 4.0, "exclusiveMinimum" = 0))]
     pub size: Option<Located<f64>>,
+    /// Mating marks: where two strips of a layer meet along a cut edge, each is marked beside
+    /// that edge with the id of the strip that goes on the other side. A mark with no room in
+    /// its face is left off. Default: `true`.
+    #[schemars(extend("default" = true))]
+    pub marks: Option<Located<bool>>,
+    /// Largest letter height of mating marks in mm, more than 0; marks beside short edges are
+    /// made smaller. Default: 2.
+    #[schemars(extend("default" = 2.0, "exclusiveMinimum" = 0))]
+    pub mark_size: Option<Located<f64>>,
 }
 
 /// `[strips]`: how the faces are grouped into strips, for every model (a `[[model]]` may

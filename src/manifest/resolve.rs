@@ -20,8 +20,8 @@ use toml::de::{DeTable, DeValue};
 use super::raw::{self, Located};
 use super::{
     AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
-    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke,
-    TagStyle, Tags,
+    NestStrategy, Paper, Project, SheetSize, SideUp, StripAlgorithm, StripChoice, StripShape,
+    Stroke, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -50,6 +50,8 @@ pub const DEFAULT_MARGIN: f64 = 5.0;
 pub const DEFAULT_SPACING: f64 = 2.0;
 /// Default `[tags] size`, mm.
 pub const DEFAULT_TAG_SIZE: f64 = 4.0;
+/// Default `[tags] mark_size`, mm.
+pub const DEFAULT_MARK_SIZE: f64 = 2.0;
 /// Default `[project] out`, relative to the manifest's directory.
 pub const DEFAULT_OUT: &str = "out";
 
@@ -486,7 +488,18 @@ impl Report<'_> {
             );
             return None;
         }
-        Some(Paper { thickness: thickness?, compensation: compensation?, sheet, margin, spacing })
+        let side_up = match &raw.side_up {
+            Some(name) => self.choice(name, "side_up", &SideUp::ALL, SideUp::name)?,
+            None => SideUp::Gluing,
+        };
+        Some(Paper {
+            thickness: thickness?,
+            compensation: compensation?,
+            sheet,
+            margin,
+            spacing,
+            side_up,
+        })
     }
 
     /// `[paper] sheet`.
@@ -566,7 +579,10 @@ impl Report<'_> {
         };
         let size = raw.and_then(|t| t.size.as_ref());
         let size = self.number_or(size, DEFAULT_TAG_SIZE, "tag size", Bound::Positive);
-        Some(Tags { style: style?, size: size? })
+        let marks = raw.and_then(|t| t.marks.as_ref()).is_none_or(|m| *m.get());
+        let mark_size = raw.and_then(|t| t.mark_size.as_ref());
+        let mark_size = self.number_or(mark_size, DEFAULT_MARK_SIZE, "mark size", Bound::Positive);
+        Some(Tags { style: style?, size: size?, marks, mark_size: mark_size? })
     }
 
     /// `[nesting]`.
@@ -785,6 +801,7 @@ fn number_help(what: &str) -> Option<String> {
             "margin" => "the free band in mm along each sheet edge",
             "spacing" => "the gap in mm between pieces",
             "tag size" => "the tags' largest letter height in mm",
+            "mark size" => "the mating marks' largest letter height in mm",
             "rotations" => "how many ways a strip may be turned: 4 for quarter turns, 1 for none",
             "effort" => "how many whole nests the nester tries, keeping the best; 4 is the default",
             "scale" => "millimetres per mesh unit: 1 for a mesh in mm, 10 for cm, 1000 for m",
@@ -966,11 +983,15 @@ mesh = "m.obj"
                 sheet: SheetSize { width: 420.0, height: 297.0, name: Some("A3".into()) },
                 margin: 5.0,
                 spacing: 2.0,
+                side_up: SideUp::Gluing,
             }
         );
         assert_eq!(project.cutter, cutter_profile("laser").expect("laser"));
         assert_eq!(project.cutter.cut.color, "#ff0000");
-        assert_eq!(project.tags, Tags { style: TagStyle::Engrave, size: 4.0 });
+        assert_eq!(
+            project.tags,
+            Tags { style: TagStyle::Engrave, size: 4.0, marks: true, mark_size: 2.0 }
+        );
         assert_eq!(
             project.models,
             vec![ModelSpec {
@@ -1093,7 +1114,16 @@ mesh = "m.obj"
         assert_eq!(project.paper.margin, DEFAULT_MARGIN);
         assert_eq!(project.paper.spacing, DEFAULT_SPACING);
         assert_eq!(project.cutter.name, "laser");
-        assert_eq!(project.tags, Tags { style: TagStyle::Engrave, size: DEFAULT_TAG_SIZE });
+        assert_eq!(
+            project.tags,
+            Tags {
+                style: TagStyle::Engrave,
+                size: DEFAULT_TAG_SIZE,
+                marks: true,
+                mark_size: DEFAULT_MARK_SIZE
+            }
+        );
+        assert_eq!(project.paper.side_up, SideUp::Gluing);
         let model = &project.models[0];
         assert_eq!((model.name.as_str(), model.format, model.scale), ("m", MeshFormat::Obj, 1.0));
         assert_eq!(model.seed_face, None);
@@ -1114,6 +1144,24 @@ mesh = "m.obj"
         assert_eq!(project.cutter.fold_dash, Some([3.0, 1.5]));
         assert_eq!(project.cutter.engrave.color, "#00a000");
         assert_eq!(project.tags.style, TagStyle::None);
+    }
+
+    #[test]
+    fn side_up_and_marks() {
+        let text = MINIMAL.replace("thickness = 0.3", "thickness = 0.3\nside_up = \"exposed\"");
+        let text = format!("{text}[tags]\nmarks = false\nmark_size = 1.5\n");
+        let project = ok(&text);
+        assert_eq!(project.paper.side_up, SideUp::Exposed);
+        assert!(!project.tags.marks);
+        assert_eq!(project.tags.mark_size, 1.5);
+        let text = MINIMAL.replace("thickness = 0.3", "thickness = 0.3\nside_up = \"glueing\"");
+        let text = format!("{text}[tags]\nmark_size = 0\n");
+        let problems = errors(&text);
+        assert_eq!(problems.len(), 2, "{problems:#?}");
+        assert!(problems[0].message.contains("unknown side_up `glueing`"), "{problems:#?}");
+        assert!(help(&problems[0]).contains("did you mean `gluing`?"), "{problems:#?}");
+        assert_eq!(line(&problems[0]), 5);
+        assert!(problems[1].message.contains("mark size must be more than 0"), "{problems:#?}");
     }
 
     #[test]

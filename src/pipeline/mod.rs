@@ -24,7 +24,7 @@ use crate::stage::nest::{self, NestItem, NestOptions, Nesting};
 use crate::stage::offset::{self, OffsetMeshes, OffsetOptions};
 use crate::stage::strips::{self, StripOptions, StripSets};
 use crate::stage::unfold::{self, Nets};
-use crate::stage::{Layer, render};
+use crate::stage::{self, Layer, render};
 pub use files::Files;
 
 /// One model carried through the per-model stages.
@@ -317,12 +317,22 @@ fn model_stages_with(
     let (offsets, offsets_hash) =
         runner.pure("offset", offset_key, || offset::offset(&mesh, &offset_options));
     warnings.extend(offsets.warnings.iter().map(|d| d.clone().in_file(&spec.mesh_display)));
+    let paper = &project.paper;
     let unfold_key = StageKey::new("unfold", unfold::VERSION)
         .input("mesh", mesh_hash)
         .input("strips", strips_hash)
-        .input("offsets", offsets_hash);
-    let (unfolded, unfold_hash) =
-        runner.pure("unfold", unfold_key, || unfold::unfold(&mesh, &dual, &strips, &offsets));
+        .input("offsets", offsets_hash)
+        .option(
+            "[paper] thickness and compensation (guidance)",
+            &(paper.thickness, paper.compensation),
+        )
+        .option("guidance", &stage::guidance::VERSION);
+    let (unfolded, unfold_hash) = runner.pure("unfold", unfold_key, || {
+        let mut unfolded = unfold::unfold(&mesh, &dual, &strips, &offsets);
+        let guidance = stage::guidance::mesh_warnings(&mesh, &dual, &unfolded.strips, paper);
+        unfolded.warnings.extend(guidance);
+        unfolded
+    });
     let unfold::Unfolded { strips, nets, warnings: cuts } = unfolded;
     // The final strips alone (the assembly plan reads them, not the nets).
     let final_strips = if runner.cache.is_enabled() {
@@ -450,6 +460,10 @@ pub fn finish_cached(
     cache: &Cache,
     progress: Progress<'_>,
 ) -> Result<Build, BuildError> {
+    let paper = &project.paper;
+    let mut warnings = warnings;
+    let guidance = stage::guidance::project_warnings(paper, &project.cutter, &project.tags);
+    warnings.splice(0..0, guidance.into_iter().map(|d| d.in_file(&project.manifest_path)));
     progress("nesting");
     let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
     let mut runner = Runner::new(cache, None);
@@ -463,12 +477,12 @@ pub fn finish_cached(
                     layer,
                     strip: k,
                     label: &model.labels[layer.index()][k],
+                    layer_labels: &model.labels[layer.index()],
                     net,
                 })
             })
         })
         .collect();
-    let paper = &project.paper;
     let nest_options = NestOptions {
         width: paper.sheet.width,
         height: paper.sheet.height,
@@ -491,9 +505,15 @@ pub fn finish_cached(
             .input(format!("strips of {}", m.name), m.hashes.strips)
             .option(format!("labels of {}", m.name), &m.labels);
     }
-    let nest_key = nest_key.option("[paper] sheet, margin and spacing, [nesting]", &nest_options);
-    let (nesting, nesting_hash) =
-        runner.stage("nest", nest_key, || nest::nest(&items, &nest_options))?;
+    let nest_key = nest_key
+        .option("[paper] sheet, margin and spacing, [nesting]", &nest_options)
+        .option("[paper] side_up", &paper.side_up.name());
+    let (nesting, nesting_hash) = runner.stage("nest", nest_key, || {
+        let mut nesting = nest::nest(&items, &nest_options)?;
+        // Turned over here, so layout.json, the sheets and the tags see the pieces as cut.
+        stage::sides::orient(&mut nesting, paper.side_up);
+        Ok::<_, Diagnostic>(nesting)
+    })?;
     stages.append(&mut runner.runs);
 
     // `layout.json`, checked as written (not the values before they were rounded and
@@ -507,10 +527,12 @@ pub fn finish_cached(
             .input(format!("offsets of {}", m.name), m.hashes.offsets)
             .input(format!("strips of {}", m.name), m.hashes.strips);
     }
-    let layout_key =
-        layout_key.input("nesting", nesting_hash).option("[paper] spacing", &paper.spacing);
+    let layout_key = layout_key
+        .input("nesting", nesting_hash)
+        .option("[paper] spacing", &paper.spacing)
+        .option("[tags]", &project.tags);
     let (layout_text, _) = runner.stage("layout", layout_key, || {
-        let text = output::to_json(&layout(&models, &nesting), false);
+        let text = output::to_json(&layout(&models, &nesting, &project.tags), false);
         let problems = match serde_json::from_str::<Layout>(&text) {
             Ok(written) => crate::verify::check_layout(&written, paper.spacing),
             Err(e) => vec![format!("layout.json does not read back: {e}")],
@@ -619,7 +641,7 @@ fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
 }
 
 /// `layout.json` from the build.
-fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
+fn layout(models: &[ModelBuild], nesting: &Nesting, tags: &crate::manifest::Tags) -> Layout {
     use output::{
         LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
     };
@@ -671,17 +693,30 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
                 pieces: sheet
                     .pieces
                     .iter()
-                    .map(|p| LayoutPiece {
-                        model: models[p.model].name.clone(),
-                        strip: sheet.layer.strip_id(p.strip),
-                        placed: p
-                            .faces
-                            .iter()
-                            .map(|f| LayoutFace {
-                                face: f.face.0,
-                                points: f.points.iter().map(|q| [Mm(q.x), Mm(q.y)]).collect(),
-                            })
-                            .collect(),
+                    .map(|p| {
+                        let letters = render::lettering(p, tags);
+                        let text = |t: &render::Text| output::LayoutText {
+                            face: p.faces[t.face].face.0,
+                            text: t.text.clone(),
+                            position: [Mm(t.position.x), Mm(t.position.y)],
+                            direction: [Mm(t.direction.x), Mm(t.direction.y)],
+                            height: Mm(t.height),
+                            width: Mm(t.width),
+                        };
+                        LayoutPiece {
+                            model: models[p.model].name.clone(),
+                            strip: sheet.layer.strip_id(p.strip),
+                            placed: p
+                                .faces
+                                .iter()
+                                .map(|f| LayoutFace {
+                                    face: f.face.0,
+                                    points: f.points.iter().map(|q| [Mm(q.x), Mm(q.y)]).collect(),
+                                })
+                                .collect(),
+                            tag: letters.tag.as_ref().map(text),
+                            marks: letters.marks.iter().map(text).collect(),
+                        }
                     })
                     .collect(),
             })
@@ -753,6 +788,12 @@ fn report(
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
             nesting: output::NestingReport::new(nesting),
+            marks: pieces().fold(output::MarksReport::default(), |mut counts, piece| {
+                let letters = render::lettering(piece, &project.tags);
+                counts.placed += letters.marks.len();
+                counts.skipped += letters.skipped;
+                counts
+            }),
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings

@@ -4,10 +4,13 @@
 
 pub mod assembly;
 pub mod dual;
+pub mod guidance;
 pub mod load;
+pub mod marks;
 pub mod nest;
 pub mod offset;
 pub mod render;
+pub mod sides;
 pub mod strips;
 pub mod unfold;
 

@@ -37,6 +37,9 @@ pub struct Net {
     pub folds: Vec<[DVec2; 2]>,
     /// Where the tag goes.
     pub tag: TagAnchor,
+    /// Where mating marks go: edges other strips of the layer lie across.
+    #[serde(default)]
+    pub marks: Vec<crate::stage::marks::MarkSite>,
 }
 
 use crate::diagnostic::Diagnostic;
@@ -49,7 +52,7 @@ use crate::stage::offset::OffsetMeshes;
 use crate::stage::strips::{Strip, StripSets};
 
 /// Bump when nets change for the same inputs.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -125,6 +128,11 @@ pub fn unfold(
             strips[k] = parts.next().expect("a split keeps the root's part");
             strips.extend(parts);
         }
+    }
+    for layer in Layer::BOTH {
+        let (strips, nets) = (&final_strips[layer.index()], &mut layers[layer.index()]);
+        let sites = crate::stage::marks::sites(mesh, dual, strips, nets);
+        nets.iter_mut().zip(sites).for_each(|(net, sites)| net.marks = sites);
     }
     let mut folded = vec![false; dual.connections.len()];
     for strip in final_strips.iter().flatten() {
@@ -277,7 +285,7 @@ fn unfold_strip(
         }
     }
     let tag = tag_anchor(&faces);
-    (Net { faces, cuts, folds, tag }, parents)
+    (Net { faces, cuts, folds, tag, marks: Vec::new() }, parents)
 }
 
 /// The tag goes in the face with the largest inscribed circle, along its longest edge.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use twofold::manifest::{
     AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Paper, Project, SheetSize,
-    StripChoice, Stroke, TagStyle, Tags,
+    SideUp, StripChoice, Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -21,6 +21,7 @@ pub fn project(width: f64, height: f64) -> Project {
             sheet: SheetSize { width, height, name: None },
             margin: 5.0,
             spacing: 2.0,
+            side_up: SideUp::Gluing,
         },
         cutter: CutterProfile {
             name: "laser".into(),
@@ -29,7 +30,7 @@ pub fn project(width: f64, height: f64) -> Project {
             engrave: Stroke { color: "#000000".into(), width: 0.1 },
             fold_dash: None,
         },
-        tags: Tags { style: TagStyle::Engrave, size: 4.0 },
+        tags: Tags { style: TagStyle::Engrave, size: 4.0, marks: true, mark_size: 2.0 },
         nesting: NestStrategy::default(),
         assembly: AssemblyOrder::Zigzag,
         models: Vec::new(),

@@ -8,6 +8,8 @@
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
 //!   sheets, every algorithm and shape.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
+//!   `verify`, the assembly sheet's ids.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
@@ -20,6 +22,7 @@ mod cli;
 mod common;
 mod examples;
 mod incremental;
+mod lettering;
 mod shapes_build;
 mod strip_ids;
 mod strip_properties;

@@ -32,6 +32,9 @@ pub struct Piece {
     pub folds: Vec<[DVec2; 2]>,
     /// Tag placement (direction in sheet coordinates).
     pub tag: TagAnchor,
+    /// Mating marks, each on an edge of one of `faces`.
+    #[serde(default)]
+    pub marks: Vec<crate::stage::marks::PieceMark>,
 }
 
 /// One sheet of paper.
@@ -94,7 +97,7 @@ pub struct Nesting {
 }
 
 /// Bump when placements change for the same inputs.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Which packer lays the strips out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -188,6 +191,8 @@ pub struct NestItem<'a> {
     pub strip: usize,
     /// The tag text.
     pub label: &'a str,
+    /// The tag texts of the model's strips of this layer, by index: what mating marks show.
+    pub layer_labels: &'a [String],
     /// The net.
     pub net: &'a Net,
 }
@@ -280,6 +285,7 @@ fn place(item: &NestItem<'_>, placement: &Placement) -> Piece {
         cuts: net.cuts.iter().map(segment).collect(),
         folds: net.folds.iter().map(segment).collect(),
         tag: TagAnchor { position: placement.apply(net.tag.position), direction, ..net.tag },
+        marks: crate::stage::marks::piece_marks(&net.marks, item.layer_labels),
     }
 }
 

@@ -20,6 +20,7 @@ fn net(faces: Vec<Vec<DVec2>>) -> Net {
         cuts: Vec::new(),
         folds: Vec::new(),
         tag: TagAnchor { position: centre, direction: DVec2::X, max_height: 1.0, max_width: 1.0 },
+        marks: Vec::new(),
     }
 }
 
@@ -74,6 +75,7 @@ fn items<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'a>> {
             layer: if k % 3 == 2 { Layer::B } else { Layer::A },
             strip: k,
             label: &labels[k],
+            layer_labels: labels,
             net,
         })
         .collect()

@@ -10,6 +10,7 @@
 //! order, fixed number formatting.
 
 mod assembly;
+mod lettering;
 mod pdf;
 mod svg;
 mod text;
@@ -21,8 +22,10 @@ use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
+pub use lettering::{EDGE_CLEARANCE, Lettering, TEXT_CLEARANCE, Text, lettering};
+
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// One drawing in both formats, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -198,10 +201,13 @@ fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
         if !fold_lines.is_empty() {
             folds.push(Node::Path(Path { pen: fold_pen.clone(), lines: fold_lines }));
         }
-        if tags.style == TagStyle::Engrave
-            && let Some(lines) = tag_lines(&piece.label, &piece.tag, tags.size)
-        {
-            engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
+        if tags.style == TagStyle::Engrave {
+            let mut lines = tag_lines(&piece.label, &piece.tag, tags.size).unwrap_or_default();
+            let marks = lettering(piece, tags).marks;
+            lines.extend(marks.iter().flat_map(Text::strokes).map(Polyline::open));
+            if !lines.is_empty() {
+                engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
+            }
         }
     }
 
@@ -358,7 +364,7 @@ mod tests {
     }
 
     fn engrave(size: f64) -> Tags {
-        Tags { style: TagStyle::Engrave, size }
+        Tags { style: TagStyle::Engrave, size, marks: true, mark_size: 2.0 }
     }
 
     fn face(id: u32, points: &[DVec2]) -> NetFace {
@@ -382,6 +388,7 @@ mod tests {
                 max_height: 8.0,
                 max_width: 12.0,
             },
+            marks: vec![],
         };
         let (e, f, g) = (v(100.0, 20.0), v(160.0, 20.0), v(130.0, 70.0));
         let single = Piece {
@@ -397,6 +404,7 @@ mod tests {
                 max_height: 6.0,
                 max_width: 10.0,
             },
+            marks: vec![],
         };
         Sheet {
             number: 1,
@@ -558,7 +566,7 @@ mod tests {
 
     #[test]
     fn no_tags_without_engraving() {
-        let tags = Tags { style: TagStyle::None, size: 5.0 };
+        let tags = Tags { style: TagStyle::None, ..engrave(5.0) };
         let svg = sheet_svg(&sheet(), &laser(), &tags);
         let document = roxmltree::Document::parse(&svg).unwrap();
         assert!(layer_paths(&document, "engrave").is_empty());
