@@ -13,6 +13,7 @@
 
 mod assembly;
 mod dxf;
+mod lettering;
 mod pdf;
 mod svg;
 mod text;
@@ -24,8 +25,10 @@ use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
+pub use lettering::{EDGE_CLEARANCE, Lettering, TEXT_CLEARANCE, Text, lettering};
+
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// One drawing in every format asked for, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -213,10 +216,13 @@ fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
         if !fold_lines.is_empty() {
             folds.push(Node::Path(Path { pen: fold_pen.clone(), lines: fold_lines }));
         }
-        if tags.style == TagStyle::Engrave
-            && let Some(lines) = tag_lines(&piece.label, &piece.tag, tags.size)
-        {
-            engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
+        if tags.style == TagStyle::Engrave {
+            let mut lines = tag_lines(&piece.label, &piece.tag, tags.size).unwrap_or_default();
+            let marks = lettering(piece, tags).marks;
+            lines.extend(marks.iter().flat_map(Text::strokes).map(Polyline::open));
+            if !lines.is_empty() {
+                engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
+            }
         }
     }
 
@@ -373,7 +379,7 @@ mod tests {
     }
 
     fn engrave(size: f64) -> Tags {
-        Tags { style: TagStyle::Engrave, size }
+        Tags { style: TagStyle::Engrave, size, marks: true, mark_size: 2.0 }
     }
 
     fn face(id: u32, points: &[DVec2]) -> NetFace {
@@ -397,6 +403,7 @@ mod tests {
                 max_height: 8.0,
                 max_width: 12.0,
             },
+            marks: vec![],
         };
         let (e, f, g) = (v(100.0, 20.0), v(160.0, 20.0), v(130.0, 70.0));
         let single = Piece {
@@ -412,6 +419,7 @@ mod tests {
                 max_height: 6.0,
                 max_width: 10.0,
             },
+            marks: vec![],
         };
         Sheet {
             number: 1,
@@ -573,7 +581,7 @@ mod tests {
 
     #[test]
     fn no_tags_without_engraving() {
-        let tags = Tags { style: TagStyle::None, size: 5.0 };
+        let tags = Tags { style: TagStyle::None, ..engrave(5.0) };
         let svg = sheet_svg(&sheet(), &laser(), &tags);
         let document = roxmltree::Document::parse(&svg).unwrap();
         assert!(layer_paths(&document, "engrave").is_empty());
