@@ -25,7 +25,7 @@ pub fn round6(x: f64) -> f64 {
 }
 
 /// Bump when `layout.json` changes for the same inputs (it keys the cached layout).
-pub const LAYOUT_VERSION: u32 = 1;
+pub const LAYOUT_VERSION: u32 = 2;
 
 /// `layout.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -107,8 +107,26 @@ pub struct LayoutSheet {
     pub svg: String,
     /// PDF file, relative to the output directory.
     pub pdf: String,
+    /// The card the sheet is cut from (`[paper.a]` or `[paper.b]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<LayoutMaterial>,
     /// Pieces.
     pub pieces: Vec<LayoutPiece>,
+}
+
+/// The card of a sheet.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayoutMaterial {
+    /// What it is, in words.
+    pub name: String,
+    /// What it looks like, `#rrggbb`.
+    pub color: String,
+}
+
+impl From<&crate::manifest::Material> for LayoutMaterial {
+    fn from(m: &crate::manifest::Material) -> Self {
+        LayoutMaterial { name: m.name.clone(), color: m.color.clone() }
+    }
 }
 
 /// A placed strip.
@@ -129,6 +147,10 @@ pub struct LayoutFace {
     pub face: u32,
     /// Points.
     pub points: Vec<[Mm; 2]>,
+    /// Holes cut out of the face (`[openings]`), each a polygon in the same coordinates;
+    /// absent when it has none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub openings: Vec<Vec<[Mm; 2]>>,
 }
 
 /// `report.json`.
@@ -347,6 +369,7 @@ impl NestingReport {
                     id: sheet.id(),
                     layer: sheet.layer.letter().into(),
                     pieces: sheet.pieces.len(),
+                    material: None,
                     utilisation: ratio(area, sheet.width * sheet.height),
                     density: ratio(area, used),
                 })
@@ -364,6 +387,9 @@ pub struct SheetReport {
     pub layer: String,
     /// Pieces on it.
     pub pieces: usize,
+    /// The card it is cut from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<LayoutMaterial>,
     /// Its pieces' face area over the sheet's area.
     pub utilisation: Mm,
     /// Its pieces' face area over the area of their bounding box: how tightly they are nested,

@@ -7,6 +7,10 @@
 //! face isometric to its offset face, one handedness per piece, folds coinciding in 2D; faces
 //! inside the margins, not overlapping (exact predicates), pieces at least `spacing` apart; every
 //! strip placed once on a sheet of its layer. Every build runs it before writing anything.
+//!
+//! Beyond `verify_layout.py` (which ignores them), face openings: every opening of a placed face
+//! lies strictly inside that face, at least [`OPENING_CLEARANCE`] from each of its edges (faces
+//! are convex, so that is polygon containment with a clearance), in both layers.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -22,7 +26,10 @@ type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
 type SheetFace = (usize, Vec<u32>, Vec<DVec2>);
 
 /// Bump when the checks change: a layout passed by an earlier version is checked again.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
+
+/// How far every opening must keep inside its face's edges, mm.
+pub const OPENING_CLEARANCE: f64 = 0.05;
 
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
@@ -199,6 +206,21 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                         "sheet {}: {}/{} face {} leaves the printable area",
                         sheet.id, piece.model, piece.strip, pf.face
                     ));
+                }
+                for opening in &pf.openings {
+                    let hole: Vec<DVec2> =
+                        opening.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+                    let clearance = crate::stage::openings::clearance(&pts, &hole);
+                    if hole.len() < 3
+                        || hole.iter().any(|p| !p.is_finite())
+                        || !(clearance >= OPENING_CLEARANCE)
+                    {
+                        errors.push(format!(
+                            "{}/{}: an opening of face {} is not inside the face ({clearance:.4} \
+                             mm from its edges, at least {OPENING_CLEARANCE} mm needed)",
+                            piece.model, piece.strip, pf.face
+                        ));
+                    }
                 }
                 for (i, &v) in fv.iter().enumerate() {
                     at.insert((pf.face, v), pts[i]);

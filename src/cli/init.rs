@@ -199,6 +199,24 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "sheet = \"A3\"", "required: A4, A3, A2, A1, letter, tabloid, or [width, height]");
     line(&mut t, "margin = 5.0", "mm kept free along every sheet edge");
     line(&mut t, "spacing = 2.0", "smallest gap in mm between two pieces");
+    t.push_str("\n[paper.a]\n");
+    line(
+        &mut t,
+        "name = \"white card\"",
+        "the card layer A is cut from, e.g. \"white 300 g card\"",
+    );
+    line(
+        &mut t,
+        "color = \"#ffffff\"",
+        "what it looks like, \"#rrggbb\" (the assembly sheet shows it)",
+    );
+    t.push_str("\n[paper.b]\n");
+    line(
+        &mut t,
+        "name = \"white card\"",
+        "the card layer B is cut from, e.g. \"black 300 g card\"",
+    );
+    line(&mut t, "color = \"#ffffff\"", "what it looks like, \"#rrggbb\"");
 
     t.push_str("\n[cutter]\n");
     line(&mut t, "profile = \"laser\"", "\"laser\" or \"drag-knife\"");
@@ -206,6 +224,22 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     t.push_str("\n[tags]\n");
     line(&mut t, "style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\"");
     line(&mut t, "size = 4.0", "mm, the tallest letters");
+
+    t.push_str("\n[bridges]\n");
+    line(
+        &mut t,
+        "width = 0.0",
+        "mm of each uncut gap holding a strip in the sheet; 0 = none, 1 is typical",
+    );
+    line(&mut t, "spacing = 60.0", "mm between gaps along an outline (at least one per strip)");
+
+    t.push_str("\n# [openings]\n");
+    line(&mut t, "# inset = 4.0", "windows in large faces: mm of paper frame left around each");
+    line(
+        &mut t,
+        "# min_size = 10.0",
+        "mm, the narrowest window worth cutting; smaller faces get none",
+    );
 
     t.push_str("\n[strips]\n");
     line(&mut t, "algorithm = \"auto\"", "\"auto\", \"regular\" (grids), \"cover\" or \"paper\"");
@@ -291,12 +325,15 @@ mod tests {
             .lines()
             .map(|l| match l.strip_prefix("# ") {
                 Some(rest) if rest.split_whitespace().nth(1) == Some("=") => format!("{rest}\n"),
+                Some(rest) if rest.starts_with('[') => format!("{rest}\n"),
                 _ => format!("{l}\n"),
             })
             .collect();
         assert!(text.contains("\ncompensation = 0.38") && text.contains("\nseed_face = 0"));
         let project = load(&text);
         assert_eq!(project.paper.compensation, 0.38);
+        let openings = project.openings.expect("[openings] uncommented");
+        assert_eq!((openings.inset, openings.min_size), (4.0, 10.0));
     }
 
     #[test]

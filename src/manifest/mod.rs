@@ -11,6 +11,8 @@ pub use resolve::{load_manifest, resolve};
 
 pub use crate::stage::assembly::Order as AssemblyOrder;
 pub use crate::stage::nest::{Packer as NestPacker, Strategy as NestStrategy};
+pub use crate::stage::openings::OpeningOptions as Openings;
+pub use crate::stage::render::Bridges;
 pub use crate::stage::strips::{Algorithm as StripAlgorithm, Direction, Shape as StripShape};
 
 /// The manifest's file name, looked for when a command is given a folder or nothing.
@@ -32,6 +34,12 @@ pub struct Project {
     pub cutter: CutterProfile,
     /// `[tags]`.
     pub tags: Tags,
+    /// `[bridges]` ([`Bridges::NONE`] when absent).
+    pub bridges: Bridges,
+    /// `[openings]` (`None` when absent: no openings).
+    pub openings: Option<Openings>,
+    /// `[paper.a]` and `[paper.b]`: the card of layer A and of layer B.
+    pub materials: [Material; 2],
     /// `[nesting]`.
     pub nesting: NestStrategy,
     /// `[assembly] order`.
@@ -54,6 +62,22 @@ pub struct Paper {
     pub margin: f64,
     /// Minimum distance between pieces.
     pub spacing: f64,
+}
+
+/// The card one layer is cut from (`[paper.a]`, `[paper.b]`).
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Material {
+    /// What it is, in words (`"black 300 g card"`).
+    pub name: String,
+    /// What it looks like, `#rrggbb` in lower case.
+    pub color: String,
+}
+
+impl Material {
+    /// The default card of either layer: white card.
+    pub fn default_card() -> Material {
+        Material { name: "white card".to_owned(), color: "#ffffff".to_owned() }
+    }
 }
 
 /// A sheet's size.

@@ -16,8 +16,10 @@ use serde::de::{self, Deserialize, Deserializer, SeqAccess, Visitor};
 use serde_json::Value;
 
 /// The top-level keys of a manifest, in schema order (resolution checks them one by one).
-pub const TOP_LEVEL_KEYS: [&str; 8] =
-    ["project", "paper", "cutter", "tags", "strips", "nesting", "assembly", "model"];
+pub const TOP_LEVEL_KEYS: [&str; 10] = [
+    "project", "paper", "cutter", "tags", "bridges", "openings", "strips", "nesting", "assembly",
+    "model",
+];
 
 /// A `twofold.toml` manifest: one paper model project.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
@@ -32,6 +34,11 @@ pub struct Manifest {
     pub cutter: Option<Cutter>,
     /// Identification tags on the strips. Optional; defaults to engraved tags of 4 mm.
     pub tags: Option<Tags>,
+    /// Small uncut gaps along each strip's outline that hold it in the sheet while it is cut.
+    /// Optional; default: none.
+    pub bridges: Option<Bridges>,
+    /// Windows cut out of every large face, the same in both layers. Optional; default: none.
+    pub openings: Option<Openings>,
     /// How faces are grouped into strips. Optional; defaults to `algorithm = "auto"`.
     pub strips: Option<Strips>,
     /// How the strips are laid out on the sheets. Optional; defaults to the true-shape nester.
@@ -81,6 +88,54 @@ pub struct Paper {
     /// width. Default: 2.
     #[schemars(extend("default" = 2.0, "minimum" = 0))]
     pub spacing: Option<Located<f64>>,
+    /// `[paper.a]`: the card layer A is cut from (named on its sheets and the assembly
+    /// sheet). Default: white card.
+    pub a: Option<Material>,
+    /// `[paper.b]`: the card layer B is cut from. Default: white card.
+    pub b: Option<Material>,
+}
+
+/// `[paper.a]` / `[paper.b]`: the card one layer is cut from.
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// What the card is, in words (`"black 300 g card"`), shown on the layer's sheets and on
+    /// the assembly sheet; not empty. Default: `"white card"`.
+    #[schemars(extend("minLength" = 1, "default" = "white card"))]
+    pub name: Option<Located<String>>,
+    /// What the card looks like, as `"#rrggbb"` (the assembly sheet draws the layer in it).
+    /// Default: `"#ffffff"`.
+    #[schemars(extend("pattern" = "^#[0-9a-fA-F]{6}$", "default" = "#ffffff"))]
+    pub color: Option<Located<String>>,
+}
+
+/// `[bridges]`: small uncut gaps along the strip outlines, so the strips stay in the sheet
+/// while it is cut and sprayed (cut them free with a knife afterwards).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Bridges {
+    /// Length in mm of each uncut gap, at least 0 and at most 10; 0 makes none. Default: 1.
+    #[schemars(extend("default" = 1.0, "minimum" = 0, "maximum" = 10))]
+    pub width: Option<Located<f64>>,
+    /// About how far apart in mm the gaps are along an outline, more than 0; every strip gets
+    /// at least one. Default: 60.
+    #[schemars(extend("default" = 60.0, "exclusiveMinimum" = 0))]
+    pub spacing: Option<Located<f64>>,
+}
+
+/// `[openings]`: a window cut out of each face that is large enough, its edges `inset` mm
+/// inside the face's edges, at the same place in both layers (the paper's Figure 17).
+#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Openings {
+    /// How far in mm each edge of the window lies inside the face's edge: the width of the
+    /// paper frame left around it, at least 0.5. Default: 4.
+    #[schemars(extend("default" = 4.0, "minimum" = 0.5))]
+    pub inset: Option<Located<f64>>,
+    /// The smallest window made, in mm: a face gets one only when its window is at least this
+    /// wide in every direction (its narrowest width). More than 0. Default: 10.
+    #[schemars(extend("default" = 10.0, "exclusiveMinimum" = 0))]
+    pub min_size: Option<Located<f64>>,
 }
 
 /// `[cutter]`: which machine the cut files are for.

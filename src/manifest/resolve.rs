@@ -19,9 +19,9 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
-    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke,
-    TagStyle, Tags,
+    AssemblyOrder, Bridges, CutterProfile, Direction, FaceChoice, Material, MeshFormat, ModelSpec,
+    NestPacker, NestStrategy, Openings, Paper, Project, SheetSize, StripAlgorithm, StripChoice,
+    StripShape, Stroke, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -115,6 +115,9 @@ pub fn resolve(
     let paper = report.paper(&raw.paper);
     let cutter = report.cutter(raw.cutter.as_ref());
     let tags = report.tags(raw.tags.as_ref());
+    let bridges = report.bridges(raw.bridges.as_ref());
+    let openings = raw.openings.as_ref().map(|o| report.openings(o, &tags));
+    let materials = [raw.paper.a.as_ref(), raw.paper.b.as_ref()].map(|m| report.material(m));
     let strips = raw.strips.as_ref().map_or(Some(StripChoice::default()), |s| {
         report.strip_choice(StripChoice::default(), &s.algorithm, &s.shape, &s.direction)
     });
@@ -144,6 +147,9 @@ pub fn resolve(
             paper,
             cutter,
             tags,
+            bridges: bridges.unwrap_or(Bridges::NONE),
+            openings: openings.flatten(),
+            materials: materials.map(|m| m.unwrap_or_else(Material::default_card)),
             nesting,
             assembly,
             models,
@@ -292,6 +298,8 @@ impl Report<'_> {
                 "paper" => self.check_table::<raw::Paper>(value, "[paper]"),
                 "cutter" => self.check_table::<raw::Cutter>(value, "[cutter]"),
                 "tags" => self.check_table::<raw::Tags>(value, "[tags]"),
+                "bridges" => self.check_table::<raw::Bridges>(value, "[bridges]"),
+                "openings" => self.check_table::<raw::Openings>(value, "[openings]"),
                 "strips" => self.check_table::<raw::Strips>(value, "[strips]"),
                 "nesting" => self.check_table::<raw::Nesting>(value, "[nesting]"),
                 "assembly" => self.check_table::<raw::Assembly>(value, "[assembly]"),
@@ -569,6 +577,84 @@ impl Report<'_> {
         Some(Tags { style: style?, size: size? })
     }
 
+    /// `[bridges]`; `None` only after an error (reported).
+    fn bridges(&mut self, raw: Option<&raw::Bridges>) -> Option<Bridges> {
+        let Some(raw) = raw else { return Some(Bridges::NONE) };
+        let width = match &raw.width {
+            Some(value) => {
+                self.number(value, "bridge width", Bound::NonNegative, Some(Bridges::MAX_WIDTH))
+            }
+            None => Some(Bridges::DEFAULT_WIDTH),
+        };
+        let spacing = self.number_or(
+            raw.spacing.as_ref(),
+            Bridges::DEFAULT_SPACING,
+            "bridge spacing",
+            Bound::Positive,
+        );
+        Some(Bridges { width: width?, spacing: spacing? })
+    }
+
+    /// `[openings]`; `None` only after an error (reported). Faces carrying a tag get none when
+    /// tags are drawn.
+    fn openings(&mut self, raw: &raw::Openings, tags: &Option<Tags>) -> Option<Openings> {
+        let inset = match &raw.inset {
+            Some(value) => {
+                self.number(value, "opening inset", Bound::Positive, None).and_then(|inset| {
+                    if inset >= Openings::MIN_INSET {
+                        return Some(inset);
+                    }
+                    self.error(
+                        value.span(),
+                        format!(
+                            "opening inset must be at least {} mm (it is {inset} mm)",
+                            Openings::MIN_INSET
+                        ),
+                        number_help("opening inset"),
+                    );
+                    None
+                })
+            }
+            None => Some(Openings::DEFAULT_INSET),
+        };
+        let min_size = self.number_or(
+            raw.min_size.as_ref(),
+            Openings::DEFAULT_MIN_SIZE,
+            "opening min_size",
+            Bound::Positive,
+        );
+        let clear_of_tags = tags.as_ref().is_none_or(|t| t.style == TagStyle::Engrave);
+        Some(Openings { inset: inset?, min_size: min_size?, clear_of_tags })
+    }
+
+    /// `[paper.a]` or `[paper.b]`, defaults applied; `None` only after an error (reported).
+    fn material(&mut self, raw: Option<&raw::Material>) -> Option<Material> {
+        let default = Material::default_card();
+        let Some(raw) = raw else { return Some(default) };
+        let name = match &raw.name {
+            Some(name) => self.non_empty(name, "the card's `name`").map(|n| n.trim().to_owned()),
+            None => Some(default.name),
+        };
+        let color = match &raw.color {
+            Some(color) => {
+                let text = color.get().trim();
+                let hex = text.strip_prefix('#').unwrap_or("");
+                if hex.len() == 6 && hex.chars().all(|c| c.is_ascii_hexdigit()) {
+                    Some(text.to_ascii_lowercase())
+                } else {
+                    self.error(
+                        color.span(),
+                        format!("`{text}` is not a colour of the form \"#rrggbb\""),
+                        Some("write the colour as # and six hex digits: \"#ffffff\" is white, \"#000000\" black".into()),
+                    );
+                    None
+                }
+            }
+            None => Some(default.color),
+        };
+        Some(Material { name: name?, color: color? })
+    }
+
     /// `[nesting]`.
     fn nesting(&mut self, raw: Option<&raw::Nesting>) -> Option<NestStrategy> {
         let defaults = NestStrategy::default();
@@ -785,6 +871,10 @@ fn number_help(what: &str) -> Option<String> {
             "margin" => "the free band in mm along each sheet edge",
             "spacing" => "the gap in mm between pieces",
             "tag size" => "the tags' largest letter height in mm",
+            "bridge width" => "the length in mm of each uncut gap, 0 for none; 1 is typical",
+            "bridge spacing" => "about how far apart in mm the gaps are along an outline",
+            "opening inset" => "the width in mm of the paper frame left around each opening",
+            "opening min_size" => "the narrowest opening in mm worth cutting",
             "rotations" => "how many ways a strip may be turned: 4 for quarter turns, 1 for none",
             "effort" => "how many whole nests the nester tries, keeping the best; 4 is the default",
             "scale" => "millimetres per mesh unit: 1 for a mesh in mm, 10 for cm, 1000 for m",
@@ -1026,6 +1116,55 @@ mesh = "m.obj"
             },
             "the model's own keys win, the rest is inherited"
         );
+    }
+
+    #[test]
+    fn bridges_openings_and_cards_default_and_resolve() {
+        let project = ok(MINIMAL);
+        assert_eq!(project.bridges, Bridges::NONE);
+        assert_eq!(project.openings, None);
+        assert_eq!(project.materials, [Material::default_card(), Material::default_card()]);
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[paper.b]\nname = \"black 300 g card\"\ncolor = \"#1A1A1A\"\n[bridges]\n\
+             [openings]\nmin_size = 6\n[tags]\nstyle = \"none\"\n[[model]]",
+        );
+        let project = ok(&text);
+        assert_eq!(project.bridges, Bridges { width: 1.0, spacing: 60.0 });
+        assert_eq!(
+            project.openings,
+            Some(Openings { inset: 4.0, min_size: 6.0, clear_of_tags: false })
+        );
+        assert_eq!(project.materials[0], Material::default_card());
+        assert_eq!(
+            project.materials[1],
+            Material { name: "black 300 g card".into(), color: "#1a1a1a".into() }
+        );
+    }
+
+    #[test]
+    fn bridge_opening_and_card_mistakes_are_all_reported() {
+        // An unknown key inside `[paper.a]` is an error on its line.
+        let text = MINIMAL.replace("[[model]]", "[paper.a]\ncolour = \"#ffffff\"\n[[model]]");
+        let problems = check(&text).expect_err("unknown key");
+        assert_eq!(problems.len(), 1, "{problems:#?}");
+        assert!(problems[0].message.contains("unknown key `colour`"), "{problems:?}");
+        assert_eq!(line(&problems[0]), 7);
+        // Wrong values are all reported in one run.
+        let text = MINIMAL.replace(
+            "[[model]]",
+            "[paper.b]\ncolor = \"black\"\n[bridges]\nwidth = -1\n[openings]\ninset = 0.1\n\
+             [[model]]",
+        );
+        let problems = check(&text).expect_err("three mistakes");
+        let messages: Vec<&str> = problems.iter().map(|d| d.message.as_str()).collect();
+        assert_eq!(problems.len(), 3, "{messages:#?}");
+        assert!(messages[0].contains("`black` is not a colour"), "{messages:?}");
+        assert_eq!(line(&problems[0]), 7);
+        assert!(messages[1].contains("bridge width must be 0 or more"), "{messages:?}");
+        assert_eq!(line(&problems[1]), 9);
+        assert!(messages[2].contains("opening inset must be at least 0.5 mm"), "{messages:?}");
+        assert_eq!(line(&problems[2]), 11);
     }
 
     #[test]

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use crate::cache::{Cache, Key, KeyBuilder, StageKey};
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{ModelSpec, Project, StripAlgorithm, StripChoice};
+use crate::manifest::{Material, ModelSpec, Project, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -320,9 +320,15 @@ fn model_stages_with(
     let unfold_key = StageKey::new("unfold", unfold::VERSION)
         .input("mesh", mesh_hash)
         .input("strips", strips_hash)
-        .input("offsets", offsets_hash);
-    let (unfolded, unfold_hash) =
-        runner.pure("unfold", unfold_key, || unfold::unfold(&mesh, &dual, &strips, &offsets));
+        .input("offsets", offsets_hash)
+        .option("[openings]", &project.openings);
+    let (unfolded, unfold_hash) = runner.pure("unfold", unfold_key, || {
+        let mut unfolded = unfold::unfold(&mesh, &dual, &strips, &offsets);
+        if let Some(options) = &project.openings {
+            unfolded.nets = crate::stage::openings::cut_openings(&mesh, &unfolded.nets, options).0;
+        }
+        unfolded
+    });
     let unfold::Unfolded { strips, nets, warnings: cuts } = unfolded;
     // The final strips alone (the assembly plan reads them, not the nets).
     let final_strips = if runner.cache.is_enabled() {
@@ -509,8 +515,9 @@ pub fn finish_cached(
     }
     let layout_key =
         layout_key.input("nesting", nesting_hash).option("[paper] spacing", &paper.spacing);
+    let layout_key = layout_key.option("[paper.a] and [paper.b]", &project.materials);
     let (layout_text, _) = runner.stage("layout", layout_key, || {
-        let text = output::to_json(&layout(&models, &nesting), false);
+        let text = output::to_json(&layout(&models, &nesting, &project.materials), false);
         let problems = match serde_json::from_str::<Layout>(&text) {
             Ok(written) => crate::verify::check_layout(&written, paper.spacing),
             Err(e) => vec![format!("layout.json does not read back: {e}")],
@@ -536,7 +543,9 @@ pub fn finish_cached(
     let sheets_key = StageKey::new("sheets", render::VERSION)
         .input("nesting", nesting_hash)
         .option("[cutter]", &project.cutter)
-        .option("[tags]", &project.tags);
+        .option("[tags]", &project.tags)
+        .option("[bridges]", &project.bridges)
+        .option("[paper.a] and [paper.b]", &project.materials);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
     let render_sheets = || -> (Vec<([OutputFile; 2], bool)>, Vec<Key>) {
@@ -549,13 +558,25 @@ pub fn finish_cached(
                     Some(keys) => keys[k],
                     None if !cache.is_enabled() => Key::NONE,
                     None => KeyBuilder::new("sheet", render::VERSION)
-                        .serialized(&(sheet, &project.cutter, &project.tags))
+                        .serialized(&(
+                            sheet,
+                            &project.cutter,
+                            &project.tags,
+                            &project.bridges,
+                            &project.materials[sheet.layer.index()],
+                        ))
                         .finish(),
                 };
                 let (drawing, cached) = match cache.get::<render::Drawing>(key) {
                     Some(drawing) => (drawing, true),
                     None => {
-                        let drawing = render::sheet(sheet, &project.cutter, &project.tags);
+                        let drawing = render::sheet(
+                            sheet,
+                            &project.cutter,
+                            &project.tags,
+                            &project.bridges,
+                            &project.materials[sheet.layer.index()],
+                        );
                         cache.put(key, &drawing);
                         (drawing, false)
                     }
@@ -584,8 +605,11 @@ pub fn finish_cached(
             assembly::plan(&project.name, &inputs, project.assembly)
         });
         // Early cut-off: a plan that came out as before is not drawn again.
-        let drawing_key = StageKey::new("assembly sheet", render::VERSION).input("plan", plan_hash);
-        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || render::assembly(&plan));
+        let drawing_key = StageKey::new("assembly sheet", render::VERSION)
+            .input("plan", plan_hash)
+            .option("[paper.a] and [paper.b]", &project.materials);
+        let (drawing, _) = runner
+            .pure("assembly sheet", drawing_key, || render::assembly(&plan, &project.materials));
         (plan, drawing, runner.runs)
     };
     let (((sheets, keys), sheets_ms), (plan, assembly, mut assembly_runs)) =
@@ -619,10 +643,11 @@ fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
 }
 
 /// `layout.json` from the build.
-fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
+fn layout(models: &[ModelBuild], nesting: &Nesting, materials: &[Material; 2]) -> Layout {
     use output::{
         LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
     };
+    let mm2 = |q: &crate::geom::DVec2| [Mm(q.x), Mm(q.y)];
     let layer_of = |m: &ModelBuild, layer: Layer| LayoutLayer {
         vertices: m.offsets.layers[layer.index()].iter().map(|&p| mm3(p)).collect(),
         strips: m
@@ -668,6 +693,7 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
                 margin: Mm(sheet.margin),
                 svg: sheet.svg_path(),
                 pdf: sheet.pdf_path(),
+                material: Some((&materials[sheet.layer.index()]).into()),
                 pieces: sheet
                     .pieces
                     .iter()
@@ -679,7 +705,12 @@ fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {
                             .iter()
                             .map(|f| LayoutFace {
                                 face: f.face.0,
-                                points: f.points.iter().map(|q| [Mm(q.x), Mm(q.y)]).collect(),
+                                points: f.points.iter().map(mm2).collect(),
+                                openings: f
+                                    .opening
+                                    .iter()
+                                    .map(|o| o.iter().map(mm2).collect())
+                                    .collect(),
                             })
                             .collect(),
                     })
@@ -752,7 +783,13 @@ fn report(
             cut_length: Mm(cut_length),
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
-            nesting: output::NestingReport::new(nesting),
+            nesting: {
+                let mut figures = output::NestingReport::new(nesting);
+                for (sheet, report) in nesting.sheets.iter().zip(&mut figures.sheets) {
+                    report.material = Some((&project.materials[sheet.layer.index()]).into());
+                }
+                figures
+            },
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings

@@ -7,6 +7,7 @@ pub mod dual;
 pub mod load;
 pub mod nest;
 pub mod offset;
+pub mod openings;
 pub mod render;
 pub mod strips;
 pub mod unfold;

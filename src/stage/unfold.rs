@@ -11,6 +11,9 @@ pub struct NetFace {
     /// One point per face vertex, in the face's vertex order. In a net (y up) faces run
     /// counter-clockwise; on a sheet (y down) the same picture has them clockwise.
     pub points: Vec<DVec2>,
+    /// The face's opening (`[openings]`, see [`crate::stage::openings`]): a hole to cut, in the
+    /// same coordinates as `points`; `None` for most faces.
+    pub opening: Option<Vec<DVec2>>,
 }
 
 /// Where a strip's tag goes: inside one face, along a baseline.
@@ -49,7 +52,7 @@ use crate::stage::offset::OffsetMeshes;
 use crate::stage::strips::{Strip, StripSets};
 
 /// Bump when nets change for the same inputs.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -227,7 +230,8 @@ fn unfold_strip(
     fold_neighbours: &[Vec<ConnectionId>],
 ) -> (Net, Vec<Option<(usize, ConnectionId)>>) {
     let root = strip.faces[0];
-    let mut faces = vec![NetFace { face: root, points: flat::place_root(mesh, points, root) }];
+    let mut faces =
+        vec![NetFace { face: root, points: flat::place_root(mesh, points, root), opening: None }];
     let mut parents = vec![None];
     // Depth-first, children in connection order: a deterministic tree walk.
     let mut stack = vec![(0usize, None::<ConnectionId>)];
@@ -247,7 +251,7 @@ fn unfold_strip(
                 continue;
             };
             let placed = flat::place_across(mesh, points, g, (a, pa), (b, pb));
-            faces.push(NetFace { face: g, points: placed });
+            faces.push(NetFace { face: g, points: placed, opening: None });
             parents.push(Some((slot, c)));
             stack.push((faces.len() - 1, Some(c)));
         }

@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Paper, Project, SheetSize,
-    StripChoice, Stroke, TagStyle, Tags,
+    AssemblyOrder, Bridges, CutterProfile, Material, MeshFormat, ModelSpec, NestStrategy, Paper,
+    Project, SheetSize, StripChoice, Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -30,6 +30,9 @@ pub fn project(width: f64, height: f64) -> Project {
             fold_dash: None,
         },
         tags: Tags { style: TagStyle::Engrave, size: 4.0 },
+        bridges: Bridges::NONE,
+        openings: None,
+        materials: [Material::default_card(), Material::default_card()],
         nesting: NestStrategy::default(),
         assembly: AssemblyOrder::Zigzag,
         models: Vec::new(),

@@ -7,6 +7,8 @@
 //! - `assembly_order`: the assembly plan in zigzag and pairs order on procedural shapes.
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
 //!   sheets, every algorithm and shape.
+//! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
+//!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
@@ -20,6 +22,7 @@ mod cli;
 mod common;
 mod examples;
 mod incremental;
+mod openings;
 mod shapes_build;
 mod strip_ids;
 mod strip_properties;

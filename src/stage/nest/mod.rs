@@ -94,7 +94,7 @@ pub struct Nesting {
 }
 
 /// Bump when placements change for the same inputs.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Which packer lays the strips out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -275,6 +275,10 @@ fn place(item: &NestItem<'_>, placement: &Placement) -> Piece {
             .map(|f| NetFace {
                 face: f.face,
                 points: f.points.iter().map(|&p| placement.apply(p)).collect(),
+                opening: f
+                    .opening
+                    .as_ref()
+                    .map(|o| o.iter().map(|&p| placement.apply(p)).collect()),
             })
             .collect(),
         cuts: net.cuts.iter().map(segment).collect(),

@@ -15,7 +15,7 @@ fn net(faces: Vec<Vec<DVec2>>) -> Net {
         faces: faces
             .into_iter()
             .enumerate()
-            .map(|(k, points)| NetFace { face: FaceId(k as u32), points })
+            .map(|(k, points)| NetFace { face: FaceId(k as u32), points, opening: None })
             .collect(),
         cuts: Vec::new(),
         folds: Vec::new(),

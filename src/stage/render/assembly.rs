@@ -3,8 +3,9 @@
 //! order the pairs to make first, the numbered steps in columns and the drawings of layer A and
 //! layer B side by side, all text in the stroke font.
 
-use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, text};
+use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, parse_color, text};
 use crate::geom::DVec2;
+use crate::manifest::Material;
 use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Order, Piece, Step};
 
 /// Page width (A3 landscape), mm.
@@ -40,8 +41,14 @@ const WHITE: [u8; 3] = [255, 255, 255];
 const FACE_GREY: [u8; 3] = [0xa0, 0xa0, 0xa0];
 const WARNING: [u8; 3] = [0xe6, 0x5c, 0x00];
 
-/// The assembly sheet of a plan.
+/// The assembly sheet of a plan, without naming the cards.
 pub(super) fn page(plan: &AssemblyPlan) -> Page {
+    page_with(plan, None)
+}
+
+/// The assembly sheet of a plan; with `materials`, a line under the order names each layer's
+/// card, and each drawing's caption names it beside a swatch of its colour.
+pub(super) fn page_with(plan: &AssemblyPlan, materials: Option<&[Material; 2]>) -> Page {
     let mut nodes = Vec::new();
     let mut y = MARGIN;
     let title = format!("{} assembly order", plan.project);
@@ -50,8 +57,13 @@ pub(super) fn page(plan: &AssemblyPlan) -> Page {
     let order = order_text(plan.order);
     nodes.push(class("order", vec![text_path(order, CAPTION_HEIGHT, DVec2::new(MARGIN, y))]));
     y += CAPTION_HEIGHT + GAP * 1.5;
+    if let Some([a, b]) = materials {
+        let cards = format!("Cards: layer A on {}, layer B on {}", a.name, b.name);
+        nodes.push(class("cards", vec![text_path(&cards, CAPTION_HEIGHT, DVec2::new(MARGIN, y))]));
+        y += CAPTION_HEIGHT + GAP * 1.5;
+    }
     for model in &plan.models {
-        let (node, bottom) = model_section(model, plan.order, y);
+        let (node, bottom) = model_section(model, plan.order, y, materials);
         nodes.push(node);
         y = bottom + GAP * 2.0;
     }
@@ -85,7 +97,12 @@ fn order_text(order: Order) -> &'static str {
 }
 
 /// One model's block starting at `top`; returns it and its bottom edge.
-fn model_section(model: &ModelAssembly, order: Order, top: f64) -> (Node, f64) {
+fn model_section(
+    model: &ModelAssembly,
+    order: Order,
+    top: f64,
+    materials: Option<&[Material; 2]>,
+) -> (Node, f64) {
     let mut nodes = Vec::new();
     let mut y = top;
     nodes.push(class(
@@ -116,7 +133,7 @@ fn model_section(model: &ModelAssembly, order: Order, top: f64) -> (Node, f64) {
     nodes.extend(list);
     y = steps_bottom + GAP;
 
-    let (views, views_bottom) = drawings(model, y);
+    let (views, views_bottom) = drawings(model, y, materials);
     nodes.extend(views);
     (class("model", nodes), views_bottom)
 }
@@ -255,7 +272,11 @@ fn columns(heights: &[usize], columns: usize) -> Vec<(usize, usize)> {
 
 /// Both layers' drawings side by side from `top`, with captions and, when there are any, the
 /// unconnected connections and their legend; returns them and the bottom edge.
-fn drawings(model: &ModelAssembly, top: f64) -> (Vec<Node>, f64) {
+fn drawings(
+    model: &ModelAssembly,
+    top: f64,
+    materials: Option<&[Material; 2]>,
+) -> (Vec<Node>, f64) {
     let usable = PAGE_WIDTH - 2.0 * MARGIN;
     let box_width = (usable - VIEW_GAP) / 2.0;
     // One scale and frame for both, so the two layers can be compared.
@@ -287,7 +308,46 @@ fn drawings(model: &ModelAssembly, top: f64) -> (Vec<Node>, f64) {
         }
         let caption_top = top + drawing_height + GAP * 0.5;
         let caption_centre = DVec2::new(left + box_width / 2.0, caption_top + CAPTION_HEIGHT / 2.0);
-        let caption_lines = text::centred(caption, CAPTION_HEIGHT, caption_centre, DVec2::X);
+        let caption = match materials {
+            Some(cards) => format!("{caption} - {}", cards[index].name),
+            None => caption.to_owned(),
+        };
+        let caption_lines = text::centred(&caption, CAPTION_HEIGHT, caption_centre, DVec2::X);
+        if let Some(cards) = materials {
+            // A swatch of the card's colour left of the caption: a square of one thick stroke
+            // in the colour, outlined in black (so white card shows too).
+            let width = text::width(&caption, CAPTION_HEIGHT);
+            let side = CAPTION_HEIGHT;
+            let x = caption_centre.x - width / 2.0 - side - 2.0;
+            let (top, bottom) = (caption_top, caption_top + side);
+            let colour = Pen {
+                color: parse_color(&cards[index].color),
+                width: side,
+                dash: None,
+                round: false,
+            };
+            let middle = (top + bottom) / 2.0;
+            view_nodes.push(Node::Path(Path {
+                pen: colour,
+                lines: vec![Polyline::open(vec![
+                    DVec2::new(x, middle),
+                    DVec2::new(x + side, middle),
+                ])],
+            }));
+            let outline = Pen { color: BLACK, width: 0.2, dash: None, round: false };
+            view_nodes.push(Node::Path(Path {
+                pen: outline,
+                lines: vec![Polyline {
+                    points: vec![
+                        DVec2::new(x, top),
+                        DVec2::new(x + side, top),
+                        DVec2::new(x + side, bottom),
+                        DVec2::new(x, bottom),
+                    ],
+                    closed: true,
+                }],
+            }));
+        }
         view_nodes.push(Node::Path(Path {
             pen: text_pen(CAPTION_HEIGHT),
             lines: caption_lines.into_iter().map(Polyline::open).collect(),

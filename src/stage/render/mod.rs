@@ -10,19 +10,22 @@
 //! order, fixed number formatting.
 
 mod assembly;
+mod bridges;
 mod pdf;
 mod svg;
 mod text;
 
+pub use bridges::Bridges;
+
 use crate::geom::DVec2;
-use crate::manifest::{CutterProfile, Stroke, TagStyle, Tags};
+use crate::manifest::{CutterProfile, Material, Stroke, TagStyle, Tags};
 use crate::stage::assembly::AssemblyPlan;
 use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// One drawing in both formats, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -40,14 +43,21 @@ impl Drawing {
     }
 }
 
-/// A sheet as SVG and PDF (the page is laid out once for both).
-pub fn sheet(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Drawing {
-    Drawing::of(&sheet_page(sheet, cutter, tags))
+/// A sheet as SVG and PDF (the page is laid out once for both), with its outlines' bridges
+/// and the name of its layer's card.
+pub fn sheet(
+    sheet: &Sheet,
+    cutter: &CutterProfile,
+    tags: &Tags,
+    bridges: &Bridges,
+    material: &Material,
+) -> Drawing {
+    Drawing::of(&sheet_page_with(sheet, cutter, tags, bridges, Some(material)))
 }
 
-/// The assembly sheet as SVG and PDF.
-pub fn assembly(plan: &AssemblyPlan) -> Drawing {
-    Drawing::of(&assembly::page(plan))
+/// The assembly sheet as SVG and PDF, naming each layer's card.
+pub fn assembly(plan: &AssemblyPlan, materials: &[Material; 2]) -> Drawing {
+    Drawing::of(&assembly::page_with(plan, Some(materials)))
 }
 
 /// The SVG of one sheet: Inkscape layers `cut`, `fold` and `engrave`, 1 user unit = 1 mm.
@@ -176,8 +186,21 @@ fn parse_color(text: &str) -> [u8; 3] {
     }
 }
 
-/// The drawing of one sheet.
+/// The drawing of one sheet, without bridges or a card name.
 fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
+    sheet_page_with(sheet, cutter, tags, &Bridges::NONE, None)
+}
+
+/// The drawing of one sheet. In the cut layer each piece's openings come first, each its own
+/// closed path, then its outline (with its bridges left out): a laser cuts the holes while the
+/// piece is still held by the sheet.
+fn sheet_page_with(
+    sheet: &Sheet,
+    cutter: &CutterProfile,
+    tags: &Tags,
+    bridges: &Bridges,
+    material: Option<&Material>,
+) -> Page {
     let cut_pen = Pen::of(&cutter.cut);
     let fold_pen = Pen { dash: cutter.fold_dash, ..Pen::of(&cutter.fold) };
     let engrave_pen = Pen { round: true, ..Pen::of(&cutter.engrave) };
@@ -186,8 +209,13 @@ fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
     let mut folds = Vec::new();
     let mut engraves = Vec::new();
     for piece in &sheet.pieces {
-        for line in cut_loops(&piece.cuts) {
+        for opening in piece.faces.iter().filter_map(|f| f.opening.as_ref()) {
+            let line = Polyline { points: opening.clone(), closed: true };
             cuts.push(Node::Path(Path { pen: cut_pen.clone(), lines: vec![line] }));
+        }
+        for line in cut_loops(&piece.cuts) {
+            let lines = bridges::split(&line, bridges);
+            cuts.push(Node::Path(Path { pen: cut_pen.clone(), lines }));
         }
         let fold_lines: Vec<Polyline> = piece
             .folds
@@ -209,11 +237,17 @@ fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
     Page {
         width: sheet.width,
         height: sheet.height,
-        title: format!("{} - layer {}", sheet.id(), sheet.layer.letter()),
+        title: match material {
+            Some(card) => {
+                format!("{} - layer {} - {}", sheet.id(), sheet.layer.letter(), card.name)
+            }
+            None => format!("{} - layer {}", sheet.id(), sheet.layer.letter()),
+        },
         description: format!(
-            "twofold sheet {}, layer {}, cutter profile {}: {} piece(s) {}",
+            "twofold sheet {}, layer {}{}, cutter profile {}: {} piece(s) {}",
             sheet.id(),
             sheet.layer.letter(),
+            material.map(|m| format!(" on {} ({})", m.name, m.color)).unwrap_or_default(),
             cutter.name,
             sheet.pieces.len(),
             labels.join(", ")
@@ -362,7 +396,7 @@ mod tests {
     }
 
     fn face(id: u32, points: &[DVec2]) -> NetFace {
-        NetFace { face: FaceId(id), points: points.to_vec() }
+        NetFace { face: FaceId(id), points: points.to_vec(), opening: None }
     }
 
     /// A strip of two triangles (one fold) and a single triangle, as nest would place them.
@@ -577,6 +611,95 @@ mod tests {
         assert!(!chain[0].closed);
         assert_eq!(chain[0].points, vec![a, b, c, d]);
         assert_eq!(chain[1].points.len(), 2);
+    }
+
+    /// The sheet's cut polylines, read back from its SVG: per `<path>`, its lines.
+    fn cut_lines(svg: &str) -> Vec<Vec<(Vec<DVec2>, bool)>> {
+        let document = roxmltree::Document::parse(svg).unwrap();
+        layer_paths(&document, "cut").iter().map(|p| polylines(p.attribute("d").unwrap())).collect()
+    }
+
+    fn polyline_length(points: &[DVec2]) -> f64 {
+        points.windows(2).map(|w| w[0].distance(w[1])).sum()
+    }
+
+    #[test]
+    fn bridges_leave_gaps_of_their_width_along_each_outline() {
+        let sheet = sheet();
+        let card = Material::default_card();
+        let plain = Bridges::NONE;
+        let bridges = Bridges { width: 1.0, spacing: 60.0 };
+        let without = sheet_page_with(&sheet, &laser(), &engrave(5.0), &plain, Some(&card));
+        let with = sheet_page_with(&sheet, &laser(), &engrave(5.0), &bridges, Some(&card));
+        let (without, with) = (cut_lines(&svg::write(&without)), cut_lines(&svg::write(&with)));
+        assert_eq!(without.len(), 2);
+        assert_eq!(with.len(), 2, "one path per piece outline");
+        // Outlines of 200 mm and of 60 + 58.31 × 2 mm: 3 gaps each.
+        for (before, after) in without.iter().zip(&with) {
+            assert_eq!(before.len(), 1);
+            assert!(before[0].1, "closed without bridges");
+            let gaps = after.len();
+            assert_eq!(gaps, 3);
+            assert!(after.iter().all(|(_, closed)| !closed));
+            // Each gap, from the end of one stretch to the start of the next, is 1 mm long; the
+            // SVG keeps three decimals, so each end is off by up to 0.0005 mm per coordinate.
+            for k in 0..gaps {
+                let end = *after[k].0.last().unwrap();
+                let start = after[(k + 1) % gaps].0[0];
+                let gap = end.distance(start);
+                assert!((gap - 1.0).abs() < 1.5e-3, "gap {gap}");
+            }
+            // The cut is shorter by width × gaps.
+            let full = polyline_length(&before[0].0)
+                + before[0].0[0].distance(*before[0].0.last().unwrap());
+            let cut: f64 = after.iter().map(|(p, _)| polyline_length(p)).sum();
+            assert!((full - cut - 3.0).abs() < 5e-3, "{full} - {cut}");
+            // No gap touches a corner: every corner of the outline is still cut.
+            for corner in &before[0].0 {
+                let kept = after.iter().any(|(p, _)| p.iter().any(|q| q.distance(*corner) < 1e-9));
+                assert!(kept, "corner {corner} lost");
+            }
+        }
+        // Exact on the page itself (before the SVG's rounding).
+        for piece in &sheet.pieces {
+            for line in cut_loops(&piece.cuts) {
+                let parts = bridges::split(&line, &bridges);
+                for k in 0..parts.len() {
+                    let end = *parts[k].points.last().unwrap();
+                    let gap = end.distance(parts[(k + 1) % parts.len()].points[0]);
+                    assert!((gap - 1.0).abs() < 1e-9);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn openings_are_cut_as_closed_holes_before_their_outline() {
+        let mut sheet = sheet();
+        let hole = vec![v(30.0, 25.0), v(45.0, 25.0), v(30.0, 40.0)];
+        sheet.pieces[0].faces[0].opening = Some(hole.clone());
+        let bridges = Bridges { width: 1.0, spacing: 60.0 };
+        let page = sheet_page_with(&sheet, &laser(), &engrave(5.0), &bridges, None);
+        let paths = cut_lines(&svg::write(&page));
+        // The hole, then the first piece's outline (in gaps), then the second piece's.
+        assert_eq!(paths.len(), 3);
+        assert_eq!(paths[0].len(), 1);
+        let (points, closed) = &paths[0][0];
+        assert!(closed, "a hole is one closed path, without bridges");
+        assert_eq!(points, &hole);
+        assert!(paths[1].len() > 1 && paths[1].iter().all(|(_, closed)| !closed));
+    }
+
+    #[test]
+    fn the_sheet_names_its_card() {
+        let card = Material { name: "black 300 g card".to_owned(), color: "#000000".to_owned() };
+        let page = sheet_page_with(&sheet(), &laser(), &engrave(5.0), &Bridges::NONE, Some(&card));
+        let svg = svg::write(&page);
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let root = document.root_element();
+        let text = |tag: &str| root.children().find(|n| n.has_tag_name(tag)).unwrap().text();
+        assert_eq!(text("title"), Some("S1 - layer A - black 300 g card"));
+        assert!(text("desc").unwrap().contains("on black 300 g card (#000000)"));
     }
 
     #[test]
