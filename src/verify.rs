@@ -213,7 +213,8 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                     let clearance = crate::stage::openings::clearance(&pts, &hole);
                     if hole.len() < 3
                         || hole.iter().any(|p| !p.is_finite())
-                        || !(clearance >= OPENING_CLEARANCE)
+                        || clearance.is_nan()
+                        || clearance < OPENING_CLEARANCE
                     {
                         errors.push(format!(
                             "{}/{}: an opening of face {} is not inside the face ({clearance:.4} \

@@ -80,7 +80,7 @@ pub fn cut_openings(mesh: &Mesh, nets: &Nets, options: &OpeningOptions) -> (Nets
         }
     }
     let mut out = nets.clone();
-    for f in 0..mesh.face_count() {
+    for (f, (&in_a, &in_b)) in at[0].iter().zip(&at[1]).enumerate() {
         let face = FaceId(f as u32);
         let flat = flat::place_root(mesh, mesh.vertices(), face);
         let Some(opening) = inset(&flat, options.inset) else {
@@ -95,7 +95,7 @@ pub fn cut_openings(mesh: &Mesh, nets: &Nets, options: &OpeningOptions) -> (Nets
             counts.tagged += 1;
             continue;
         }
-        let (Some((na, sa)), Some((nb, sb))) = (at[0][f], at[1][f]) else { continue };
+        let (Some((na, sa)), Some((nb, sb))) = (in_a, in_b) else { continue };
         let mapped = [(0, na, sa), (1, nb, sb)].map(|(layer, n, slot)| {
             let target = &nets.layers[layer][n].faces[slot].points;
             let map = Affine::fit(&flat, target);
@@ -123,7 +123,7 @@ pub fn inset(polygon: &[DVec2], distance: f64) -> Option<Vec<DVec2>> {
         let (a, b) = (polygon[i], polygon[(i + 1) % n]);
         let d = b - a;
         let length = d.length();
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             continue;
         }
         // Inward normal: left of the edge for a counter-clockwise polygon.
@@ -182,7 +182,7 @@ pub fn clearance(face: &[DVec2], points: &[DVec2]) -> f64 {
     for i in 0..n {
         let (a, b) = (face[i], face[(i + 1) % n]);
         let length = a.distance(b);
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             continue;
         }
         for &p in points {

@@ -100,7 +100,7 @@ pub fn gap_centres(points: &[DVec2], bridges: &Bridges) -> Vec<f64> {
         .filter(|&(_, &length)| length >= width + 2.0 * clearance)
         .map(|(&start, &length)| (start + reach, start + length - reach))
         .collect();
-    if places.is_empty() || !(outline.total > 0.0) {
+    if places.is_empty() || outline.total.is_nan() || outline.total <= 0.0 {
         return Vec::new();
     }
     let count = ((outline.total / bridges.spacing).round() as usize).max(1);
