@@ -8,6 +8,10 @@
 //! inside the margins, not overlapping (exact predicates), pieces at least `spacing` apart; every
 //! strip placed once on a sheet of its layer; every tag's and mating mark's text box inside its
 //! face. Every build runs it before writing anything.
+//!
+//! Beyond `verify_layout.py` (which ignores them), face openings: every opening of a placed face
+//! lies strictly inside that face, at least [`OPENING_CLEARANCE`] from each of its edges (faces
+//! are convex, so that is polygon containment with a clearance), in both layers.
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -23,7 +27,10 @@ type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
 type SheetFace = (usize, Vec<u32>, Vec<DVec2>);
 
 /// Bump when the checks change: a layout passed by an earlier version is checked again.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
+
+/// How far every opening must keep inside its face's edges, mm.
+pub const OPENING_CLEARANCE: f64 = 0.05;
 
 /// Absolute length tolerance, mm (as `verify_layout.py`).
 const TOL_ABS: f64 = 1e-4;
@@ -201,6 +208,22 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
                         sheet.id, piece.model, piece.strip, pf.face
                     ));
                 }
+                for opening in &pf.openings {
+                    let hole: Vec<DVec2> =
+                        opening.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+                    let clearance = crate::stage::openings::clearance(&pts, &hole);
+                    if hole.len() < 3
+                        || hole.iter().any(|p| !p.is_finite())
+                        || clearance.is_nan()
+                        || clearance < OPENING_CLEARANCE
+                    {
+                        errors.push(format!(
+                            "{}/{}: an opening of face {} is not inside the face ({clearance:.4} \
+                             mm from its edges, at least {OPENING_CLEARANCE} mm needed)",
+                            piece.model, piece.strip, pf.face
+                        ));
+                    }
+                }
                 for (i, &v) in fv.iter().enumerate() {
                     at.insert((pf.face, v), pts[i]);
                 }
@@ -278,7 +301,32 @@ fn check_texts(piece: &crate::output::LayoutPiece, errors: &mut Vec<String>) {
         if outside {
             errors.push(format!("{name} leaves face {}", t.face));
         }
+        for opening in &face.openings {
+            let hole: Vec<DVec2> = opening.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+            if convex_overlap(&corners, &hole) {
+                errors.push(format!("{name} runs into the opening of face {}", t.face));
+            }
+        }
     }
+}
+
+/// Whether two convex polygons (either orientation) overlap by more than [`TOL_ABS`]: no edge
+/// normal of either separates them (separating axes).
+fn convex_overlap(p: &[DVec2], q: &[DVec2]) -> bool {
+    let axes = |poly: &[DVec2]| -> Vec<DVec2> {
+        (0..poly.len())
+            .filter_map(|i| (poly[(i + 1) % poly.len()] - poly[i]).perp().try_normalize())
+            .collect()
+    };
+    let span = |poly: &[DVec2], axis: DVec2| {
+        poly.iter()
+            .map(|v| v.dot(axis))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)))
+    };
+    !axes(p).into_iter().chain(axes(q)).any(|axis| {
+        let ((a0, a1), (b0, b1)) = (span(p, axis), span(q, axis));
+        a1 <= b0 + TOL_ABS || b1 <= a0 + TOL_ABS
+    })
 }
 
 fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {

@@ -204,6 +204,24 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
         "# side_up = \"gluing\"",
         "side facing the cutter: \"gluing\", \"exposed\", \"same\"",
     );
+    t.push_str("\n[paper.a]\n");
+    line(
+        &mut t,
+        "name = \"white card\"",
+        "the card layer A is cut from, e.g. \"white 300 g card\"",
+    );
+    line(
+        &mut t,
+        "color = \"#ffffff\"",
+        "what it looks like, \"#rrggbb\" (the assembly sheet shows it)",
+    );
+    t.push_str("\n[paper.b]\n");
+    line(
+        &mut t,
+        "name = \"white card\"",
+        "the card layer B is cut from, e.g. \"black 300 g card\"",
+    );
+    line(&mut t, "color = \"#ffffff\"", "what it looks like, \"#rrggbb\"");
 
     t.push_str("\n[cutter]\n");
     line(&mut t, "profile = \"laser\"", "\"laser\" or \"drag-knife\"");
@@ -213,6 +231,22 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "size = 4.0", "mm, the tallest letters");
     line(&mut t, "# marks = true", "mating marks: beside each edge, the id of the strip across");
     line(&mut t, "# mark_size = 2.0", "mm, the tallest letters of mating marks");
+
+    t.push_str("\n[bridges]\n");
+    line(
+        &mut t,
+        "width = 0.0",
+        "mm of each uncut gap holding a strip in the sheet; 0 = none, 1 is typical",
+    );
+    line(&mut t, "spacing = 60.0", "mm between gaps along an outline (at least one per strip)");
+
+    t.push_str("\n# [openings]\n");
+    line(&mut t, "# inset = 4.0", "windows in large faces: mm of paper frame left around each");
+    line(
+        &mut t,
+        "# min_size = 10.0",
+        "mm, the narrowest window worth cutting; smaller faces get none",
+    );
 
     t.push_str("\n[strips]\n");
     line(&mut t, "algorithm = \"auto\"", "\"auto\", \"regular\" (grids), \"cover\" or \"paper\"");
@@ -301,12 +335,15 @@ mod tests {
             .lines()
             .map(|l| match l.strip_prefix("# ") {
                 Some(rest) if rest.split_whitespace().nth(1) == Some("=") => format!("{rest}\n"),
+                Some(rest) if rest.starts_with('[') => format!("{rest}\n"),
                 _ => format!("{l}\n"),
             })
             .collect();
         assert!(text.contains("\ncompensation = 0.38") && text.contains("\nseed_face = 0"));
         let project = load(&text);
         assert_eq!(project.paper.compensation, 0.38);
+        let openings = project.openings.expect("[openings] uncommented");
+        assert_eq!((openings.inset, openings.min_size), (4.0, 10.0));
     }
 
     #[test]

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use crate::cache::{Cache, Key, KeyBuilder, StageKey};
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{ModelSpec, Project, StripAlgorithm, StripChoice};
+use crate::manifest::{Material, ModelSpec, Project, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -326,11 +326,15 @@ fn model_stages_with(
             "[paper] thickness and compensation (guidance)",
             &(paper.thickness, paper.compensation),
         )
-        .option("guidance", &stage::guidance::VERSION);
+        .option("guidance", &stage::guidance::VERSION)
+        .option("[openings]", &project.openings);
     let (unfolded, unfold_hash) = runner.pure("unfold", unfold_key, || {
         let mut unfolded = unfold::unfold(&mesh, &dual, &strips, &offsets);
         let guidance = stage::guidance::mesh_warnings(&mesh, &dual, &unfolded.strips, paper);
         unfolded.warnings.extend(guidance);
+        if let Some(options) = &project.openings {
+            unfolded.nets = crate::stage::openings::cut_openings(&mesh, &unfolded.nets, options).0;
+        }
         unfolded
     });
     let unfold::Unfolded { strips, nets, warnings: cuts } = unfolded;
@@ -531,10 +535,13 @@ pub fn finish_cached(
         .input("nesting", nesting_hash)
         .option("[paper] spacing", &paper.spacing)
         .option("[output]", &project.output)
-        .option("[tags]", &project.tags);
+        .option("[tags]", &project.tags)
+        .option("[paper.a] and [paper.b]", &project.materials);
     let (layout_text, _) = runner.stage("layout", layout_key, || {
-        let text =
-            output::to_json(&layout(&models, &nesting, &project.output, &project.tags), false);
+        let text = output::to_json(
+            &layout(&models, &nesting, &project.output, &project.tags, &project.materials),
+            false,
+        );
         let problems = match serde_json::from_str::<Layout>(&text) {
             Ok(written) => crate::verify::check_layout(&written, paper.spacing),
             Err(e) => vec![format!("layout.json does not read back: {e}")],
@@ -561,7 +568,9 @@ pub fn finish_cached(
         .input("nesting", nesting_hash)
         .option("[cutter]", &project.cutter)
         .option("[tags]", &project.tags)
-        .option("[output]", &project.output);
+        .option("[output]", &project.output)
+        .option("[bridges]", &project.bridges)
+        .option("[paper.a] and [paper.b]", &project.materials);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
     let render_sheets = || -> (Vec<(Vec<OutputFile>, bool)>, Vec<Key>) {
@@ -574,14 +583,27 @@ pub fn finish_cached(
                     Some(keys) => keys[k],
                     None if !cache.is_enabled() => Key::NONE,
                     None => KeyBuilder::new("sheet", render::VERSION)
-                        .serialized(&(sheet, &project.cutter, &project.tags, &project.output))
+                        .serialized(&(
+                            sheet,
+                            &project.cutter,
+                            &project.tags,
+                            &project.bridges,
+                            &project.materials[sheet.layer.index()],
+                            &project.output,
+                        ))
                         .finish(),
                 };
                 let (drawing, cached) = match cache.get::<render::Drawing>(key) {
                     Some(drawing) => (drawing, true),
                     None => {
-                        let drawing =
-                            render::sheet(sheet, &project.cutter, &project.tags, &project.output);
+                        let drawing = render::sheet(
+                            sheet,
+                            &project.cutter,
+                            &project.tags,
+                            &project.bridges,
+                            &project.materials[sheet.layer.index()],
+                            &project.output,
+                        );
                         cache.put(key, &drawing);
                         (drawing, false)
                     }
@@ -614,8 +636,11 @@ pub fn finish_cached(
             assembly::plan(&project.name, &inputs, project.assembly)
         });
         // Early cut-off: a plan that came out as before is not drawn again.
-        let drawing_key = StageKey::new("assembly sheet", render::VERSION).input("plan", plan_hash);
-        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || render::assembly(&plan));
+        let drawing_key = StageKey::new("assembly sheet", render::VERSION)
+            .input("plan", plan_hash)
+            .option("[paper.a] and [paper.b]", &project.materials);
+        let (drawing, _) = runner
+            .pure("assembly sheet", drawing_key, || render::assembly(&plan, &project.materials));
         (plan, drawing, runner.runs)
     };
     let (((sheets, keys), sheets_ms), (plan, assembly, mut assembly_runs)) =
@@ -654,10 +679,12 @@ fn layout(
     nesting: &Nesting,
     formats: &crate::manifest::Output,
     tags: &crate::manifest::Tags,
+    materials: &[Material; 2],
 ) -> Layout {
     use output::{
         LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
     };
+    let mm2 = |q: &crate::geom::DVec2| [Mm(q.x), Mm(q.y)];
     let layer_of = |m: &ModelBuild, layer: Layer| LayoutLayer {
         vertices: m.offsets.layers[layer.index()].iter().map(|&p| mm3(p)).collect(),
         strips: m
@@ -704,6 +731,7 @@ fn layout(
                 svg: sheet.svg_path(),
                 pdf: sheet.pdf_path(),
                 dxf: formats.has(crate::manifest::OutputFormat::Dxf).then(|| sheet.dxf_path()),
+                material: Some((&materials[sheet.layer.index()]).into()),
                 pieces: sheet
                     .pieces
                     .iter()
@@ -725,7 +753,12 @@ fn layout(
                                 .iter()
                                 .map(|f| LayoutFace {
                                     face: f.face.0,
-                                    points: f.points.iter().map(|q| [Mm(q.x), Mm(q.y)]).collect(),
+                                    points: f.points.iter().map(mm2).collect(),
+                                    openings: f
+                                        .opening
+                                        .iter()
+                                        .map(|o| o.iter().map(mm2).collect())
+                                        .collect(),
                                 })
                                 .collect(),
                             tag: letters.tag.as_ref().map(text),
@@ -801,7 +834,13 @@ fn report(
             cut_length: Mm(cut_length),
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
-            nesting: output::NestingReport::new(nesting),
+            nesting: {
+                let mut figures = output::NestingReport::new(nesting);
+                for (sheet, report) in nesting.sheets.iter().zip(&mut figures.sheets) {
+                    report.material = Some((&project.materials[sheet.layer.index()]).into());
+                }
+                figures
+            },
             marks: pieces().fold(output::MarksReport::default(), |mut counts, piece| {
                 let letters = render::lettering(piece, &project.tags);
                 counts.placed += letters.marks.len();

@@ -9,6 +9,7 @@ pub mod load;
 pub mod marks;
 pub mod nest;
 pub mod offset;
+pub mod openings;
 pub mod render;
 pub mod sides;
 pub mod strips;

@@ -99,11 +99,13 @@ pub fn orient(nesting: &mut Nesting, up: SideUp) {
 
 /// Mirrors a placed piece across the vertical line x = width / 2: faces keep their vertex order
 /// (so they turn the other way round), segments and the tag follow, and the tag still reads
-/// left to right. Mating marks name faces and edges, so they follow by themselves.
+/// left to right, and face openings turn with their faces. Mating marks name faces and edges,
+/// so they follow by themselves.
 pub fn mirror(piece: &mut Piece, width: f64) {
     let m = |p: &mut DVec2| p.x = width - p.x;
     for face in &mut piece.faces {
         face.points.iter_mut().for_each(m);
+        face.opening.iter_mut().flatten().for_each(m);
     }
     for segment in piece.cuts.iter_mut().chain(piece.folds.iter_mut()) {
         segment.iter_mut().for_each(m);
@@ -139,7 +141,15 @@ mod tests {
             model: 0,
             strip: 0,
             label: "A1".into(),
-            faces: vec![NetFace { face: FaceId(0), points: points.clone() }],
+            faces: vec![NetFace {
+                face: FaceId(0),
+                points: points.clone(),
+                opening: Some(vec![
+                    DVec2::new(12.0, 12.0),
+                    DVec2::new(20.0, 12.0),
+                    DVec2::new(12.0, 18.0),
+                ]),
+            }],
             cuts: vec![[points[0], points[1]]],
             folds: vec![],
             tag: TagAnchor { position: points[0], direction, max_height: 1.0, max_width: 1.0 },
@@ -150,6 +160,7 @@ mod tests {
         assert_eq!(piece.faces[0].points[1], DVec2::new(60.0, 10.0));
         assert_eq!(crate::geom::signed_area(&piece.faces[0].points), -before);
         assert_eq!(piece.cuts[0], [DVec2::new(90.0, 10.0), DVec2::new(60.0, 10.0)]);
+        assert_eq!(piece.faces[0].opening.as_ref().unwrap()[1], DVec2::new(80.0, 12.0));
         assert_eq!(piece.tag.position, DVec2::new(90.0, 10.0));
         assert_eq!(piece.tag.direction, DVec2::new(0.6, -0.8));
     }

@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Output, Paper, Project,
-    SheetSize, SideUp, StripChoice, Stroke, TagStyle, Tags,
+    AssemblyOrder, Bridges, CutterProfile, Material, MeshFormat, ModelSpec, NestStrategy, Output,
+    Paper, Project, SheetSize, SideUp, StripChoice, Stroke, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -31,6 +31,9 @@ pub fn project(width: f64, height: f64) -> Project {
             fold_dash: None,
         },
         tags: Tags { style: TagStyle::Engrave, size: 4.0, marks: true, mark_size: 2.0 },
+        bridges: Bridges::NONE,
+        openings: None,
+        materials: [Material::default_card(), Material::default_card()],
         nesting: NestStrategy::default(),
         assembly: AssemblyOrder::Zigzag,
         models: Vec::new(),

@@ -7,6 +7,8 @@
 //! - `assembly_order`: the assembly plan in zigzag and pairs order on procedural shapes.
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
 //!   sheets, every algorithm and shape.
+//! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
+//!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
 //! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
 //!   `verify`, the assembly sheet's ids.
@@ -26,6 +28,7 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod openings;
 mod shapes_build;
 mod strip_ids;
 mod strip_properties;

@@ -9,6 +9,7 @@
 //! `unfold` anchored it; then marks in face order, then edge order, each parallel to its edge:
 //! at `mark_size`, or shrunk until it fits (not below the smallest tag height), centred along
 //! the edge or else pushed to either end of it; a mark that fits nowhere is skipped and counted.
+//! In a face with an opening, a mark keeps between its edge and the opening.
 
 use super::{MIN_TAG_HEIGHT, tag_height, text};
 use crate::geom::DVec2;
@@ -90,11 +91,15 @@ pub fn lettering(piece: &Piece, tags: &Tags) -> Lettering {
     for mark in &piece.marks {
         let Some(face) = piece.faces.get(mark.face) else { continue };
         let placed =
-            mark_text(&face.points, mark.edge, &mark.text, tags.mark_size).and_then(|candidates| {
-                candidates.into_iter().find(|t| {
-                    out.tag.iter().chain(&out.marks).all(|other| apart(t, other, TEXT_CLEARANCE))
-                })
-            });
+            mark_text(&face.points, face.opening.as_deref(), mark.edge, &mark.text, tags.mark_size)
+                .and_then(|candidates| {
+                    candidates.into_iter().find(|t| {
+                        out.tag
+                            .iter()
+                            .chain(&out.marks)
+                            .all(|other| apart(t, other, TEXT_CLEARANCE))
+                    })
+                });
         match placed {
             Some(mut text) => {
                 text.face = mark.face;
@@ -128,8 +133,16 @@ fn inward_edges(points: &[DVec2]) -> Vec<(DVec2, DVec2)> {
 }
 
 /// The candidate boxes of a mark beside edge `edge` of the face, best first (centred along the
-/// edge, then at either end of the room there is), or `None` when it fits in no height.
-fn mark_text(points: &[DVec2], edge: usize, label: &str, size: f64) -> Option<Vec<Text>> {
+/// edge, then at either end of the room there is), or `None` when it fits in no height. A face
+/// with an opening leaves the mark the band between the edge and the opening, less
+/// [`TEXT_CLEARANCE`].
+fn mark_text(
+    points: &[DVec2],
+    opening: Option<&[DVec2]>,
+    edge: usize,
+    label: &str,
+    size: f64,
+) -> Option<Vec<Text>> {
     let n = points.len();
     let (p, q) = (*points.get(edge)?, points[(edge + 1) % n]);
     let along = (q - p).try_normalize()?;
@@ -160,7 +173,14 @@ fn mark_text(points: &[DVec2], edge: usize, label: &str, size: f64) -> Option<Ve
         }
         (lo <= hi).then_some((lo, hi))
     };
+    // How deep into the face a box may reach: to the opening's nearest corner (it is convex).
+    let deepest = opening.map_or(f64::INFINITY, |hole| {
+        hole.iter().map(|&v| (v - p).dot(inward)).fold(f64::INFINITY, f64::min) - TEXT_CLEARANCE
+    });
     let fit = |height: f64| -> Option<(f64, f64, f64)> {
+        if EDGE_CLEARANCE + height > deepest {
+            return None;
+        }
         let width = text::width(label, height);
         let (lo, hi) = room(EDGE_CLEARANCE, EDGE_CLEARANCE + height)?;
         (hi - lo >= width).then_some((lo, hi, width))
@@ -253,9 +273,9 @@ mod tests {
             strip: 0,
             label: "A1".to_owned(),
             faces: vec![
-                NetFace { face: FaceId(0), points: vec![a, b, d] },
-                NetFace { face: FaceId(1), points: vec![b, c, d] },
-                NetFace { face: FaceId(2), points: tiny.to_vec() },
+                NetFace { face: FaceId(0), points: vec![a, b, d], opening: None },
+                NetFace { face: FaceId(1), points: vec![b, c, d], opening: None },
+                NetFace { face: FaceId(2), points: tiny.to_vec(), opening: None },
             ],
             cuts: vec![],
             folds: vec![[b, d]],
@@ -319,11 +339,29 @@ mod tests {
     fn a_mark_shrinks_to_fit_a_short_edge() {
         // A 6 mm triangle: "B12" at 2 mm is 4.7 mm wide, too wide near the corners.
         let face = [v(0.0, 0.0), v(6.0, 0.0), v(3.0, 5.196)];
-        let candidates = mark_text(&face, 0, "B12", 2.0).unwrap();
+        let candidates = mark_text(&face, None, 0, "B12", 2.0).unwrap();
         let t = &candidates[0];
         assert!(t.height < 2.0 && t.height >= MIN_TAG_HEIGHT, "{t:?}");
         assert!(inside_with_clearance(t, &face));
-        assert!(mark_text(&face, 0, "B12345678", 2.0).is_none());
+        assert!(mark_text(&face, None, 0, "B12345678", 2.0).is_none());
+    }
+
+    #[test]
+    fn a_mark_keeps_between_its_edge_and_the_face_opening() {
+        // A 40 mm triangle with an opening 3 mm inside its edges: a 2 mm mark fits in the band
+        // below the opening, a 4 mm one shrinks to it, and no room at all leaves none.
+        let face = [v(0.0, 0.0), v(40.0, 0.0), v(20.0, 34.64)];
+        let hole = [v(5.196, 3.0), v(34.804, 3.0), v(20.0, 28.64)];
+        let t = &mark_text(&face, Some(&hole), 0, "B12", 2.0).unwrap()[0];
+        assert_eq!(t.height, 2.0);
+        let bigger = &mark_text(&face, Some(&hole), 0, "B12", 4.0).unwrap()[0];
+        assert!(bigger.height < 3.0 - EDGE_CLEARANCE - TEXT_CLEARANCE + 1e-9, "{bigger:?}");
+        for t in [t, bigger] {
+            let deepest = t.corners().iter().map(|c| c.y).fold(f64::NEG_INFINITY, f64::max);
+            assert!(deepest <= 3.0 - TEXT_CLEARANCE + 1e-9, "{t:?}");
+        }
+        let tight = [v(5.196, 1.0), v(34.804, 1.0), v(20.0, 28.64)];
+        assert!(mark_text(&face, Some(&tight), 0, "B12", 2.0).is_none());
     }
 
     #[test]
