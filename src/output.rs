@@ -8,7 +8,7 @@
 use serde::{Deserialize, Serialize, Serializer};
 
 /// A float written with at most six decimals.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(transparent)]
 pub struct Mm(pub f64);
 
@@ -302,6 +302,62 @@ pub struct BuildReport {
     pub utilisation: Mm,
     /// How the sheets were nested, and each sheet's figures.
     pub nesting: NestingReport,
+    /// Cutting lengths and estimated times, per sheet and in all.
+    pub cutting: CuttingReport,
+}
+
+/// Cutting lengths and times from the cutter profile's speeds, measured from the lines the
+/// sheets draw.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CuttingReport {
+    /// The cutter profile's name.
+    pub profile: String,
+    /// All sheets together.
+    pub total: CuttingFigures,
+    /// Per sheet, in sheet order.
+    pub sheets: Vec<SheetCutting>,
+}
+
+/// One sheet's cutting figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SheetCutting {
+    /// `S1`.
+    pub id: String,
+    /// Its figures.
+    #[serde(flatten)]
+    pub figures: CuttingFigures,
+}
+
+/// Lengths (mm) per operation, paths, and the estimated time (s).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CuttingFigures {
+    /// Cut lines, mm.
+    pub cut: Mm,
+    /// Scored folds, mm.
+    pub score: Mm,
+    /// Perforated folds, mm (the cuts only, where a knife draws them as dashes).
+    pub perforate: Mm,
+    /// Engraved lines, mm.
+    pub engrave: Mm,
+    /// Separate paths.
+    pub paths: usize,
+    /// Estimated time, s (length over speed per operation, plus the profile's overhead per
+    /// path).
+    pub seconds: Mm,
+}
+
+impl CuttingFigures {
+    /// The figures of an estimate.
+    pub fn of(estimate: &crate::stage::render::cutting::Estimate) -> Self {
+        CuttingFigures {
+            cut: Mm(estimate.cut),
+            score: Mm(estimate.score),
+            perforate: Mm(estimate.perforate),
+            engrave: Mm(estimate.engrave),
+            paths: estimate.paths,
+            seconds: Mm(estimate.seconds),
+        }
+    }
 }
 
 /// How the sheets were nested.

@@ -110,7 +110,8 @@ fn run_with(
             return BuildOutcome::Failed(super::EXIT_USAGE_OR_IO);
         }
     };
-    let mut project = match manifest::load_manifest(manifest_path, &text) {
+    let read = |path: &Path| files.read(path);
+    let mut project = match manifest::load_manifest_with(manifest_path, &text, &read) {
         Ok(project) => project,
         Err(problems) => {
             for p in &problems {

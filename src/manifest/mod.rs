@@ -2,12 +2,13 @@
 //! schema is generated from); [`resolve()`] validates it into a [`Project`] with defaults applied,
 //! paths absolute and units in millimetres. Stage code never sees TOML.
 
+pub mod cutter;
 pub mod raw;
 pub mod resolve;
 
 use std::path::PathBuf;
 
-pub use resolve::{load_manifest, resolve};
+pub use resolve::{load_manifest, load_manifest_with, resolve};
 
 pub use crate::stage::assembly::Order as AssemblyOrder;
 pub use crate::stage::nest::{Packer as NestPacker, Strategy as NestStrategy};
@@ -67,28 +68,103 @@ pub struct SheetSize {
     pub name: Option<String>,
 }
 
-/// How the cutter is told what to do with each line.
+/// How the cutter is told what to do with each line: a built-in or custom profile
+/// (`manifest::cutter`) with the manifest's `[cutter]` keys over it. docs/cutters.md describes
+/// every field.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct CutterProfile {
-    /// Profile name (`laser`, `drag-knife`).
+    /// Profile name (`laser`, `epilog`, `drag-knife`, `print`, or a custom file's).
     pub name: String,
+    /// One line saying what it is for.
+    pub description: String,
+    /// What kind of machine (how perforations are drawn).
+    pub machine: Machine,
+    /// Bed or mat size `[width, height]`, mm: the sheet when `[paper] sheet` is not given.
+    pub bed: Option<[f64; 2]>,
+    /// How folds are made.
+    pub folds: FoldMethod,
+    /// Folds flatter than this (degrees) are not drawn.
+    pub flat_fold: f64,
+    /// Width the beam or blade removes, mm. Recorded only: outlines are not offset.
+    pub kerf: f64,
+    /// Seconds per separate path added to the time estimate.
+    pub overhead: f64,
     /// Through-cuts (strip outlines).
-    pub cut: Stroke,
-    /// Fold lines (scored by a laser, perforated by a drag knife).
-    pub fold: Stroke,
-    /// Engraved tags.
-    pub engrave: Stroke,
-    /// Fold lines drawn as dashes `[on, off]` in mm (a drag knife perforates), or solid.
-    pub fold_dash: Option<[f64; 2]>,
+    pub cut: Operation,
+    /// Scored folds.
+    pub score: FoldOperation,
+    /// Perforated folds.
+    pub perforate: FoldOperation,
+    /// Perforation lengths.
+    pub perforation: Perforation,
+    /// Engraved (or pen-drawn) tags; `None`: no tags on the strips.
+    pub engrave: Option<Operation>,
 }
 
-/// One operation's line style.
+/// What kind of machine a profile is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum Machine {
+    /// A laser: perforations are solid lines in their own colour (its software perforates).
+    Laser,
+    /// A drag knife or plotter: perforations are drawn as separate dashes.
+    Knife,
+    /// A printer: sheets cut and folded by hand.
+    Printer,
+}
+
+/// How folds are made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum FoldMethod {
+    /// A shallow line that does not go through.
+    Score,
+    /// A line of short cuts.
+    Perforate,
+}
+
+/// One operation: its lines' colour, layer, width and speed.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Stroke {
+pub struct Operation {
     /// `#rrggbb`.
     pub color: String,
-    /// Stroke width in mm.
+    /// Layer name.
+    pub layer: String,
+    /// Stroke width, mm.
     pub width: f64,
+    /// Speed, mm/s.
+    pub speed: f64,
+}
+
+/// A fold operation: the two kinds of fold drawn apart, one width and speed.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FoldOperation {
+    /// Valley folds.
+    pub valley: FoldStyle,
+    /// Mountain folds.
+    pub mountain: FoldStyle,
+    /// Stroke width, mm.
+    pub width: f64,
+    /// Speed, mm/s.
+    pub speed: f64,
+}
+
+/// How one kind of fold is drawn.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct FoldStyle {
+    /// `#rrggbb`.
+    pub color: String,
+    /// Layer name.
+    pub layer: String,
+    /// Dash pattern for printed sheets (mm, on/off pairs); empty: solid.
+    pub dash: Vec<f64>,
+}
+
+/// Lengths of a perforation's cuts and gaps, mm.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Perforation {
+    /// Each cut.
+    pub cut: f64,
+    /// Each gap between cuts (a fold starts and ends with one).
+    pub gap: f64,
 }
 
 /// Identification tags on the strips.

@@ -71,8 +71,10 @@ pub struct Paper {
     #[schemars(extend("minimum" = 0))]
     pub compensation: Option<Located<f64>>,
     /// Sheet size: a name (`"A4"`, `"A3"`, `"A2"`, `"A1"`, `"letter"`, `"tabloid"`, any case),
-    /// always used landscape, or `[width, height]` in mm. Required.
-    pub sheet: Located<Sheet>,
+    /// always used landscape, or `[width, height]` in mm. Required unless the cutter profile
+    /// gives a bed size (`drag-knife`: its 12 × 12 in mat; `epilog`: its bed), which is then
+    /// the default.
+    pub sheet: Option<Located<Sheet>>,
     /// Free band in mm along every sheet edge, where no piece is placed. At least 0.
     /// Default: 5.
     #[schemars(extend("default" = 5.0, "minimum" = 0))]
@@ -83,16 +85,7 @@ pub struct Paper {
     pub spacing: Option<Located<f64>>,
 }
 
-/// `[cutter]`: which machine the cut files are for.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct Cutter {
-    /// Cutter profile: `"laser"` (red hairline cuts, blue hairline scored folds, black engraved
-    /// tags) or `"drag-knife"` (black cuts, folds perforated as dashes, green pen tags).
-    /// Default: `"laser"`.
-    #[schemars(extend("enum" = ["laser", "drag-knife"], "default" = "laser"))]
-    pub profile: Option<Located<String>>,
-}
+pub use super::cutter::Cutter;
 
 /// `[tags]`: the small labels that say which strip goes where.
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]

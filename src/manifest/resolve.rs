@@ -20,8 +20,8 @@ use toml::de::{DeTable, DeValue};
 use super::raw::{self, Located};
 use super::{
     AssemblyOrder, CutterProfile, Direction, FaceChoice, MeshFormat, ModelSpec, NestPacker,
-    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, Stroke,
-    TagStyle, Tags,
+    NestStrategy, Paper, Project, SheetSize, StripAlgorithm, StripChoice, StripShape, TagStyle,
+    Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -41,8 +41,8 @@ pub const MAX_SHEET_SIDE: f64 = 10_000.0;
 /// Largest paper thickness, mm (thicker than this is board, not paper).
 pub const MAX_THICKNESS: f64 = 5.0;
 
-/// Names of the built-in cutter profiles, in [`cutter_profile`] order.
-pub const CUTTER_PROFILES: [&str; 2] = ["laser", "drag-knife"];
+/// Names of the built-in cutter profiles (`profiles/*.toml`), in [`cutter_profile`] order.
+pub const CUTTER_PROFILES: [&str; 4] = super::cutter::NAMES;
 
 /// Default `[paper] margin`, mm.
 pub const DEFAULT_MARGIN: f64 = 5.0;
@@ -55,26 +55,15 @@ pub const DEFAULT_OUT: &str = "out";
 
 /// The built-in cutter profile called `name` (exact spelling), if there is one.
 pub fn cutter_profile(name: &str) -> Option<CutterProfile> {
-    let stroke = |color: &str, width: f64| Stroke { color: color.to_owned(), width };
-    match name {
-        // Hairlines in the colours laser software maps to operations by default.
-        "laser" => Some(CutterProfile {
-            name: name.to_owned(),
-            cut: stroke("#ff0000", 0.025),
-            fold: stroke("#0000ff", 0.025),
-            engrave: stroke("#000000", 0.1),
-            fold_dash: None,
-        }),
-        // A drag knife cannot score, so folds are perforated; tags are drawn with a pen.
-        "drag-knife" => Some(CutterProfile {
-            name: name.to_owned(),
-            cut: stroke("#000000", 0.3),
-            fold: stroke("#000000", 0.3),
-            engrave: stroke("#00a000", 0.3),
-            fold_dash: Some([3.0, 1.5]),
-        }),
-        _ => None,
-    }
+    CUTTER_PROFILES.contains(&name).then_some(())?;
+    let raw =
+        raw::Cutter { profile: Some(Located::new(0..0, name.to_owned())), ..Default::default() };
+    super::cutter::resolve(Some(&raw), Path::new(super::FILE_NAME), &Arc::from(""), &no_files).ok()
+}
+
+/// The reader of a resolution that may read no files: a `[cutter] file` is then an error.
+fn no_files(path: &Path) -> std::io::Result<Vec<u8>> {
+    Err(std::io::Error::other(format!("{} is read only by a build", path.display())))
 }
 
 /// Parses a manifest's text and resolves it into a [`Project`].
@@ -82,12 +71,22 @@ pub fn cutter_profile(name: &str) -> Option<CutterProfile> {
 /// `path` is the manifest as the user named it: it appears in messages, and mesh paths and the
 /// output directory are resolved against its directory.
 pub fn load_manifest(path: &Path, text: &str) -> Result<Project, Vec<Diagnostic>> {
+    load_manifest_with(path, text, &no_files)
+}
+
+/// [`load_manifest`], reading the files the manifest names (a `[cutter] file`) with `read`:
+/// a build passes its recording `Files` seam, so they are hashed and watched.
+pub fn load_manifest_with(
+    path: &Path,
+    text: &str,
+    read: super::cutter::ReadFile<'_>,
+) -> Result<Project, Vec<Diagnostic>> {
     let source: Arc<str> = Arc::from(text);
     let (raw, mut problems) = parse(path, &source);
     let Some(raw) = raw else { return Err(problems) };
     // Unknown keys alone do not stop the check: the rest is resolved without them, so one run
     // reports every problem.
-    match resolve(raw, path, source) {
+    match resolve_with(raw, path, source, read) {
         Ok(project) if problems.is_empty() => Ok(project),
         Ok(_) => Err(problems),
         Err(more) => {
@@ -104,6 +103,16 @@ pub fn resolve(
     path: &Path,
     source: Arc<str>,
 ) -> Result<Project, Vec<Diagnostic>> {
+    resolve_with(raw, path, source, &no_files)
+}
+
+/// [`resolve`], reading a `[cutter] file` with `read`.
+pub fn resolve_with(
+    raw: raw::Manifest,
+    path: &Path,
+    source: Arc<str>,
+    read: super::cutter::ReadFile<'_>,
+) -> Result<Project, Vec<Diagnostic>> {
     let mut report = Report { path, source, diagnostics: Vec::new() };
     let dir = manifest_dir(path);
 
@@ -112,8 +121,9 @@ pub fn resolve(
         Some(out) => report.non_empty(out, "[project] out").map(|out| dir.join(out)),
         None => Some(dir.join(DEFAULT_OUT)),
     };
-    let paper = report.paper(&raw.paper);
-    let cutter = report.cutter(raw.cutter.as_ref());
+    let cutter = report.cutter(raw.cutter.as_ref(), read);
+    let bed = cutter.as_ref().and_then(|c| c.bed.map(|b| (c.name.clone(), b)));
+    let paper = report.paper(&raw.paper, bed, cutter.is_some());
     let tags = report.tags(raw.tags.as_ref());
     let strips = raw.strips.as_ref().map_or(Some(StripChoice::default()), |s| {
         report.strip_choice(StripChoice::default(), &s.algorithm, &s.shape, &s.direction)
@@ -444,7 +454,12 @@ impl Report<'_> {
     }
 
     /// `[paper]`.
-    fn paper(&mut self, raw: &raw::Paper) -> Option<Paper> {
+    fn paper(
+        &mut self,
+        raw: &raw::Paper,
+        bed: Option<(String, [f64; 2])>,
+        cutter_known: bool,
+    ) -> Option<Paper> {
         let thickness =
             self.number(&raw.thickness, "thickness", Bound::Positive, Some(MAX_THICKNESS));
         let compensation = match &raw.compensation {
@@ -453,7 +468,27 @@ impl Report<'_> {
             }
             None => thickness,
         };
-        let sheet = self.sheet(&raw.sheet);
+        let sheet = match (&raw.sheet, bed) {
+            (Some(sheet), _) => self.sheet(sheet),
+            (None, Some((profile, [width, height]))) => {
+                Some(SheetSize { width, height, name: Some(format!("{profile} bed")) })
+            }
+            (None, None) => {
+                // An unknown profile is reported already; its bed cannot be known.
+                if cutter_known {
+                    self.diagnostics.push(
+                        Diagnostic::error("`[paper] sheet` is missing")
+                            .in_file(self.path)
+                            .with_help(
+                                "add e.g. `sheet = \"A3\"` to [paper]; it may be left out only \
+                                 when the cutter profile gives a bed size",
+                            ),
+                    );
+                }
+                None
+            }
+        };
+        let sheet_span = raw.sheet.as_ref().map_or(0..0, Located::span);
         let margin =
             self.number_or(raw.margin.as_ref(), DEFAULT_MARGIN, "margin", Bound::NonNegative);
         let spacing =
@@ -462,7 +497,7 @@ impl Report<'_> {
         let (sheet, margin) = (sheet?, margin?);
         let printable = [sheet.width - 2.0 * margin, sheet.height - 2.0 * margin];
         if printable[0] <= 0.0 || printable[1] <= 0.0 {
-            let span = raw.margin.as_ref().map_or(raw.sheet.span(), Located::span);
+            let span = raw.margin.as_ref().map_or(sheet_span.clone(), Located::span);
             self.error(
                 span,
                 format!(
@@ -475,7 +510,7 @@ impl Report<'_> {
         }
         let spacing = spacing?;
         if spacing >= printable[0] {
-            let span = raw.spacing.as_ref().map_or(raw.sheet.span(), Located::span);
+            let span = raw.spacing.as_ref().map_or(sheet_span.clone(), Located::span);
             self.error(
                 span,
                 format!(
@@ -530,21 +565,19 @@ impl Report<'_> {
         }
     }
 
-    /// `[cutter]`.
-    fn cutter(&mut self, raw: Option<&raw::Cutter>) -> Option<CutterProfile> {
-        let Some(profile) = raw.and_then(|c| c.profile.as_ref()) else {
-            return cutter_profile(CUTTER_PROFILES[0]);
-        };
-        let name = profile.get();
-        let found = cutter_profile(name);
-        if found.is_none() {
-            let mut help = format!("the built-in profiles are {}", list(&CUTTER_PROFILES, "and"));
-            if let Some(known) = closest(name, &CUTTER_PROFILES) {
-                help = format!("did you mean `{known}`? {help}");
+    /// `[cutter]`: a built-in or custom profile with the manifest's keys over it.
+    fn cutter(
+        &mut self,
+        raw: Option<&raw::Cutter>,
+        read: super::cutter::ReadFile<'_>,
+    ) -> Option<CutterProfile> {
+        match super::cutter::resolve(raw, self.path, &self.source, read) {
+            Ok(profile) => Some(profile),
+            Err(mut problems) => {
+                self.diagnostics.append(&mut problems);
+                None
             }
-            self.error(profile.span(), format!("unknown cutter profile `{name}`"), Some(help));
         }
-        found
     }
 
     /// `[tags]`.
@@ -837,7 +870,7 @@ fn backquoted(message: &str) -> Vec<&str> {
 }
 
 /// `` `a`, `b` and `c` ``.
-fn list(items: &[&str], conjunction: &str) -> String {
+pub(super) fn list(items: &[&str], conjunction: &str) -> String {
     let quoted: Vec<String> = items.iter().map(|item| format!("`{item}`")).collect();
     match quoted.split_last() {
         Some((last, [])) => last.clone(),
@@ -847,7 +880,7 @@ fn list(items: &[&str], conjunction: &str) -> String {
 }
 
 /// The candidate closest to `word`, if it is close enough to be a likely typo.
-fn closest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
+pub(super) fn closest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
     let limit = (word.chars().count() / 3).max(2);
     candidates
         .iter()
@@ -1111,8 +1144,8 @@ mesh = "m.obj"
         let text =
             format!("{MINIMAL}[cutter]\nprofile = \"drag-knife\"\n[tags]\nstyle = \"none\"\n");
         let project = ok(&text);
-        assert_eq!(project.cutter.fold_dash, Some([3.0, 1.5]));
-        assert_eq!(project.cutter.engrave.color, "#00a000");
+        assert_eq!(project.cutter.perforation, crate::manifest::Perforation { cut: 3.0, gap: 1.5 });
+        assert_eq!(project.cutter.engrave, None);
         assert_eq!(project.tags.style, TagStyle::None);
     }
 

@@ -539,35 +539,39 @@ pub fn finish_cached(
         .option("[tags]", &project.tags);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
-    let render_sheets = || -> (Vec<([OutputFile; 2], bool)>, Vec<Key>) {
-        nesting
-            .sheets
-            .par_iter()
-            .enumerate()
-            .map(|(k, sheet)| {
-                let key = match &known_keys {
-                    Some(keys) => keys[k],
-                    None if !cache.is_enabled() => Key::NONE,
-                    None => KeyBuilder::new("sheet", render::VERSION)
-                        .serialized(&(sheet, &project.cutter, &project.tags))
-                        .finish(),
-                };
-                let (drawing, cached) = match cache.get::<render::Drawing>(key) {
-                    Some(drawing) => (drawing, true),
-                    None => {
-                        let drawing = render::sheet(sheet, &project.cutter, &project.tags);
-                        cache.put(key, &drawing);
-                        (drawing, false)
-                    }
-                };
-                let files = [
-                    OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
-                    OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
-                ];
-                ((files, cached), key)
-            })
-            .unzip()
-    };
+    let render_sheets =
+        || -> (Vec<([OutputFile; 2], bool, render::cutting::Estimate)>, Vec<Key>) {
+            nesting
+                .sheets
+                .par_iter()
+                .enumerate()
+                .map(|(k, sheet)| {
+                    let key = match &known_keys {
+                        Some(keys) => keys[k],
+                        None if !cache.is_enabled() => Key::NONE,
+                        None => KeyBuilder::new("sheet", render::VERSION)
+                            .serialized(&(sheet, &project.cutter, &project.tags))
+                            .finish(),
+                    };
+                    let (drawing, cached) = match cache.get::<render::Drawing>(key) {
+                        Some(drawing) => (drawing, true),
+                        None => {
+                            let drawing = render::sheet(sheet, &project.cutter, &project.tags);
+                            cache.put(key, &drawing);
+                            (drawing, false)
+                        }
+                    };
+                    let files = [
+                        OutputFile {
+                            path: sheet.svg_path().into(),
+                            bytes: drawing.svg.into_bytes(),
+                        },
+                        OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
+                    ];
+                    ((files, cached, drawing.estimate), key)
+                })
+                .unzip()
+        };
     let render_assembly = || {
         let mut runner = Runner::new(cache, None);
         let inputs: Vec<assembly::ModelInput<'_>> = models
@@ -583,15 +587,48 @@ pub fn finish_cached(
         let (plan, plan_hash) = runner.pure("assembly", plan_key, || {
             assembly::plan(&project.name, &inputs, project.assembly)
         });
-        // Early cut-off: a plan that came out as before is not drawn again.
-        let drawing_key = StageKey::new("assembly sheet", render::VERSION).input("plan", plan_hash);
-        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || render::assembly(&plan));
-        (plan, drawing, runner.runs)
+        (plan, plan_hash, runner.runs)
     };
-    let (((sheets, keys), sheets_ms), (plan, assembly, mut assembly_runs)) =
+    let (((sheets, keys), sheets_ms), (plan, plan_hash, mut assembly_runs)) =
         rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
-    let all_cached = sheets.iter().all(|(_, cached)| *cached);
-    let built = sheets.iter().filter(|(_, cached)| !cached).count();
+    // The assembly sheet shows the sheets' estimates, so it is drawn once they are known.
+    report.build.cutting = output::CuttingReport {
+        profile: project.cutter.name.clone(),
+        total: output::CuttingFigures::of(
+            &sheets.iter().fold(render::cutting::Estimate::default(), |sum, (_, _, e)| sum.add(*e)),
+        ),
+        sheets: nesting
+            .sheets
+            .iter()
+            .zip(&sheets)
+            .map(|(sheet, (_, _, e))| output::SheetCutting {
+                id: sheet.id(),
+                figures: output::CuttingFigures::of(e),
+            })
+            .collect(),
+    };
+    let summary = render::SheetsSummary {
+        sheets: nesting
+            .sheets
+            .iter()
+            .zip(&sheets)
+            .map(|(sheet, (_, _, e))| (sheet.id(), sheet.layer, *e))
+            .collect(),
+        utilisation: report.build.utilisation.0,
+    };
+    let assembly = {
+        let mut runner = Runner::new(cache, None);
+        // Early cut-off: a plan and sheets that came out as before are not drawn again.
+        let drawing_key = StageKey::new("assembly sheet", render::VERSION)
+            .input("plan", plan_hash)
+            .option("sheets", &summary);
+        let (drawing, _) =
+            runner.pure("assembly sheet", drawing_key, || render::assembly(&plan, &summary));
+        assembly_runs.append(&mut runner.runs);
+        drawing
+    };
+    let all_cached = sheets.iter().all(|(_, cached, _)| *cached);
+    let built = sheets.iter().filter(|(_, cached, _)| !cached).count();
     if known_keys.is_none() {
         cache.put(sheets_key.key(), &keys);
     }
@@ -600,7 +637,7 @@ pub fn finish_cached(
         because.push(format!("{built} of {} sheets drawn again", sheets.len()));
     }
     let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms).because(because);
-    outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
+    outputs.extend(sheets.into_iter().flat_map(|(files, _, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
@@ -702,7 +739,7 @@ fn report(
     };
     let pieces = || nesting.sheets.iter().flat_map(|s| &s.pieces);
     let cut_length = length(&mut pieces().flat_map(|p| &p.cuts));
-    let fold_length = length(&mut pieces().flat_map(|p| &p.folds));
+    let fold_length = length(&mut pieces().flat_map(|p| p.folds.iter().map(|f| &f.segment)));
     let face_area: f64 =
         pieces().flat_map(|p| &p.faces).map(|f| crate::geom::signed_area(&f.points).abs()).sum();
     let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
@@ -753,6 +790,7 @@ fn report(
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
             nesting: output::NestingReport::new(nesting),
+            cutting: output::CuttingReport::default(),
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings

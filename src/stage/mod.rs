@@ -4,6 +4,7 @@
 
 pub mod assembly;
 pub mod dual;
+pub mod folds;
 pub mod load;
 pub mod nest;
 pub mod offset;

@@ -34,9 +34,20 @@ pub struct Net {
     /// Outline segments: edges that are not folds of this strip (to be cut).
     pub cuts: Vec<[DVec2; 2]>,
     /// Fold segments: edges shared by two faces of this strip (to be scored).
-    pub folds: Vec<[DVec2; 2]>,
+    pub folds: Vec<Fold>,
     /// Where the tag goes.
     pub tag: TagAnchor,
+}
+
+/// One fold of a net: where it lies, which way it folds and how far.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Fold {
+    /// The fold line's two ends (the shared edge's corners).
+    pub segment: [DVec2; 2],
+    /// Mountain or valley, seen from the side of the sheet facing up (`folds::kind`).
+    pub kind: FoldKind,
+    /// Degrees away from flat: 0 for coplanar faces, up to 180.
+    pub angle: f64,
 }
 
 use crate::diagnostic::Diagnostic;
@@ -45,11 +56,12 @@ use crate::geom::{Bounds, DVec3, net_faces_overlap};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::Layer;
 use crate::stage::dual::{ConnectionId, DualGraph};
+use crate::stage::folds::{self, FoldKind};
 use crate::stage::offset::OffsetMeshes;
 use crate::stage::strips::{Strip, StripSets};
 
 /// Bump when nets change for the same inputs.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -99,7 +111,8 @@ pub fn unfold(
         let nets = &mut layers[layer.index()];
         let mut k = 0;
         while k < strips.len() {
-            let (net, parents) = unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours);
+            let (net, parents) =
+                unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours, layer);
             if first_overlap(mesh, &net).is_none() {
                 debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
                 nets.push(net);
@@ -225,6 +238,7 @@ fn unfold_strip(
     points: &[DVec3],
     strip: &Strip,
     fold_neighbours: &[Vec<ConnectionId>],
+    layer: Layer,
 ) -> (Net, Vec<Option<(usize, ConnectionId)>>) {
     let root = strip.faces[0];
     let mut faces = vec![NetFace { face: root, points: flat::place_root(mesh, points, root) }];
@@ -268,8 +282,13 @@ fn unfold_strip(
             });
             match fold {
                 Some(&c) => {
-                    if dual.connection(c).faces[0] == f {
-                        folds.push(segment);
+                    let connection = dual.connection(c);
+                    if connection.faces[0] == f {
+                        let g = connection.other(f);
+                        let (convex, angle) = folds::dihedral(mesh, points, f, g, [a, b]);
+                        // Nets are cut as laid (outward side up) until a layer can be mirrored.
+                        let kind = folds::kind(layer, false, convex);
+                        folds.push(Fold { segment, kind, angle });
                     }
                 }
                 None => cuts.push(segment),

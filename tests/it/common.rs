@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    AssemblyOrder, CutterProfile, MeshFormat, ModelSpec, NestStrategy, Paper, Project, SheetSize,
-    StripChoice, Stroke, TagStyle, Tags,
+    AssemblyOrder, MeshFormat, ModelSpec, NestStrategy, Paper, Project, SheetSize, StripChoice,
+    TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -22,13 +22,7 @@ pub fn project(width: f64, height: f64) -> Project {
             margin: 5.0,
             spacing: 2.0,
         },
-        cutter: CutterProfile {
-            name: "laser".into(),
-            cut: Stroke { color: "#ff0000".into(), width: 0.025 },
-            fold: Stroke { color: "#0000ff".into(), width: 0.025 },
-            engrave: Stroke { color: "#000000".into(), width: 0.1 },
-            fold_dash: None,
-        },
+        cutter: twofold::manifest::resolve::cutter_profile("laser").expect("built-in"),
         tags: Tags { style: TagStyle::Engrave, size: 4.0 },
         nesting: NestStrategy::default(),
         assembly: AssemblyOrder::Zigzag,

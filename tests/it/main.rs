@@ -3,6 +3,8 @@
 //! - `common`: fixtures (a hand-made project, running the pipeline on a procedural shape, running
 //!   the `twofold` binary).
 //! - `shapes_build`: procedural shapes through every stage, checked by `verify`.
+//! - `cutter`: cutter profiles: operations' layers and colours, drag-knife dashes, overrides,
+//!   custom profile files and their errors, estimates equal to the lines drawn.
 //! - `examples`: every project in `projects/` built by the binary, its outputs read back.
 //! - `assembly_order`: the assembly plan in zigzag and pairs order on procedural shapes.
 //! - `strip_properties`: property tests (proptest) of strip selection on random meshes and
@@ -18,6 +20,7 @@
 mod assembly_order;
 mod cli;
 mod common;
+mod cutter;
 mod examples;
 mod incremental;
 mod shapes_build;

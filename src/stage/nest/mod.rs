@@ -13,7 +13,7 @@ mod true_shape;
 use crate::diagnostic::Diagnostic;
 use crate::geom::{DVec2, Rotation};
 use crate::stage::Layer;
-use crate::stage::unfold::{Net, NetFace, TagAnchor};
+use crate::stage::unfold::{Fold, Net, NetFace, TagAnchor};
 
 /// One strip placed on a sheet. Coordinates are sheet millimetres, origin top-left, y down.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -28,8 +28,8 @@ pub struct Piece {
     pub faces: Vec<NetFace>,
     /// Cut segments.
     pub cuts: Vec<[DVec2; 2]>,
-    /// Fold segments.
-    pub folds: Vec<[DVec2; 2]>,
+    /// Folds, their segments placed.
+    pub folds: Vec<Fold>,
     /// Tag placement (direction in sheet coordinates).
     pub tag: TagAnchor,
 }
@@ -94,7 +94,7 @@ pub struct Nesting {
 }
 
 /// Bump when placements change for the same inputs.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Which packer lays the strips out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -278,7 +278,7 @@ fn place(item: &NestItem<'_>, placement: &Placement) -> Piece {
             })
             .collect(),
         cuts: net.cuts.iter().map(segment).collect(),
-        folds: net.folds.iter().map(segment).collect(),
+        folds: net.folds.iter().map(|f| Fold { segment: segment(&f.segment), ..*f }).collect(),
         tag: TagAnchor { position: placement.apply(net.tag.position), direction, ..net.tag },
     }
 }

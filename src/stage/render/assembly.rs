@@ -3,7 +3,7 @@
 //! order the pairs to make first, the numbered steps in columns and the drawings of layer A and
 //! layer B side by side, all text in the stroke font.
 
-use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, text};
+use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, SheetsSummary, text};
 use crate::geom::DVec2;
 use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Order, Piece, Step};
 
@@ -41,7 +41,7 @@ const FACE_GREY: [u8; 3] = [0xa0, 0xa0, 0xa0];
 const WARNING: [u8; 3] = [0xe6, 0x5c, 0x00];
 
 /// The assembly sheet of a plan.
-pub(super) fn page(plan: &AssemblyPlan) -> Page {
+pub(super) fn page(plan: &AssemblyPlan, sheets: &SheetsSummary) -> Page {
     let mut nodes = Vec::new();
     let mut y = MARGIN;
     let title = format!("{} assembly order", plan.project);
@@ -53,6 +53,11 @@ pub(super) fn page(plan: &AssemblyPlan) -> Page {
     for model in &plan.models {
         let (node, bottom) = model_section(model, plan.order, y);
         nodes.push(node);
+        y = bottom + GAP * 2.0;
+    }
+    if !sheets.sheets.is_empty() {
+        let (table, bottom) = cutting_table(sheets, y);
+        nodes.push(class("cutting", table));
         y = bottom + GAP * 2.0;
     }
     let height = MIN_PAGE_HEIGHT.max(y - GAP * 2.0 + MARGIN).ceil();
@@ -68,6 +73,52 @@ pub(super) fn page(plan: &AssemblyPlan) -> Page {
         ),
         nodes,
     }
+}
+
+/// The sheets used, their utilisation and, per sheet, the lengths of each operation in metres
+/// and the estimated minutes, as a table from `top`; returns its lines and its bottom.
+fn cutting_table(summary: &SheetsSummary, top: f64) -> (Vec<Node>, f64) {
+    let total = summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.add(s.2));
+    let mut y = top;
+    let caption = format!(
+        "Cutting: {} sheets, utilisation {:.1} percent, about {:.0} min in all",
+        summary.sheets.len(),
+        summary.utilisation * 100.0,
+        (total.seconds / 60.0).ceil()
+    );
+    let mut nodes = vec![text_path(&caption, CAPTION_HEIGHT, DVec2::new(MARGIN, y))];
+    y += CAPTION_HEIGHT + GAP;
+    const COLUMNS: [&str; 7] =
+        ["sheet", "layer", "cut m", "score m", "perforate m", "engrave m", "min"];
+    const WIDTH: f64 = 28.0;
+    // Rows in as many blocks across the page as fit, so a long list stays on the page.
+    let rows_per_block = 24;
+    let block_width = WIDTH * COLUMNS.len() as f64 + COLUMN_GAP;
+    let mut bottom = y;
+    for (block, rows) in summary.sheets.chunks(rows_per_block).enumerate() {
+        let x0 = MARGIN + block as f64 * block_width;
+        let mut row_y = y;
+        for (c, name) in COLUMNS.iter().enumerate() {
+            nodes.push(text_path(name, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+        }
+        for (id, layer, e) in rows {
+            row_y += STEP_PITCH;
+            let cells = [
+                id.clone(),
+                layer.letter().to_owned(),
+                format!("{:.2}", e.cut / 1000.0),
+                format!("{:.2}", e.score / 1000.0),
+                format!("{:.2}", e.perforate / 1000.0),
+                format!("{:.2}", e.engrave / 1000.0),
+                format!("{:.1}", e.seconds / 60.0),
+            ];
+            for (c, cell) in cells.iter().enumerate() {
+                nodes.push(text_path(cell, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+            }
+        }
+        bottom = bottom.max(row_y + STEP_PITCH);
+    }
+    (nodes, bottom)
 }
 
 /// The line under the title saying how the steps go.
@@ -336,12 +387,12 @@ fn view_paths(
         .filter(|f| f.len() >= 2)
         .map(|f| Polyline { points: f.iter().map(|&p| map(p)).collect(), closed: f.len() >= 3 })
         .collect();
-    let thin = Pen { color: FACE_GREY, width: 0.15, dash: None, round: true };
+    let thin = Pen { color: FACE_GREY, width: 0.15, dash: Vec::new(), round: true };
     push_path(&mut nodes, thin, faces);
     let segments = |segments: &[[DVec2; 2]]| -> Vec<Polyline> {
         segments.iter().map(|&[a, b]| Polyline::open(vec![map(a), map(b)])).collect()
     };
-    let seam = Pen { color: BLACK, width: 0.5, dash: None, round: true };
+    let seam = Pen { color: BLACK, width: 0.5, dash: Vec::new(), round: true };
     push_path(&mut nodes, seam, segments(&view.seams));
     push_path(&mut nodes, warning_pen(), segments(unconnected));
 
@@ -351,7 +402,7 @@ fn view_paths(
         labels.extend(lines.into_iter().map(Polyline::open));
     }
     // A white halo under the letters keeps them readable across the lines.
-    let halo = Pen { color: WHITE, width: 0.9, dash: None, round: true };
+    let halo = Pen { color: WHITE, width: 0.9, dash: Vec::new(), round: true };
     push_path(&mut nodes, halo, labels.clone());
     push_path(&mut nodes, text_pen(LABEL_HEIGHT), labels);
     nodes
@@ -397,12 +448,12 @@ fn text_path(text_line: &str, height: f64, top_left: DVec2) -> Node {
 
 /// The pen of text at letter height `height`.
 fn text_pen(height: f64) -> Pen {
-    Pen { color: BLACK, width: (height * 0.09).max(0.2), dash: None, round: true }
+    Pen { color: BLACK, width: (height * 0.09).max(0.2), dash: Vec::new(), round: true }
 }
 
 /// The pen of unconnected connections.
 fn warning_pen() -> Pen {
-    Pen { color: WARNING, width: 0.7, dash: None, round: true }
+    Pen { color: WARNING, width: 0.7, dash: Vec::new(), round: true }
 }
 
 /// A classed group.

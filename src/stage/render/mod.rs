@@ -10,19 +10,20 @@
 //! order, fixed number formatting.
 
 mod assembly;
+pub mod cutting;
 mod pdf;
 mod svg;
 mod text;
 
 use crate::geom::DVec2;
-use crate::manifest::{CutterProfile, Stroke, TagStyle, Tags};
+use crate::manifest::{CutterProfile, Tags};
 use crate::stage::assembly::AssemblyPlan;
 use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
 use std::collections::BTreeMap;
 
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// One drawing in both formats, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -32,25 +33,43 @@ pub struct Drawing {
     /// PDF bytes (stored as one byte string, so the cache reads them back in one copy).
     #[serde(with = "serde_bytes")]
     pub pdf: Vec<u8>,
+    /// The cutting estimate of a sheet, measured from its lines (zero for the assembly sheet).
+    pub estimate: cutting::Estimate,
 }
 
 impl Drawing {
     fn of(page: &Page) -> Drawing {
-        Drawing { svg: svg::write(page), pdf: pdf::write(page) }
+        Drawing {
+            svg: svg::write(page),
+            pdf: pdf::write(page),
+            estimate: cutting::Estimate::default(),
+        }
     }
 }
 
-/// A sheet as SVG and PDF (the page is laid out once for both).
+/// A sheet as SVG and PDF (the page is laid out once for both), with its cutting estimate.
 pub fn sheet(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Drawing {
-    Drawing::of(&sheet_page(sheet, cutter, tags))
+    let (page, estimate) = sheet_page_and_estimate(sheet, cutter, tags);
+    Drawing { estimate, ..Drawing::of(&page) }
 }
 
-/// The assembly sheet as SVG and PDF.
-pub fn assembly(plan: &AssemblyPlan) -> Drawing {
-    Drawing::of(&assembly::page(plan))
+/// What the assembly sheet says about the cut sheets: each one's estimate, and the
+/// utilisation of all of them.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SheetsSummary {
+    /// Per sheet, in order: its id, layer and estimate.
+    pub sheets: Vec<(String, crate::stage::Layer, cutting::Estimate)>,
+    /// Placed face area over sheet area.
+    pub utilisation: f64,
 }
 
-/// The SVG of one sheet: Inkscape layers `cut`, `fold` and `engrave`, 1 user unit = 1 mm.
+/// The assembly sheet as SVG and PDF, with the table of the sheets' estimates.
+pub fn assembly(plan: &AssemblyPlan, sheets: &SheetsSummary) -> Drawing {
+    Drawing::of(&assembly::page(plan, sheets))
+}
+
+/// The SVG of one sheet: one Inkscape layer per operation, labelled with the profile's layer
+/// names, 1 user unit = 1 mm.
 pub fn sheet_svg(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
     svg::write(&sheet_page(sheet, cutter, tags))
 }
@@ -63,12 +82,12 @@ pub fn sheet_pdf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Vec<u8> 
 
 /// The SVG of the assembly sheet: per model the numbered steps and drawings of both layers.
 pub fn assembly_svg(plan: &AssemblyPlan) -> String {
-    svg::write(&assembly::page(plan))
+    svg::write(&assembly::page(plan, &SheetsSummary::default()))
 }
 
 /// The PDF of the assembly sheet, the same drawing as [`assembly_svg`].
 pub fn assembly_pdf(plan: &AssemblyPlan) -> Vec<u8> {
-    pdf::write(&assembly::page(plan))
+    pdf::write(&assembly::page(plan, &SheetsSummary::default()))
 }
 
 /// Fold lines stop this far short of each end (mm), so a knife does not cut through corners.
@@ -114,8 +133,9 @@ struct Group {
 /// How a group shows in the output.
 #[derive(Clone, Debug, PartialEq)]
 enum GroupKind {
-    /// An operation layer: an Inkscape layer in SVG, an optional content group in PDF.
-    Layer(&'static str),
+    /// An operation layer (named by the cutter profile): an Inkscape layer in SVG, an optional
+    /// content group in PDF.
+    Layer(String),
     /// A plain group with a class (SVG only; flattened in PDF).
     Class(&'static str),
 }
@@ -136,17 +156,10 @@ struct Pen {
     color: [u8; 3],
     /// Line width, mm.
     width: f64,
-    /// Dash pattern `[on, off]`, mm; solid when `None`.
-    dash: Option<[f64; 2]>,
+    /// Dash pattern (on, off, … mm); solid when empty.
+    dash: Vec<f64>,
     /// Round caps and joins (text); butt caps and miter joins otherwise.
     round: bool,
-}
-
-impl Pen {
-    /// The pen of a cutter operation.
-    fn of(stroke: &Stroke) -> Pen {
-        Pen { color: parse_color(&stroke.color), width: stroke.width, dash: None, round: false }
-    }
 }
 
 /// Points joined by straight lines.
@@ -178,35 +191,18 @@ fn parse_color(text: &str) -> [u8; 3] {
 
 /// The drawing of one sheet.
 fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
-    let cut_pen = Pen::of(&cutter.cut);
-    let fold_pen = Pen { dash: cutter.fold_dash, ..Pen::of(&cutter.fold) };
-    let engrave_pen = Pen { round: true, ..Pen::of(&cutter.engrave) };
+    sheet_page_and_estimate(sheet, cutter, tags).0
+}
 
-    let mut cuts = Vec::new();
-    let mut folds = Vec::new();
-    let mut engraves = Vec::new();
-    for piece in &sheet.pieces {
-        for line in cut_loops(&piece.cuts) {
-            cuts.push(Node::Path(Path { pen: cut_pen.clone(), lines: vec![line] }));
-        }
-        let fold_lines: Vec<Polyline> = piece
-            .folds
-            .iter()
-            .filter_map(|&segment| shrink_fold(segment))
-            .map(|[a, b]| Polyline::open(vec![a, b]))
-            .collect();
-        if !fold_lines.is_empty() {
-            folds.push(Node::Path(Path { pen: fold_pen.clone(), lines: fold_lines }));
-        }
-        if tags.style == TagStyle::Engrave
-            && let Some(lines) = tag_lines(&piece.label, &piece.tag, tags.size)
-        {
-            engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
-        }
-    }
-
+/// The drawing of one sheet and its cutting estimate, measured from the page's own lines.
+fn sheet_page_and_estimate(
+    sheet: &Sheet,
+    cutter: &CutterProfile,
+    tags: &Tags,
+) -> (Page, cutting::Estimate) {
+    let (nodes, estimate) = cutting::layers(sheet, cutter, tags);
     let labels: Vec<&str> = sheet.pieces.iter().map(|p: &Piece| p.label.as_str()).collect();
-    Page {
+    let page = Page {
         width: sheet.width,
         height: sheet.height,
         title: format!("{} - layer {}", sheet.id(), sheet.layer.letter()),
@@ -218,12 +214,9 @@ fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
             sheet.pieces.len(),
             labels.join(", ")
         ),
-        nodes: vec![
-            Node::Group(Group { kind: GroupKind::Layer("cut"), nodes: cuts }),
-            Node::Group(Group { kind: GroupKind::Layer("fold"), nodes: folds }),
-            Node::Group(Group { kind: GroupKind::Layer("engrave"), nodes: engraves }),
-        ],
-    }
+        nodes,
+    };
+    (page, estimate)
 }
 
 /// A point as an exact map key (`-0.0` and `0.0` are the same point).
@@ -323,9 +316,11 @@ fn tag_lines(label: &str, anchor: &TagAnchor, size: f64) -> Option<Vec<Polyline>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::manifest::TagStyle;
     use crate::mesh::FaceId;
     use crate::stage::Layer;
-    use crate::stage::unfold::NetFace;
+    use crate::stage::folds::FoldKind;
+    use crate::stage::unfold::{Fold, NetFace};
 
     const INKSCAPE: &str = "http://www.inkscape.org/namespaces/inkscape";
 
@@ -333,28 +328,20 @@ mod tests {
         DVec2::new(x, y)
     }
 
-    fn stroke(color: &str, width: f64) -> Stroke {
-        Stroke { color: color.to_owned(), width }
+    fn profile(name: &str) -> CutterProfile {
+        crate::manifest::resolve::cutter_profile(name).expect("built-in")
     }
 
     fn laser() -> CutterProfile {
-        CutterProfile {
-            name: "laser".to_owned(),
-            cut: stroke("#ff0000", 0.025),
-            fold: stroke("#0000ff", 0.025),
-            engrave: stroke("#000000", 0.1),
-            fold_dash: None,
-        }
+        profile("laser")
     }
 
     fn drag_knife() -> CutterProfile {
-        CutterProfile {
-            name: "drag-knife".to_owned(),
-            cut: stroke("#000000", 0.3),
-            fold: stroke("#000000", 0.3),
-            engrave: stroke("#000000", 0.3),
-            fold_dash: Some([3.0, 1.5]),
-        }
+        profile("drag-knife")
+    }
+
+    fn fold(a: DVec2, b: DVec2, kind: FoldKind, angle: f64) -> Fold {
+        Fold { segment: [a, b], kind, angle }
     }
 
     fn engrave(size: f64) -> Tags {
@@ -375,7 +362,7 @@ mod tests {
             faces: vec![face(0, &[a, b, d]), face(1, &[b, c, d])],
             // Out of order and partly reversed: the loop must still close.
             cuts: vec![[a, b], [d, c], [b, c], [a, d]],
-            folds: vec![[b, d]],
+            folds: vec![fold(b, d, FoldKind::Valley, 30.0)],
             tag: TagAnchor {
                 position: v(34.64, 34.64),
                 direction: DVec2::X,
@@ -486,24 +473,62 @@ mod tests {
     }
 
     #[test]
-    fn folds_are_dashed_for_the_drag_knife_only() {
-        let sheet = sheet();
-        for (cutter, dash) in [(laser(), None), (drag_knife(), Some("3 1.5"))] {
-            let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
-            let document = roxmltree::Document::parse(&svg).unwrap();
-            let folds = layer_paths(&document, "fold");
-            assert_eq!(folds.len(), 1, "one path per piece with folds");
-            assert_eq!(folds[0].attribute("stroke-dasharray"), dash);
-            let [r, g, b] = parse_color(&cutter.fold.color);
-            assert_eq!(folds[0].attribute("stroke"), Some(&*format!("#{r:02x}{g:02x}{b:02x}")));
+    fn laser_folds_are_solid_in_their_kinds_layer() {
+        let mut sheet = sheet();
+        let [b, d] = sheet.pieces[0].folds[0].segment;
+        sheet.pieces[0].folds.push(fold(d, b, FoldKind::Mountain, 20.0));
+        // Flatter than `flat_fold`: not drawn.
+        sheet.pieces[0].folds.push(fold(b, d, FoldKind::Mountain, 1.0));
+        let cutter = laser();
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        for (layer, color) in [("score-valley", "#0000ff"), ("score-mountain", "#00e000")] {
+            let folds = layer_paths(&document, layer);
+            assert_eq!(folds.len(), 1, "{layer}");
+            assert_eq!(folds[0].attribute("stroke-dasharray"), None);
+            assert_eq!(folds[0].attribute("stroke"), Some(color));
         }
+        // Perforated by a laser: solid, in the perforation colours.
+        let cutter = CutterProfile { folds: crate::manifest::FoldMethod::Perforate, ..laser() };
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let folds = layer_paths(&document, "perforate-valley");
+        assert_eq!(folds.len(), 1);
+        assert_eq!(folds[0].attribute("stroke"), Some("#ff8000"));
+        assert_eq!(polylines(folds[0].attribute("d").unwrap()).len(), 1);
+    }
+
+    #[test]
+    fn drag_knife_folds_are_dashes_in_the_cut_layer() {
+        let sheet = sheet();
+        let cutter = drag_knife();
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let paths = layer_paths(&document, "cut");
+        // Two outlines, then the dashes, each its own path, with no dash pattern.
+        assert!(paths.len() > 3, "{}", paths.len());
+        let (gap, cut) = (cutter.perforation.gap, cutter.perforation.cut);
+        let [b, d] = sheet.pieces[0].folds[0].segment;
+        let [start, end] = shrink_fold([b, d]).unwrap();
+        let dashes: Vec<Vec<DVec2>> =
+            paths[2..].iter().map(|p| polylines(p.attribute("d").unwrap())[0].0.clone()).collect();
+        for dash in &dashes {
+            assert_eq!(dash.len(), 2);
+            assert!((dash[0].distance(dash[1]) - cut).abs() < 2e-3);
+        }
+        assert!(paths.iter().all(|p| p.attribute("stroke-dasharray").is_none()));
+        assert!(dashes[0][0].distance(start) >= gap - 2e-3, "starts with a gap");
+        assert!(dashes[dashes.len() - 1][1].distance(end) >= gap - 2e-3, "ends with a gap");
+        assert!(
+            document.descendants().all(|n| n.attribute((INKSCAPE, "label")) != Some("engrave"))
+        );
     }
 
     #[test]
     fn folds_stop_short_of_the_outline() {
         let svg = sheet_svg(&sheet(), &laser(), &engrave(5.0));
         let document = roxmltree::Document::parse(&svg).unwrap();
-        let folds = layer_paths(&document, "fold");
+        let folds = layer_paths(&document, "score-valley");
         let lines = polylines(folds[0].attribute("d").unwrap());
         assert_eq!(lines.len(), 1);
         let [a, b] = [lines[0].0[0], lines[0].0[1]];
@@ -524,7 +549,7 @@ mod tests {
         assert_eq!(tags.len(), 2);
         for (path, piece) in tags.iter().zip(&sheet.pieces) {
             assert_eq!(path.attribute("stroke"), Some("#000000"));
-            assert_eq!(path.attribute("stroke-width"), Some("0.1"));
+            assert_eq!(path.attribute("stroke-width"), Some("0.025"));
             let face = &piece.faces[0].points;
             let lines = polylines(path.attribute("d").unwrap());
             assert!(!lines.is_empty());
@@ -561,7 +586,9 @@ mod tests {
         let tags = Tags { style: TagStyle::None, size: 5.0 };
         let svg = sheet_svg(&sheet(), &laser(), &tags);
         let document = roxmltree::Document::parse(&svg).unwrap();
-        assert!(layer_paths(&document, "engrave").is_empty());
+        assert!(
+            document.descendants().all(|n| n.attribute((INKSCAPE, "label")) != Some("engrave"))
+        );
     }
 
     #[test]
@@ -606,7 +633,7 @@ mod tests {
     #[test]
     fn pdf_round_trips_with_one_page_of_the_sheet_size() {
         let sheet = sheet();
-        let bytes = sheet_pdf(&sheet, &drag_knife(), &engrave(5.0));
+        let bytes = sheet_pdf(&sheet, &profile("print"), &engrave(5.0));
         let document = lopdf::Document::load_mem(&bytes).unwrap();
         let pages = document.get_pages();
         assert_eq!(pages.len(), 1);
@@ -627,7 +654,8 @@ mod tests {
         // One optional content group per operation.
         let catalog = document.catalog().unwrap();
         let properties = catalog.get(b"OCProperties").unwrap().as_dict().unwrap();
-        assert_eq!(properties.get(b"OCGs").unwrap().as_array().unwrap().len(), 3);
+        // cut, valley, mountain, tags
+        assert_eq!(properties.get(b"OCGs").unwrap().as_array().unwrap().len(), 4);
         assert!(catalog.get(b"Metadata").is_err());
         // The content draws the lines: strokes and dashes are there.
         let content = document.get_page_content(pages[&1]);

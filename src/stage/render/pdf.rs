@@ -73,7 +73,7 @@ fn write_node(
 ) {
     match node {
         Node::Group(group) => {
-            let layer = match group.kind {
+            let layer = match &group.kind {
                 GroupKind::Layer(name) => {
                     // A fixed id (not printpdf's counter) keeps the output reproducible.
                     let id = LayerInternalId(name.to_owned());
@@ -120,9 +120,11 @@ fn set_pen(ops: &mut Vec<Op>, pen: &Pen) {
         col: Color::Rgb(Rgb { r: channel(r), g: channel(g), b: channel(b), icc_profile: None }),
     });
     ops.push(Op::SetOutlineThickness { pt: points(pen.width.max(MIN_LINE_WIDTH)) });
-    let dash = match pen.dash {
-        Some([on, off]) => LineDashPattern::new(0.0, &[points(on).0, points(off).0]),
-        None => LineDashPattern::solid(),
+    let dash = if pen.dash.is_empty() {
+        LineDashPattern::solid()
+    } else {
+        let pattern: Vec<f32> = pen.dash.iter().map(|&d| points(d).0).collect();
+        LineDashPattern::new(0.0, &pattern)
     };
     ops.push(Op::SetLineDashPattern { dash });
     let (cap, join) = if pen.round {

@@ -37,11 +37,17 @@ fn write_node(out: &mut String, node: &Node, depth: usize) {
 /// A `<g>` and its content.
 fn write_group(out: &mut String, group: &Group, depth: usize) {
     indent(out, depth);
-    match group.kind {
+    match &group.kind {
         GroupKind::Layer(name) => {
+            // Layer names come from the cutter profile: the id keeps only XML name characters.
+            let id: String = name
+                .chars()
+                .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '-' })
+                .collect();
             let _ = writeln!(
                 out,
-                "<g id=\"{name}\" inkscape:groupmode=\"layer\" inkscape:label=\"{name}\">"
+                "<g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{}\">",
+                escape(name)
             );
         }
         GroupKind::Class(class) => {
@@ -84,8 +90,9 @@ fn pen_attributes(pen: &Pen) -> String {
         "fill=\"none\" stroke=\"#{r:02x}{g:02x}{b:02x}\" stroke-width=\"{}\"",
         number(pen.width)
     );
-    if let Some([on, off]) = pen.dash {
-        let _ = write!(attributes, " stroke-dasharray=\"{} {}\"", number(on), number(off));
+    if !pen.dash.is_empty() {
+        let dash: Vec<String> = pen.dash.iter().map(|&d| number(d)).collect();
+        let _ = write!(attributes, " stroke-dasharray=\"{}\"", dash.join(" "));
     }
     if pen.round {
         attributes.push_str(" stroke-linecap=\"round\" stroke-linejoin=\"round\"");
