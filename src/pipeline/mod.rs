@@ -539,39 +539,35 @@ pub fn finish_cached(
         .option("[tags]", &project.tags);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
-    let render_sheets =
-        || -> (Vec<([OutputFile; 2], bool, render::cutting::Estimate)>, Vec<Key>) {
-            nesting
-                .sheets
-                .par_iter()
-                .enumerate()
-                .map(|(k, sheet)| {
-                    let key = match &known_keys {
-                        Some(keys) => keys[k],
-                        None if !cache.is_enabled() => Key::NONE,
-                        None => KeyBuilder::new("sheet", render::VERSION)
-                            .serialized(&(sheet, &project.cutter, &project.tags))
-                            .finish(),
-                    };
-                    let (drawing, cached) = match cache.get::<render::Drawing>(key) {
-                        Some(drawing) => (drawing, true),
-                        None => {
-                            let drawing = render::sheet(sheet, &project.cutter, &project.tags);
-                            cache.put(key, &drawing);
-                            (drawing, false)
-                        }
-                    };
-                    let files = [
-                        OutputFile {
-                            path: sheet.svg_path().into(),
-                            bytes: drawing.svg.into_bytes(),
-                        },
-                        OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
-                    ];
-                    ((files, cached, drawing.estimate), key)
-                })
-                .unzip()
-        };
+    let render_sheets = || -> (Vec<RenderedSheet>, Vec<Key>) {
+        nesting
+            .sheets
+            .par_iter()
+            .enumerate()
+            .map(|(k, sheet)| {
+                let key = match &known_keys {
+                    Some(keys) => keys[k],
+                    None if !cache.is_enabled() => Key::NONE,
+                    None => KeyBuilder::new("sheet", render::VERSION)
+                        .serialized(&(sheet, &project.cutter, &project.tags))
+                        .finish(),
+                };
+                let (drawing, cached) = match cache.get::<render::Drawing>(key) {
+                    Some(drawing) => (drawing, true),
+                    None => {
+                        let drawing = render::sheet(sheet, &project.cutter, &project.tags);
+                        cache.put(key, &drawing);
+                        (drawing, false)
+                    }
+                };
+                let files = [
+                    OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
+                    OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
+                ];
+                ((files, cached, drawing.estimate), key)
+            })
+            .unzip()
+    };
     let render_assembly = || {
         let mut runner = Runner::new(cache, None);
         let inputs: Vec<assembly::ModelInput<'_>> = models
@@ -595,7 +591,9 @@ pub fn finish_cached(
     report.build.cutting = output::CuttingReport {
         profile: project.cutter.name.clone(),
         total: output::CuttingFigures::of(
-            &sheets.iter().fold(render::cutting::Estimate::default(), |sum, (_, _, e)| sum.add(*e)),
+            &sheets
+                .iter()
+                .fold(render::cutting::Estimate::default(), |sum, (_, _, e)| sum.plus(*e)),
         ),
         sheets: nesting
             .sheets
@@ -654,6 +652,9 @@ pub fn finish_cached(
 fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
     [Mm(p.x), Mm(p.y), Mm(p.z)]
 }
+
+/// A sheet's two files, whether they came from the cache, and its cutting estimate.
+type RenderedSheet = ([OutputFile; 2], bool, render::cutting::Estimate);
 
 /// `layout.json` from the build.
 fn layout(models: &[ModelBuild], nesting: &Nesting) -> Layout {

@@ -78,7 +78,7 @@ pub(super) fn page(plan: &AssemblyPlan, sheets: &SheetsSummary) -> Page {
 /// The sheets used, their utilisation and, per sheet, the lengths of each operation in metres
 /// and the estimated minutes, as a table from `top`; returns its lines and its bottom.
 fn cutting_table(summary: &SheetsSummary, top: f64) -> (Vec<Node>, f64) {
-    let total = summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.add(s.2));
+    let total = summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.plus(s.2));
     let mut y = top;
     let caption = format!(
         "Cutting: {} sheets, utilisation {:.1} percent, about {:.0} min in all",
@@ -637,7 +637,7 @@ mod tests {
         let steps: Vec<Step> = (0..400)
             .map(|i| step(&format!("A{i}"), Layer::A, &["B1", "B2", "B3", "B4", "B5", "B6", "B7"]))
             .collect();
-        let page = page(&plan(steps, vec![]));
+        let page = page(&plan(steps, vec![]), &SheetsSummary::default());
         assert!(page.height > MIN_PAGE_HEIGHT);
         let mut max_y = f64::NEG_INFINITY;
         let mut max_x = f64::NEG_INFINITY;

@@ -43,7 +43,7 @@ pub struct Estimate {
 
 impl Estimate {
     /// The sum of two estimates.
-    pub fn add(self, other: Estimate) -> Estimate {
+    pub fn plus(self, other: Estimate) -> Estimate {
         Estimate {
             cut: self.cut + other.cut,
             score: self.score + other.score,
