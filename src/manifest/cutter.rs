@@ -783,7 +783,8 @@ mod tests {
         assert_eq!(project.cutter.name, "mine");
         assert_eq!(asked.borrow().as_slice(), [PathBuf::from("dir/my.toml")]);
 
-        let broken = custom.replace("speed = 40.0", "speed = -4.0");
+        // The first `speed = 40.0` is the cut's.
+        let broken = custom.replacen("speed = 40.0", "speed = -4.0", 1);
         let read = |_: &Path| Ok(broken.clone().into_bytes());
         let errors = load(&text, &read).unwrap_err();
         assert_eq!(errors.len(), 1, "{errors:#?}");
