@@ -201,11 +201,13 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "spacing = 2.0", "smallest gap in mm between two pieces");
 
     t.push_str("\n[cutter]\n");
-    line(&mut t, "profile = \"laser\"", "\"laser\", \"epilog\", \"drag-knife\" or \"print\"");
-    line(&mut t, "# file = \"my-cutter.toml\"", "a custom profile instead (docs/cutters.md)");
+    line(
+        &mut t,
+        "profile = \"laser\"",
+        "\"laser\", \"epilog\", \"drag-knife\", \"print\"; or file = \"my.toml\"",
+    );
     line(&mut t, "# flat_fold = 2.0", "degrees: flatter folds are not scored");
-    line(&mut t, "# [cutter.cut]", "any profile key can be changed here, e.g.");
-    line(&mut t, "# color = \"#ff0000\"", "the cut lines' colour");
+    line(&mut t, "# kerf = 0.1", "any profile key can be changed here (docs/cutters.md)");
 
     t.push_str("\n[tags]\n");
     line(&mut t, "style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\"");
