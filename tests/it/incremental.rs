@@ -73,9 +73,10 @@ fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
 
     assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "unchanged: every stage cached");
 
-    // Spacing is read by nesting only; the sheets it moves are drawn again.
+    // Spacing is read by nesting only; the sheets it moves are drawn again, and the assembly
+    // sheet, which shows their cutting estimates (sums of lengths, changed in the last bits).
     edit(dir, "spacing = 2.0", "spacing = 3.0");
-    assert_eq!(built(&build(dir, &[])), ["nest", "layout", "sheets"], "spacing");
+    assert_eq!(built(&build(dir, &[])), ["nest", "layout", "sheets", "assembly sheet"], "spacing");
 
     // Thickness is read by the offsets; load, dual graph and strips stay.
     edit(dir, "thickness = 0.38", "thickness = 0.3");
@@ -88,7 +89,8 @@ fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
             "sphere/unfold",
             "nest",
             "layout",
-            "sheets"
+            "sheets",
+            "assembly sheet"
         ],
         "thickness"
     );
