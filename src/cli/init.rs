@@ -224,7 +224,13 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     line(&mut t, "color = \"#ffffff\"", "what it looks like, \"#rrggbb\"");
 
     t.push_str("\n[cutter]\n");
-    line(&mut t, "profile = \"laser\"", "\"laser\" or \"drag-knife\"");
+    line(
+        &mut t,
+        "profile = \"laser\"",
+        "\"laser\", \"epilog\", \"drag-knife\", \"print\"; or file = \"my.toml\"",
+    );
+    line(&mut t, "# flat_fold = 2.0", "degrees: flatter folds are not scored");
+    line(&mut t, "# kerf = 0.1", "any profile key can be changed here (docs/cutters.md)");
 
     t.push_str("\n[tags]\n");
     line(&mut t, "style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\"");

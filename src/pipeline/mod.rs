@@ -573,7 +573,7 @@ pub fn finish_cached(
         .option("[paper.a] and [paper.b]", &project.materials);
     let known_keys =
         cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
-    let render_sheets = || -> (Vec<(Vec<OutputFile>, bool)>, Vec<Key>) {
+    let render_sheets = || -> (Vec<RenderedSheet>, Vec<Key>) {
         nesting
             .sheets
             .par_iter()
@@ -616,7 +616,7 @@ pub fn finish_cached(
                     path: sheet.dxf_path().into(),
                     bytes: dxf.into_bytes(),
                 }));
-                ((files, cached), key)
+                ((files, cached, drawing.estimate), key)
             })
             .unzip()
     };
@@ -635,18 +635,52 @@ pub fn finish_cached(
         let (plan, plan_hash) = runner.pure("assembly", plan_key, || {
             assembly::plan(&project.name, &inputs, project.assembly)
         });
-        // Early cut-off: a plan that came out as before is not drawn again.
+        (plan, plan_hash, runner.runs)
+    };
+    let (((sheets, keys), sheets_ms), (plan, plan_hash, mut assembly_runs)) =
+        rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
+    // The assembly sheet shows the sheets' estimates, so it is drawn once they are known.
+    report.build.cutting = output::CuttingReport {
+        profile: project.cutter.name.clone(),
+        total: output::CuttingFigures::of(
+            &sheets
+                .iter()
+                .fold(render::cutting::Estimate::default(), |sum, (_, _, e)| sum.plus(*e)),
+        ),
+        sheets: nesting
+            .sheets
+            .iter()
+            .zip(&sheets)
+            .map(|(sheet, (_, _, e))| output::SheetCutting {
+                id: sheet.id(),
+                figures: output::CuttingFigures::of(e),
+            })
+            .collect(),
+    };
+    let summary = render::SheetsSummary {
+        sheets: nesting
+            .sheets
+            .iter()
+            .zip(&sheets)
+            .map(|(sheet, (_, _, e))| (sheet.id(), sheet.layer, *e))
+            .collect(),
+        utilisation: report.build.utilisation.0,
+    };
+    let assembly = {
+        let mut runner = Runner::new(cache, None);
+        // Early cut-off: a plan and sheets that came out as before are not drawn again.
         let drawing_key = StageKey::new("assembly sheet", render::VERSION)
             .input("plan", plan_hash)
+            .option("sheets", &summary)
             .option("[paper.a] and [paper.b]", &project.materials);
-        let (drawing, _) = runner
-            .pure("assembly sheet", drawing_key, || render::assembly(&plan, &project.materials));
-        (plan, drawing, runner.runs)
+        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || {
+            render::assembly(&plan, &summary, &project.materials)
+        });
+        assembly_runs.append(&mut runner.runs);
+        drawing
     };
-    let (((sheets, keys), sheets_ms), (plan, assembly, mut assembly_runs)) =
-        rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
-    let all_cached = sheets.iter().all(|(_, cached)| *cached);
-    let built = sheets.iter().filter(|(_, cached)| !cached).count();
+    let all_cached = sheets.iter().all(|(_, cached, _)| *cached);
+    let built = sheets.iter().filter(|(_, cached, _)| !cached).count();
     if known_keys.is_none() {
         cache.put(sheets_key.key(), &keys);
     }
@@ -655,7 +689,7 @@ pub fn finish_cached(
         because.push(format!("{built} of {} sheets drawn again", sheets.len()));
     }
     let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms).because(because);
-    outputs.extend(sheets.into_iter().flat_map(|(files, _)| files));
+    outputs.extend(sheets.into_iter().flat_map(|(files, _, _)| files));
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
@@ -672,6 +706,9 @@ pub fn finish_cached(
 fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
     [Mm(p.x), Mm(p.y), Mm(p.z)]
 }
+
+/// A sheet's two files, whether they came from the cache, and its cutting estimate.
+type RenderedSheet = (Vec<OutputFile>, bool, render::cutting::Estimate);
 
 /// `layout.json` from the build.
 fn layout(
@@ -784,7 +821,7 @@ fn report(
     };
     let pieces = || nesting.sheets.iter().flat_map(|s| &s.pieces);
     let cut_length = length(&mut pieces().flat_map(|p| &p.cuts));
-    let fold_length = length(&mut pieces().flat_map(|p| &p.folds));
+    let fold_length = length(&mut pieces().flat_map(|p| p.folds.iter().map(|f| &f.segment)));
     let face_area: f64 =
         pieces().flat_map(|p| &p.faces).map(|f| crate::geom::signed_area(&f.points).abs()).sum();
     let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
@@ -847,6 +884,7 @@ fn report(
                 counts.skipped += letters.skipped;
                 counts
             }),
+            cutting: output::CuttingReport::default(),
         },
         // Paths relative to the manifest, so the report does not depend on where twofold ran.
         warnings: warnings

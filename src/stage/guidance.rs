@@ -35,10 +35,9 @@ const SHARP_FOLD_COSINE: f64 = 0.5;
 /// With compensation off, paper thicker than this share of the mean edge length misaligns.
 pub const MAX_UNCOMPENSATED_RATIO: f64 = 0.01;
 
-/// Whether a cutter profile is a laser: the one place that decides it, until profiles say so
-/// themselves (`"laser"`, or a name starting with `"epilog"`).
+/// Whether a cutter profile is a laser (its `machine`): the one place the guidance decides it.
 pub fn is_laser(profile: &CutterProfile) -> bool {
-    profile.name == "laser" || profile.name.starts_with("epilog")
+    profile.machine == crate::manifest::Machine::Laser
 }
 
 /// Warnings the manifest alone decides: thickness out of the usable range, thin paper on a
@@ -157,7 +156,7 @@ fn degrees(cosine: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::geom::DVec3;
-    use crate::manifest::{SheetSize, Stroke};
+    use crate::manifest::SheetSize;
     use crate::stage::strips::Strip;
 
     fn paper(thickness: f64) -> Paper {
@@ -172,14 +171,7 @@ mod tests {
     }
 
     fn profile(name: &str) -> CutterProfile {
-        let stroke = Stroke { color: "#000000".into(), width: 0.1 };
-        CutterProfile {
-            name: name.into(),
-            cut: stroke.clone(),
-            fold: stroke.clone(),
-            engrave: stroke,
-            fold_dash: None,
-        }
+        crate::manifest::resolve::cutter_profile(name).expect("a built-in profile")
     }
 
     fn tags(style: TagStyle) -> Tags {
@@ -193,7 +185,8 @@ mod tests {
     #[test]
     fn laser_is_named() {
         assert!(is_laser(&profile("laser")));
-        assert!(is_laser(&profile("epilog-fusion")));
+        assert!(is_laser(&profile("epilog")));
+        assert!(!is_laser(&profile("print")));
         assert!(!is_laser(&profile("drag-knife")));
     }
 

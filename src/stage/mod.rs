@@ -4,6 +4,7 @@
 
 pub mod assembly;
 pub mod dual;
+pub mod folds;
 pub mod guidance;
 pub mod load;
 pub mod marks;

@@ -99,7 +99,8 @@ pub fn orient(nesting: &mut Nesting, up: SideUp) {
 
 /// Mirrors a placed piece across the vertical line x = width / 2: faces keep their vertex order
 /// (so they turn the other way round), segments and the tag follow, and the tag still reads
-/// left to right, and face openings turn with their faces. Mating marks name faces and edges,
+/// left to right, face openings turn with their faces, and mountain folds become valleys (and
+/// valleys mountains), as they are seen from the side now facing up. Mating marks name faces and edges,
 /// so they follow by themselves.
 pub fn mirror(piece: &mut Piece, width: f64) {
     let m = |p: &mut DVec2| p.x = width - p.x;
@@ -107,8 +108,13 @@ pub fn mirror(piece: &mut Piece, width: f64) {
         face.points.iter_mut().for_each(m);
         face.opening.iter_mut().flatten().for_each(m);
     }
-    for segment in piece.cuts.iter_mut().chain(piece.folds.iter_mut()) {
+    for segment in piece.cuts.iter_mut() {
         segment.iter_mut().for_each(m);
+    }
+    for fold in &mut piece.folds {
+        fold.segment.iter_mut().for_each(m);
+        // Seen from the other side of the paper, a mountain fold is a valley.
+        fold.kind = fold.kind.turned();
     }
     m(&mut piece.tag.position);
     // A baseline is a line, not an arrow: (−x, y) is the same line as (x, −y), which reads

@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use twofold::manifest::{
-    AssemblyOrder, Bridges, CutterProfile, Material, MeshFormat, ModelSpec, NestStrategy, Output,
-    Paper, Project, SheetSize, SideUp, StripChoice, Stroke, TagStyle, Tags,
+    AssemblyOrder, Bridges, Material, MeshFormat, ModelSpec, NestStrategy, Output, Paper, Project,
+    SheetSize, SideUp, StripChoice, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
 use twofold::shapes::Shape;
@@ -23,13 +23,7 @@ pub fn project(width: f64, height: f64) -> Project {
             spacing: 2.0,
             side_up: SideUp::Gluing,
         },
-        cutter: CutterProfile {
-            name: "laser".into(),
-            cut: Stroke { color: "#ff0000".into(), width: 0.025 },
-            fold: Stroke { color: "#0000ff".into(), width: 0.025 },
-            engrave: Stroke { color: "#000000".into(), width: 0.1 },
-            fold_dash: None,
-        },
+        cutter: twofold::manifest::resolve::cutter_profile("laser").expect("built-in"),
         tags: Tags { style: TagStyle::Engrave, size: 4.0, marks: true, mark_size: 2.0 },
         bridges: Bridges::NONE,
         openings: None,

@@ -3,7 +3,7 @@
 //! order the pairs to make first, the numbered steps in columns and the drawings of layer A and
 //! layer B side by side, all text in the stroke font.
 
-use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, parse_color, text};
+use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, SheetsSummary, parse_color, text};
 use crate::geom::DVec2;
 use crate::manifest::Material;
 use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Order, Piece, Step};
@@ -41,14 +41,14 @@ const WHITE: [u8; 3] = [255, 255, 255];
 const FACE_GREY: [u8; 3] = [0xa0, 0xa0, 0xa0];
 const WARNING: [u8; 3] = [0xe6, 0x5c, 0x00];
 
-/// The assembly sheet of a plan, without naming the cards.
-pub(super) fn page(plan: &AssemblyPlan) -> Page {
-    page_with(plan, None)
-}
-
-/// The assembly sheet of a plan; with `materials`, a line under the order names each layer's
-/// card, and each drawing's caption names it beside a swatch of its colour.
-pub(super) fn page_with(plan: &AssemblyPlan, materials: Option<&[Material; 2]>) -> Page {
+/// The assembly sheet of a plan, with the table of the sheets' estimates (`sheets`); with
+/// `materials`, a line under the order names each layer's card, and each drawing's caption
+/// names it beside a swatch of its colour.
+pub(super) fn page(
+    plan: &AssemblyPlan,
+    sheets: &SheetsSummary,
+    materials: Option<&[Material; 2]>,
+) -> Page {
     let mut nodes = Vec::new();
     let mut y = MARGIN;
     let title = format!("{} assembly order", plan.project);
@@ -67,6 +67,11 @@ pub(super) fn page_with(plan: &AssemblyPlan, materials: Option<&[Material; 2]>) 
         nodes.push(node);
         y = bottom + GAP * 2.0;
     }
+    if !sheets.sheets.is_empty() {
+        let (table, bottom) = cutting_table(sheets, y);
+        nodes.push(class("cutting", table));
+        y = bottom + GAP * 2.0;
+    }
     let height = MIN_PAGE_HEIGHT.max(y - GAP * 2.0 + MARGIN).ceil();
     Page {
         width: PAGE_WIDTH,
@@ -80,6 +85,52 @@ pub(super) fn page_with(plan: &AssemblyPlan, materials: Option<&[Material; 2]>) 
         ),
         nodes,
     }
+}
+
+/// The sheets used, their utilisation and, per sheet, the lengths of each operation in metres
+/// and the estimated minutes, as a table from `top`; returns its lines and its bottom.
+fn cutting_table(summary: &SheetsSummary, top: f64) -> (Vec<Node>, f64) {
+    let total = summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.plus(s.2));
+    let mut y = top;
+    let caption = format!(
+        "Cutting: {} sheets, utilisation {:.1} percent, about {:.0} min in all",
+        summary.sheets.len(),
+        summary.utilisation * 100.0,
+        (total.seconds / 60.0).ceil()
+    );
+    let mut nodes = vec![text_path(&caption, CAPTION_HEIGHT, DVec2::new(MARGIN, y))];
+    y += CAPTION_HEIGHT + GAP;
+    const COLUMNS: [&str; 7] =
+        ["sheet", "layer", "cut m", "score m", "perforate m", "engrave m", "min"];
+    const WIDTH: f64 = 28.0;
+    // Rows in as many blocks across the page as fit, so a long list stays on the page.
+    let rows_per_block = 24;
+    let block_width = WIDTH * COLUMNS.len() as f64 + COLUMN_GAP;
+    let mut bottom = y;
+    for (block, rows) in summary.sheets.chunks(rows_per_block).enumerate() {
+        let x0 = MARGIN + block as f64 * block_width;
+        let mut row_y = y;
+        for (c, name) in COLUMNS.iter().enumerate() {
+            nodes.push(text_path(name, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+        }
+        for (id, layer, e) in rows {
+            row_y += STEP_PITCH;
+            let cells = [
+                id.clone(),
+                layer.letter().to_owned(),
+                format!("{:.2}", e.cut / 1000.0),
+                format!("{:.2}", e.score / 1000.0),
+                format!("{:.2}", e.perforate / 1000.0),
+                format!("{:.2}", e.engrave / 1000.0),
+                format!("{:.1}", e.seconds / 60.0),
+            ];
+            for (c, cell) in cells.iter().enumerate() {
+                nodes.push(text_path(cell, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+            }
+        }
+        bottom = bottom.max(row_y + STEP_PITCH);
+    }
+    (nodes, bottom)
 }
 
 /// The line under the title saying how the steps go.
@@ -323,7 +374,7 @@ fn drawings(
             let colour = Pen {
                 color: parse_color(&cards[index].color),
                 width: side,
-                dash: None,
+                dash: Vec::new(),
                 round: false,
             };
             let middle = (top + bottom) / 2.0;
@@ -334,7 +385,7 @@ fn drawings(
                     DVec2::new(x + side, middle),
                 ])],
             }));
-            let outline = Pen { color: BLACK, width: 0.2, dash: None, round: false };
+            let outline = Pen { color: BLACK, width: 0.2, dash: Vec::new(), round: false };
             view_nodes.push(Node::Path(Path {
                 pen: outline,
                 lines: vec![Polyline {
@@ -396,12 +447,12 @@ fn view_paths(
         .filter(|f| f.len() >= 2)
         .map(|f| Polyline { points: f.iter().map(|&p| map(p)).collect(), closed: f.len() >= 3 })
         .collect();
-    let thin = Pen { color: FACE_GREY, width: 0.15, dash: None, round: true };
+    let thin = Pen { color: FACE_GREY, width: 0.15, dash: Vec::new(), round: true };
     push_path(&mut nodes, thin, faces);
     let segments = |segments: &[[DVec2; 2]]| -> Vec<Polyline> {
         segments.iter().map(|&[a, b]| Polyline::open(vec![map(a), map(b)])).collect()
     };
-    let seam = Pen { color: BLACK, width: 0.5, dash: None, round: true };
+    let seam = Pen { color: BLACK, width: 0.5, dash: Vec::new(), round: true };
     push_path(&mut nodes, seam, segments(&view.seams));
     push_path(&mut nodes, warning_pen(), segments(unconnected));
 
@@ -411,7 +462,7 @@ fn view_paths(
         labels.extend(lines.into_iter().map(Polyline::open));
     }
     // A white halo under the letters keeps them readable across the lines.
-    let halo = Pen { color: WHITE, width: 0.9, dash: None, round: true };
+    let halo = Pen { color: WHITE, width: 0.9, dash: Vec::new(), round: true };
     push_path(&mut nodes, halo, labels.clone());
     push_path(&mut nodes, text_pen(LABEL_HEIGHT), labels);
     nodes
@@ -457,12 +508,12 @@ fn text_path(text_line: &str, height: f64, top_left: DVec2) -> Node {
 
 /// The pen of text at letter height `height`.
 fn text_pen(height: f64) -> Pen {
-    Pen { color: BLACK, width: (height * 0.09).max(0.2), dash: None, round: true }
+    Pen { color: BLACK, width: (height * 0.09).max(0.2), dash: Vec::new(), round: true }
 }
 
 /// The pen of unconnected connections.
 fn warning_pen() -> Pen {
-    Pen { color: WARNING, width: 0.7, dash: None, round: true }
+    Pen { color: WARNING, width: 0.7, dash: Vec::new(), round: true }
 }
 
 /// A classed group.
@@ -646,7 +697,7 @@ mod tests {
         let steps: Vec<Step> = (0..400)
             .map(|i| step(&format!("A{i}"), Layer::A, &["B1", "B2", "B3", "B4", "B5", "B6", "B7"]))
             .collect();
-        let page = page(&plan(steps, vec![]));
+        let page = page(&plan(steps, vec![]), &SheetsSummary::default(), None);
         assert!(page.height > MIN_PAGE_HEIGHT);
         let mut max_y = f64::NEG_INFINITY;
         let mut max_x = f64::NEG_INFINITY;

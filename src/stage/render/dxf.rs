@@ -37,7 +37,7 @@ const ACI_COLORS: [(u8, [u8; 3]); 8] = [
 pub(super) fn write(page: &Page) -> String {
     let mut layers = Vec::new();
     collect_layers(&page.nodes, &mut layers);
-    let dashes: Vec<[f64; 2]> = dash_patterns(&layers);
+    let dashes: Vec<Vec<f64>> = dash_patterns(&layers);
 
     let mut out = Dxf(String::new());
     write_header(&mut out, page);
@@ -104,11 +104,11 @@ fn first_pen(nodes: &[Node]) -> Option<&Pen> {
 }
 
 /// The distinct dash patterns of the layers' pens, in layer order.
-fn dash_patterns(layers: &[Layer<'_>]) -> Vec<[f64; 2]> {
-    let mut dashes: Vec<[f64; 2]> = Vec::new();
-    for dash in layers.iter().filter_map(|l| l.pen.as_ref()?.dash) {
-        if !dashes.contains(&dash) {
-            dashes.push(dash);
+fn dash_patterns(layers: &[Layer<'_>]) -> Vec<Vec<f64>> {
+    let mut dashes: Vec<Vec<f64>> = Vec::new();
+    for dash in layers.iter().filter_map(|l| l.pen.as_ref()).map(|p| &p.dash) {
+        if !dash.is_empty() && !dashes.contains(dash) {
+            dashes.push(dash.clone());
         }
     }
     dashes
@@ -144,16 +144,25 @@ fn write_header(out: &mut Dxf, page: &Page) {
 
 /// `TABLES`: the linetypes (`CONTINUOUS` and each dash pattern) and the layers (`0` and one
 /// per operation).
-fn write_tables(out: &mut Dxf, layers: &[Layer<'_>], dashes: &[[f64; 2]]) {
+fn write_tables(out: &mut Dxf, layers: &[Layer<'_>], dashes: &[Vec<f64>]) {
     out.section("TABLES");
 
     out.pair(0, "TABLE");
     out.pair(2, "LTYPE");
     out.pair(70, 1 + dashes.len());
     write_linetype(out, "CONTINUOUS", "Solid line", &[]);
-    for (index, &[on, off]) in dashes.iter().enumerate() {
-        let description = format!("Dashes {} mm, gaps {} mm", number(on), number(off));
-        write_linetype(out, &dash_name(index), &description, &[on, -off]);
+    for (index, pattern) in dashes.iter().enumerate() {
+        // On and off lengths alternate, dashes first; a pattern of odd length repeats twice
+        // (as SVG's `stroke-dasharray` does) so that every dash has its gap.
+        let mut elements: Vec<f64> = pattern.clone();
+        if elements.len() % 2 == 1 {
+            elements.extend_from_slice(pattern);
+        }
+        let signed: Vec<f64> =
+            elements.iter().enumerate().map(|(i, &e)| if i % 2 == 0 { e } else { -e }).collect();
+        let words: Vec<String> = elements.iter().map(|&e| number(e)).collect();
+        let description = format!("Dashes and gaps {} mm", words.join(" "));
+        write_linetype(out, &dash_name(index), &description, &signed);
     }
     out.pair(0, "ENDTAB");
 
@@ -163,8 +172,8 @@ fn write_tables(out: &mut Dxf, layers: &[Layer<'_>], dashes: &[[f64; 2]]) {
     write_layer(out, "0", ACI_FOREGROUND, "CONTINUOUS");
     for layer in layers {
         let color = layer.pen.as_ref().map_or(ACI_FOREGROUND, |pen| nearest_aci(pen.color));
-        let dash = layer.pen.as_ref().and_then(|pen| pen.dash);
-        let linetype = match dash.and_then(|d| dashes.iter().position(|&e| e == d)) {
+        let dash = layer.pen.as_ref().map(|pen| &pen.dash);
+        let linetype = match dash.and_then(|d| dashes.iter().position(|e| e == d)) {
             Some(index) => dash_name(index),
             None => "CONTINUOUS".to_owned(),
         };
@@ -254,12 +263,12 @@ mod tests {
     }
 
     fn pen(color: [u8; 3], dash: Option<[f64; 2]>) -> Pen {
-        Pen { color, width: 0.025, dash, round: false }
+        Pen { color, width: 0.025, dash: dash.map(Vec::from).unwrap_or_default(), round: false }
     }
 
     fn layer(name: &'static str, pen: Pen, lines: Vec<Polyline>) -> Node {
         Node::Group(Group {
-            kind: GroupKind::Layer(name),
+            kind: GroupKind::Layer(name.to_owned()),
             nodes: vec![Node::Path(Path { pen, lines })],
         })
     }
@@ -277,7 +286,10 @@ mod tests {
             nodes: vec![
                 layer("cut", pen([255, 0, 0], None), vec![triangle]),
                 layer("fold", pen([0, 0, 255], Some([3.0, 1.5])), vec![fold]),
-                Node::Group(Group { kind: GroupKind::Layer("engrave"), nodes: Vec::new() }),
+                Node::Group(Group {
+                    kind: GroupKind::Layer("engrave".to_owned()),
+                    nodes: Vec::new(),
+                }),
             ],
         }
     }

@@ -278,7 +278,11 @@ mod tests {
                 NetFace { face: FaceId(2), points: tiny.to_vec(), opening: None },
             ],
             cuts: vec![],
-            folds: vec![[b, d]],
+            folds: vec![crate::stage::unfold::Fold {
+                segment: [b, d],
+                kind: crate::stage::folds::FoldKind::Valley,
+                angle: 30.0,
+            }],
             tag: TagAnchor {
                 position: v(38.28, 38.28),
                 direction: DVec2::X,

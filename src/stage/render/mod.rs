@@ -13,6 +13,7 @@
 
 mod assembly;
 mod bridges;
+pub mod cutting;
 mod dxf;
 mod lettering;
 mod pdf;
@@ -22,7 +23,7 @@ mod text;
 pub use bridges::Bridges;
 
 use crate::geom::DVec2;
-use crate::manifest::{CutterProfile, Material, Output, OutputFormat, Stroke, TagStyle, Tags};
+use crate::manifest::{CutterProfile, Material, Output, OutputFormat, Tags};
 use crate::stage::assembly::AssemblyPlan;
 use crate::stage::nest::{Piece, Sheet};
 use crate::stage::unfold::TagAnchor;
@@ -43,16 +44,24 @@ pub struct Drawing {
     pub pdf: Vec<u8>,
     /// DXF text, when `[output] formats` has `"dxf"` (sheets only).
     pub dxf: Option<String>,
+    /// The cutting estimate of a sheet, measured from its lines (zero for the assembly sheet).
+    pub estimate: cutting::Estimate,
 }
 
 impl Drawing {
     fn of(page: &Page) -> Drawing {
-        Drawing { svg: svg::write(page), pdf: pdf::write(page), dxf: None }
+        Drawing {
+            svg: svg::write(page),
+            pdf: pdf::write(page),
+            dxf: None,
+            estimate: cutting::Estimate::default(),
+        }
     }
 }
 
 /// A sheet as SVG and PDF, and as DXF when `output` asks for it (the page is laid out once for
-/// all of them), with its outlines' bridges and the name of its layer's card.
+/// all of them), with its outlines' bridges, the name of its layer's card and its cutting
+/// estimate.
 pub fn sheet(
     sheet: &Sheet,
     cutter: &CutterProfile,
@@ -61,17 +70,29 @@ pub fn sheet(
     material: &Material,
     output: &Output,
 ) -> Drawing {
-    let page = sheet_page_with(sheet, cutter, tags, bridges, Some(material));
+    let (page, estimate) = sheet_page_and_estimate(sheet, cutter, tags, bridges, Some(material));
     let dxf = output.has(OutputFormat::Dxf).then(|| dxf::write(&page));
-    Drawing { dxf, ..Drawing::of(&page) }
+    Drawing { dxf, estimate, ..Drawing::of(&page) }
 }
 
-/// The assembly sheet as SVG and PDF, naming each layer's card.
-pub fn assembly(plan: &AssemblyPlan, materials: &[Material; 2]) -> Drawing {
-    Drawing::of(&assembly::page_with(plan, Some(materials)))
+/// What the assembly sheet says about the cut sheets: each one's estimate, and the
+/// utilisation of all of them.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SheetsSummary {
+    /// Per sheet, in order: its id, layer and estimate.
+    pub sheets: Vec<(String, crate::stage::Layer, cutting::Estimate)>,
+    /// Placed face area over sheet area.
+    pub utilisation: f64,
 }
 
-/// The SVG of one sheet: Inkscape layers `cut`, `fold` and `engrave`, 1 user unit = 1 mm.
+/// The assembly sheet as SVG and PDF, with the table of the sheets' estimates, naming each
+/// layer's card.
+pub fn assembly(plan: &AssemblyPlan, sheets: &SheetsSummary, materials: &[Material; 2]) -> Drawing {
+    Drawing::of(&assembly::page(plan, sheets, Some(materials)))
+}
+
+/// The SVG of one sheet: one Inkscape layer per operation, labelled with the profile's layer
+/// names, 1 user unit = 1 mm.
 pub fn sheet_svg(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
     svg::write(&sheet_page(sheet, cutter, tags))
 }
@@ -91,12 +112,12 @@ pub fn sheet_dxf(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> String {
 
 /// The SVG of the assembly sheet: per model the numbered steps and drawings of both layers.
 pub fn assembly_svg(plan: &AssemblyPlan) -> String {
-    svg::write(&assembly::page(plan))
+    svg::write(&assembly::page(plan, &SheetsSummary::default(), None))
 }
 
 /// The PDF of the assembly sheet, the same drawing as [`assembly_svg`].
 pub fn assembly_pdf(plan: &AssemblyPlan) -> Vec<u8> {
-    pdf::write(&assembly::page(plan))
+    pdf::write(&assembly::page(plan, &SheetsSummary::default(), None))
 }
 
 /// Fold lines stop this far short of each end (mm), so a knife does not cut through corners.
@@ -142,8 +163,9 @@ struct Group {
 /// How a group shows in the output.
 #[derive(Clone, Debug, PartialEq)]
 enum GroupKind {
-    /// An operation layer: an Inkscape layer in SVG, an optional content group in PDF.
-    Layer(&'static str),
+    /// An operation layer (named by the cutter profile): an Inkscape layer in SVG, an optional
+    /// content group in PDF.
+    Layer(String),
     /// A plain group with a class (SVG only; flattened in PDF).
     Class(&'static str),
 }
@@ -164,17 +186,10 @@ struct Pen {
     color: [u8; 3],
     /// Line width, mm.
     width: f64,
-    /// Dash pattern `[on, off]`, mm; solid when `None`.
-    dash: Option<[f64; 2]>,
+    /// Dash pattern (on, off, … mm); solid when empty.
+    dash: Vec<f64>,
     /// Round caps and joins (text); butt caps and miter joins otherwise.
     round: bool,
-}
-
-impl Pen {
-    /// The pen of a cutter operation.
-    fn of(stroke: &Stroke) -> Pen {
-        Pen { color: parse_color(&stroke.color), width: stroke.width, dash: None, round: false }
-    }
 }
 
 /// Points joined by straight lines.
@@ -206,56 +221,20 @@ fn parse_color(text: &str) -> [u8; 3] {
 
 /// The drawing of one sheet, without bridges or a card name.
 fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
-    sheet_page_with(sheet, cutter, tags, &Bridges::NONE, None)
+    sheet_page_and_estimate(sheet, cutter, tags, &Bridges::NONE, None).0
 }
 
-/// The drawing of one sheet. In the cut layer each piece's openings come first, each its own
-/// closed path, then its outline (with its bridges left out): a laser cuts the holes while the
-/// piece is still held by the sheet.
-fn sheet_page_with(
+/// The drawing of one sheet and its cutting estimate, measured from the page's own lines.
+fn sheet_page_and_estimate(
     sheet: &Sheet,
     cutter: &CutterProfile,
     tags: &Tags,
     bridges: &Bridges,
     material: Option<&Material>,
-) -> Page {
-    let cut_pen = Pen::of(&cutter.cut);
-    let fold_pen = Pen { dash: cutter.fold_dash, ..Pen::of(&cutter.fold) };
-    let engrave_pen = Pen { round: true, ..Pen::of(&cutter.engrave) };
-
-    let mut cuts = Vec::new();
-    let mut folds = Vec::new();
-    let mut engraves = Vec::new();
-    for piece in &sheet.pieces {
-        for opening in piece.faces.iter().filter_map(|f| f.opening.as_ref()) {
-            let line = Polyline { points: opening.clone(), closed: true };
-            cuts.push(Node::Path(Path { pen: cut_pen.clone(), lines: vec![line] }));
-        }
-        for line in cut_loops(&piece.cuts) {
-            let lines = bridges::split(&line, bridges);
-            cuts.push(Node::Path(Path { pen: cut_pen.clone(), lines }));
-        }
-        let fold_lines: Vec<Polyline> = piece
-            .folds
-            .iter()
-            .filter_map(|&segment| shrink_fold(segment))
-            .map(|[a, b]| Polyline::open(vec![a, b]))
-            .collect();
-        if !fold_lines.is_empty() {
-            folds.push(Node::Path(Path { pen: fold_pen.clone(), lines: fold_lines }));
-        }
-        if tags.style == TagStyle::Engrave {
-            let mut lines = tag_lines(&piece.label, &piece.tag, tags.size).unwrap_or_default();
-            let marks = lettering(piece, tags).marks;
-            lines.extend(marks.iter().flat_map(Text::strokes).map(Polyline::open));
-            if !lines.is_empty() {
-                engraves.push(Node::Path(Path { pen: engrave_pen.clone(), lines }));
-            }
-        }
-    }
-
+) -> (Page, cutting::Estimate) {
+    let (nodes, estimate) = cutting::layers(sheet, cutter, tags, bridges);
     let labels: Vec<&str> = sheet.pieces.iter().map(|p: &Piece| p.label.as_str()).collect();
-    Page {
+    let page = Page {
         width: sheet.width,
         height: sheet.height,
         title: match material {
@@ -273,12 +252,9 @@ fn sheet_page_with(
             sheet.pieces.len(),
             labels.join(", ")
         ),
-        nodes: vec![
-            Node::Group(Group { kind: GroupKind::Layer("cut"), nodes: cuts }),
-            Node::Group(Group { kind: GroupKind::Layer("fold"), nodes: folds }),
-            Node::Group(Group { kind: GroupKind::Layer("engrave"), nodes: engraves }),
-        ],
-    }
+        nodes,
+    };
+    (page, estimate)
 }
 
 /// A point as an exact map key (`-0.0` and `0.0` are the same point).
@@ -364,23 +340,14 @@ fn tag_height(label: &str, anchor: &TagAnchor, size: f64) -> Option<f64> {
     (height >= MIN_TAG_HEIGHT).then_some(height)
 }
 
-/// The stroked text of a tag, centred on its anchor along its baseline.
-fn tag_lines(label: &str, anchor: &TagAnchor, size: f64) -> Option<Vec<Polyline>> {
-    if label.trim().is_empty() {
-        return None;
-    }
-    let height = tag_height(label, anchor, size)?;
-    let direction = anchor.direction.try_normalize().unwrap_or(DVec2::X);
-    let lines = text::centred(label, height, anchor.position, direction);
-    Some(lines.into_iter().map(Polyline::open).collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::manifest::TagStyle;
     use crate::mesh::FaceId;
     use crate::stage::Layer;
-    use crate::stage::unfold::NetFace;
+    use crate::stage::folds::FoldKind;
+    use crate::stage::unfold::{Fold, NetFace};
 
     const INKSCAPE: &str = "http://www.inkscape.org/namespaces/inkscape";
 
@@ -388,28 +355,20 @@ mod tests {
         DVec2::new(x, y)
     }
 
-    fn stroke(color: &str, width: f64) -> Stroke {
-        Stroke { color: color.to_owned(), width }
+    fn profile(name: &str) -> CutterProfile {
+        crate::manifest::resolve::cutter_profile(name).expect("built-in")
     }
 
     fn laser() -> CutterProfile {
-        CutterProfile {
-            name: "laser".to_owned(),
-            cut: stroke("#ff0000", 0.025),
-            fold: stroke("#0000ff", 0.025),
-            engrave: stroke("#000000", 0.1),
-            fold_dash: None,
-        }
+        profile("laser")
     }
 
     fn drag_knife() -> CutterProfile {
-        CutterProfile {
-            name: "drag-knife".to_owned(),
-            cut: stroke("#000000", 0.3),
-            fold: stroke("#000000", 0.3),
-            engrave: stroke("#000000", 0.3),
-            fold_dash: Some([3.0, 1.5]),
-        }
+        profile("drag-knife")
+    }
+
+    fn fold(a: DVec2, b: DVec2, kind: FoldKind, angle: f64) -> Fold {
+        Fold { segment: [a, b], kind, angle }
     }
 
     fn engrave(size: f64) -> Tags {
@@ -430,7 +389,7 @@ mod tests {
             faces: vec![face(0, &[a, b, d]), face(1, &[b, c, d])],
             // Out of order and partly reversed: the loop must still close.
             cuts: vec![[a, b], [d, c], [b, c], [a, d]],
-            folds: vec![[b, d]],
+            folds: vec![fold(b, d, FoldKind::Valley, 30.0)],
             tag: TagAnchor {
                 position: v(34.64, 34.64),
                 direction: DVec2::X,
@@ -543,24 +502,62 @@ mod tests {
     }
 
     #[test]
-    fn folds_are_dashed_for_the_drag_knife_only() {
-        let sheet = sheet();
-        for (cutter, dash) in [(laser(), None), (drag_knife(), Some("3 1.5"))] {
-            let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
-            let document = roxmltree::Document::parse(&svg).unwrap();
-            let folds = layer_paths(&document, "fold");
-            assert_eq!(folds.len(), 1, "one path per piece with folds");
-            assert_eq!(folds[0].attribute("stroke-dasharray"), dash);
-            let [r, g, b] = parse_color(&cutter.fold.color);
-            assert_eq!(folds[0].attribute("stroke"), Some(&*format!("#{r:02x}{g:02x}{b:02x}")));
+    fn laser_folds_are_solid_in_their_kinds_layer() {
+        let mut sheet = sheet();
+        let [b, d] = sheet.pieces[0].folds[0].segment;
+        sheet.pieces[0].folds.push(fold(d, b, FoldKind::Mountain, 20.0));
+        // Flatter than `flat_fold`: not drawn.
+        sheet.pieces[0].folds.push(fold(b, d, FoldKind::Mountain, 1.0));
+        let cutter = laser();
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        for (layer, color) in [("score-valley", "#0000ff"), ("score-mountain", "#00e000")] {
+            let folds = layer_paths(&document, layer);
+            assert_eq!(folds.len(), 1, "{layer}");
+            assert_eq!(folds[0].attribute("stroke-dasharray"), None);
+            assert_eq!(folds[0].attribute("stroke"), Some(color));
         }
+        // Perforated by a laser: solid, in the perforation colours.
+        let cutter = CutterProfile { folds: crate::manifest::FoldMethod::Perforate, ..laser() };
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let folds = layer_paths(&document, "perforate-valley");
+        assert_eq!(folds.len(), 1);
+        assert_eq!(folds[0].attribute("stroke"), Some("#ff8000"));
+        assert_eq!(polylines(folds[0].attribute("d").unwrap()).len(), 1);
+    }
+
+    #[test]
+    fn drag_knife_folds_are_dashes_in_the_cut_layer() {
+        let sheet = sheet();
+        let cutter = drag_knife();
+        let svg = sheet_svg(&sheet, &cutter, &engrave(5.0));
+        let document = roxmltree::Document::parse(&svg).unwrap();
+        let paths = layer_paths(&document, "cut");
+        // Two outlines, then the dashes, each its own path, with no dash pattern.
+        assert!(paths.len() > 3, "{}", paths.len());
+        let (gap, cut) = (cutter.perforation.gap, cutter.perforation.cut);
+        let [b, d] = sheet.pieces[0].folds[0].segment;
+        let [start, end] = shrink_fold([b, d]).unwrap();
+        let dashes: Vec<Vec<DVec2>> =
+            paths[2..].iter().map(|p| polylines(p.attribute("d").unwrap())[0].0.clone()).collect();
+        for dash in &dashes {
+            assert_eq!(dash.len(), 2);
+            assert!((dash[0].distance(dash[1]) - cut).abs() < 2e-3);
+        }
+        assert!(paths.iter().all(|p| p.attribute("stroke-dasharray").is_none()));
+        assert!(dashes[0][0].distance(start) >= gap - 2e-3, "starts with a gap");
+        assert!(dashes[dashes.len() - 1][1].distance(end) >= gap - 2e-3, "ends with a gap");
+        assert!(
+            document.descendants().all(|n| n.attribute((INKSCAPE, "label")) != Some("engrave"))
+        );
     }
 
     #[test]
     fn folds_stop_short_of_the_outline() {
         let svg = sheet_svg(&sheet(), &laser(), &engrave(5.0));
         let document = roxmltree::Document::parse(&svg).unwrap();
-        let folds = layer_paths(&document, "fold");
+        let folds = layer_paths(&document, "score-valley");
         let lines = polylines(folds[0].attribute("d").unwrap());
         assert_eq!(lines.len(), 1);
         let [a, b] = [lines[0].0[0], lines[0].0[1]];
@@ -581,7 +578,7 @@ mod tests {
         assert_eq!(tags.len(), 2);
         for (path, piece) in tags.iter().zip(&sheet.pieces) {
             assert_eq!(path.attribute("stroke"), Some("#000000"));
-            assert_eq!(path.attribute("stroke-width"), Some("0.1"));
+            assert_eq!(path.attribute("stroke-width"), Some("0.025"));
             let face = &piece.faces[0].points;
             let lines = polylines(path.attribute("d").unwrap());
             assert!(!lines.is_empty());
@@ -618,7 +615,9 @@ mod tests {
         let tags = Tags { style: TagStyle::None, ..engrave(5.0) };
         let svg = sheet_svg(&sheet(), &laser(), &tags);
         let document = roxmltree::Document::parse(&svg).unwrap();
-        assert!(layer_paths(&document, "engrave").is_empty());
+        assert!(
+            document.descendants().all(|n| n.attribute((INKSCAPE, "label")) != Some("engrave"))
+        );
     }
 
     #[test]
@@ -652,8 +651,10 @@ mod tests {
         let card = Material::default_card();
         let plain = Bridges::NONE;
         let bridges = Bridges { width: 1.0, spacing: 60.0 };
-        let without = sheet_page_with(&sheet, &laser(), &engrave(5.0), &plain, Some(&card));
-        let with = sheet_page_with(&sheet, &laser(), &engrave(5.0), &bridges, Some(&card));
+        let without =
+            sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &plain, Some(&card)).0;
+        let with =
+            sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &bridges, Some(&card)).0;
         let (without, with) = (cut_lines(&svg::write(&without)), cut_lines(&svg::write(&with)));
         assert_eq!(without.len(), 2);
         assert_eq!(with.len(), 2, "one path per piece outline");
@@ -702,7 +703,7 @@ mod tests {
         let hole = vec![v(30.0, 25.0), v(45.0, 25.0), v(30.0, 40.0)];
         sheet.pieces[0].faces[0].opening = Some(hole.clone());
         let bridges = Bridges { width: 1.0, spacing: 60.0 };
-        let page = sheet_page_with(&sheet, &laser(), &engrave(5.0), &bridges, None);
+        let page = sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &bridges, None).0;
         let paths = cut_lines(&svg::write(&page));
         // The hole, then the first piece's outline (in gaps), then the second piece's.
         assert_eq!(paths.len(), 3);
@@ -716,7 +717,9 @@ mod tests {
     #[test]
     fn the_sheet_names_its_card() {
         let card = Material { name: "black 300 g card".to_owned(), color: "#000000".to_owned() };
-        let page = sheet_page_with(&sheet(), &laser(), &engrave(5.0), &Bridges::NONE, Some(&card));
+        let page =
+            sheet_page_and_estimate(&sheet(), &laser(), &engrave(5.0), &Bridges::NONE, Some(&card))
+                .0;
         let svg = svg::write(&page);
         let document = roxmltree::Document::parse(&svg).unwrap();
         let root = document.root_element();
@@ -752,7 +755,7 @@ mod tests {
     #[test]
     fn pdf_round_trips_with_one_page_of_the_sheet_size() {
         let sheet = sheet();
-        let bytes = sheet_pdf(&sheet, &drag_knife(), &engrave(5.0));
+        let bytes = sheet_pdf(&sheet, &profile("print"), &engrave(5.0));
         let document = lopdf::Document::load_mem(&bytes).unwrap();
         let pages = document.get_pages();
         assert_eq!(pages.len(), 1);
@@ -773,7 +776,8 @@ mod tests {
         // One optional content group per operation.
         let catalog = document.catalog().unwrap();
         let properties = catalog.get(b"OCProperties").unwrap().as_dict().unwrap();
-        assert_eq!(properties.get(b"OCGs").unwrap().as_array().unwrap().len(), 3);
+        // cut, valley, mountain, tags
+        assert_eq!(properties.get(b"OCGs").unwrap().as_array().unwrap().len(), 4);
         assert!(catalog.get(b"Metadata").is_err());
         // The content draws the lines: strokes and dashes are there.
         let content = document.get_page_content(pages[&1]);
