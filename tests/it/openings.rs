@@ -214,7 +214,9 @@ fn verify_rejects_an_opening_that_leaves_its_face() {
     };
     for shift in [0.0, 0.5] {
         let problems = bad(shift);
-        assert_eq!(problems.len(), 1, "{problems:?}");
-        assert!(problems[0].contains("opening"), "{problems:?}");
+        // The opening leaves its face; a mating mark it now runs into is reported too.
+        let outside = problems.iter().filter(|p| p.contains("is not inside the face")).count();
+        assert_eq!(outside, 1, "{problems:?}");
+        assert!(problems.iter().all(|p| p.contains("opening")), "{problems:?}");
     }
 }
