@@ -138,7 +138,7 @@ mod tests {
     }
 
     #[test]
-    fn a_mirrored_piece_turns_round_and_its_tag_still_reads_left_to_right() {
+    fn a_mirrored_piece_turns_round_its_folds_swap_kinds_and_its_tag_still_reads_left_to_right() {
         use crate::mesh::FaceId;
         use crate::stage::unfold::{NetFace, TagAnchor};
         let points = vec![DVec2::new(10.0, 10.0), DVec2::new(40.0, 10.0), DVec2::new(10.0, 30.0)];
@@ -157,7 +157,11 @@ mod tests {
                 ]),
             }],
             cuts: vec![[points[0], points[1]]],
-            folds: vec![],
+            folds: vec![crate::stage::unfold::Fold {
+                segment: [points[1], points[2]],
+                kind: crate::stage::folds::FoldKind::Mountain,
+                angle: 30.0,
+            }],
             tag: TagAnchor { position: points[0], direction, max_height: 1.0, max_width: 1.0 },
             marks: vec![],
         };
@@ -167,6 +171,10 @@ mod tests {
         assert_eq!(crate::geom::signed_area(&piece.faces[0].points), -before);
         assert_eq!(piece.cuts[0], [DVec2::new(90.0, 10.0), DVec2::new(60.0, 10.0)]);
         assert_eq!(piece.faces[0].opening.as_ref().unwrap()[1], DVec2::new(80.0, 12.0));
+        // Seen from the other side, the mountain fold is a valley.
+        let fold = &piece.folds[0];
+        assert_eq!(fold.segment, [DVec2::new(60.0, 10.0), DVec2::new(90.0, 30.0)]);
+        assert_eq!(fold.kind, crate::stage::folds::FoldKind::Valley);
         assert_eq!(piece.tag.position, DVec2::new(90.0, 10.0));
         assert_eq!(piece.tag.direction, DVec2::new(0.6, -0.8));
     }
