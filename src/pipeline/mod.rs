@@ -579,31 +579,25 @@ pub fn finish_cached(
             .par_iter()
             .enumerate()
             .map(|(k, sheet)| {
+                // Everything the drawing reads, once: the key and the drawing cannot disagree.
+                let inputs = (
+                    sheet,
+                    &project.cutter,
+                    &project.tags,
+                    &project.bridges,
+                    &project.materials[sheet.layer.index()],
+                    &project.output,
+                );
                 let key = match &known_keys {
                     Some(keys) => keys[k],
                     None if !cache.is_enabled() => Key::NONE,
-                    None => KeyBuilder::new("sheet", render::VERSION)
-                        .serialized(&(
-                            sheet,
-                            &project.cutter,
-                            &project.tags,
-                            &project.bridges,
-                            &project.materials[sheet.layer.index()],
-                            &project.output,
-                        ))
-                        .finish(),
+                    None => KeyBuilder::new("sheet", render::VERSION).serialized(&inputs).finish(),
                 };
                 let (drawing, cached) = match cache.get::<render::Drawing>(key) {
                     Some(drawing) => (drawing, true),
                     None => {
-                        let drawing = render::sheet(
-                            sheet,
-                            &project.cutter,
-                            &project.tags,
-                            &project.bridges,
-                            &project.materials[sheet.layer.index()],
-                            &project.output,
-                        );
+                        let (sheet, cutter, tags, bridges, material, output) = inputs;
+                        let drawing = render::sheet(sheet, cutter, tags, bridges, material, output);
                         cache.put(key, &drawing);
                         (drawing, false)
                     }
@@ -777,8 +771,8 @@ fn layout(
                         let text = |t: &render::Text| output::LayoutText {
                             face: p.faces[t.face].face.0,
                             text: t.text.clone(),
-                            position: [Mm(t.position.x), Mm(t.position.y)],
-                            direction: [Mm(t.direction.x), Mm(t.direction.y)],
+                            position: mm2(&t.position),
+                            direction: mm2(&t.direction),
                             height: Mm(t.height),
                             width: Mm(t.width),
                         };
