@@ -15,7 +15,9 @@ pub use crate::stage::nest::{Packer as NestPacker, Strategy as NestStrategy};
 pub use crate::stage::openings::OpeningOptions as Openings;
 pub use crate::stage::render::Bridges;
 pub use crate::stage::sides::SideUp;
-pub use crate::stage::strips::{Algorithm as StripAlgorithm, Direction, Shape as StripShape};
+pub use crate::stage::strips::{
+    Algorithm as StripAlgorithm, Direction, Economy, Shape as StripShape,
+};
 
 /// The manifest's file name, looked for when a command is given a folder or nothing.
 pub const FILE_NAME: &str = "twofold.toml";
@@ -258,6 +260,8 @@ pub struct StripChoice {
     pub shape: StripShape,
     /// `direction`.
     pub direction: Direction,
+    /// `economy` (`[strips]` only: sheets are shared by the models).
+    pub economy: Economy,
 }
 
 impl Default for StripChoice {
@@ -266,6 +270,7 @@ impl Default for StripChoice {
             algorithm: StripAlgorithm::Auto,
             shape: StripShape::Chain,
             direction: Direction::U,
+            economy: Economy::Balanced,
         }
     }
 }

@@ -197,6 +197,12 @@ pub struct Strips {
     /// `"u"`, the direction with the fewest strips, or `"v"`, the other one. Default: `"u"`.
     #[schemars(extend("enum" = ["u", "v"], "default" = "u"))]
     pub direction: Option<Located<String>>,
+    /// What the strips economise on. `"sheets"`: the fewest sheets (card and cutting time),
+    /// long strips cut wherever that saves sheet area. `"strips"`: the fewest strips (assembly
+    /// time), cut only to fit the sheet. `"balanced"`: a strip is cut where that saves about
+    /// 2 % of a sheet. Default: `"balanced"`.
+    #[schemars(extend("enum" = ["sheets", "balanced", "strips"], "default" = "balanced"))]
+    pub economy: Option<Located<String>>,
 }
 
 /// `[nesting]`: how the strips are laid out on the sheets. Whatever the settings, the same

@@ -19,9 +19,9 @@ use toml::de::{DeTable, DeValue};
 
 use super::raw::{self, Located};
 use super::{
-    AssemblyOrder, Bridges, CutterProfile, Direction, FaceChoice, Material, MeshFormat, ModelSpec,
-    NestPacker, NestStrategy, Openings, Output, OutputFormat, Paper, Project, SheetSize, SideUp,
-    StripAlgorithm, StripChoice, StripShape, TagStyle, Tags,
+    AssemblyOrder, Bridges, CutterProfile, Direction, Economy, FaceChoice, Material, MeshFormat,
+    ModelSpec, NestPacker, NestStrategy, Openings, Output, OutputFormat, Paper, Project, SheetSize,
+    SideUp, StripAlgorithm, StripChoice, StripShape, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -131,7 +131,12 @@ pub fn resolve_with(
     let openings = raw.openings.as_ref().map(|o| report.openings(o, &tags));
     let materials = [raw.paper.a.as_ref(), raw.paper.b.as_ref()].map(|m| report.material(m));
     let strips = raw.strips.as_ref().map_or(Some(StripChoice::default()), |s| {
-        report.strip_choice(StripChoice::default(), &s.algorithm, &s.shape, &s.direction)
+        let economy = match &s.economy {
+            Some(name) => report.choice(name, "strip economy", &Economy::ALL, Economy::name)?,
+            None => Economy::Balanced,
+        };
+        let inherited = StripChoice { economy, ..StripChoice::default() };
+        report.strip_choice(inherited, &s.algorithm, &s.shape, &s.direction)
     });
     let nesting = report.nesting(raw.nesting.as_ref());
     let assembly = match raw.assembly.as_ref().and_then(|a| a.order.as_ref()) {
@@ -846,7 +851,12 @@ impl Report<'_> {
             Some(name) => self.choice(name, "grid direction", &Direction::ALL, Direction::name),
             None => Some(inherited.direction),
         };
-        Some(StripChoice { algorithm: algorithm?, shape: shape?, direction: direction? })
+        Some(StripChoice {
+            algorithm: algorithm?,
+            shape: shape?,
+            direction: direction?,
+            economy: inherited.economy,
+        })
     }
 
     /// `[output]`: formats checked by name, each once, kept in [`OutputFormat::ALL`] order.
@@ -1186,7 +1196,8 @@ mesh = "m.obj"
             StripChoice {
                 algorithm: StripAlgorithm::Cover,
                 shape: StripShape::Tree,
-                direction: Direction::V
+                direction: Direction::V,
+                economy: Economy::Balanced,
             }
         );
         assert_eq!(project.assembly, AssemblyOrder::Pairs);
@@ -1200,7 +1211,8 @@ mesh = "m.obj"
             StripChoice {
                 algorithm: StripAlgorithm::Paper,
                 shape: StripShape::Chain,
-                direction: Direction::V
+                direction: Direction::V,
+                economy: Economy::Balanced,
             },
             "the model's own keys win, the rest is inherited"
         );

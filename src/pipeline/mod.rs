@@ -406,6 +406,7 @@ fn strip_options(
         algorithm: choice.algorithm,
         shape: choice.shape,
         direction: choice.direction,
+        economy: choice.economy,
     }
 }
 

@@ -175,6 +175,7 @@ pub fn unfold(
         warnings: strip_warnings,
         algorithm: strips.algorithm,
         trials: strips.trials.clone(),
+        footprint: strips.footprint,
     };
     debug_assert!(crate::stage::strips::invariants::hold(mesh, dual, &strips));
     Unfolded { strips, nets: Nets { layers }, warnings }

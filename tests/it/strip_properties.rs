@@ -12,7 +12,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 
 use twofold::geom::{Bounds, DVec2, DVec3, convex_hull, fit_rotation_any_angle, net_faces_overlap};
-use twofold::manifest::{Direction, MeshFormat, ModelSpec, Project, StripChoice};
+use twofold::manifest::{MeshFormat, ModelSpec, Project, StripChoice};
 use twofold::mesh::Mesh;
 use twofold::pipeline;
 use twofold::shapes;
@@ -594,7 +594,7 @@ fn check(generator: &Generator, sheet: Sheet, built: usize) -> Result<(), TestCa
         check_nets(&mesh, &dual, &sets, 0.0, area, &what)?;
         check_nets(&mesh, &dual, &sets, project.paper.compensation, area, &what)?;
         if index == built {
-            let choice = StripChoice { algorithm, shape, direction: Direction::U };
+            let choice = StripChoice { algorithm, shape, ..StripChoice::default() };
             check_build(&project, &mesh, choice, &what)?;
         }
     }

@@ -93,6 +93,21 @@ impl<'m> Layer<'m> {
         true
     }
 
+    /// The dual graph the layer folds.
+    pub(super) fn dual(&self) -> &'m DualGraph {
+        self.dual
+    }
+
+    /// Unfolds `c` again: a cut. The patches keep the joined geometry (a superset of each
+    /// piece's, so later overlap checks stay safe), and never join across `c` again.
+    pub(super) fn unfold(&mut self, c: ConnectionId) {
+        if self.folded[c.index()] {
+            let [f, g] = self.dual.connection(c).faces;
+            self.folded[c.index()] = false;
+            self.chains.unlink(c, f, g);
+        }
+    }
+
     /// Folds, where it still can, connections the other layer folds: walking each of the
     /// other layer's chains from one end, it offers every connection in turn. A fold joins two
     /// of this layer's chains end to end, and this layer can only share connections the other

@@ -26,11 +26,15 @@
 
 mod canonical;
 mod cover;
+mod cut;
+mod field;
 mod forests;
 mod layer;
+mod matching;
 mod number;
 mod patch;
 mod regular;
+mod straight;
 
 use canonical::Canonical;
 use cover::select_cover;
@@ -71,6 +75,8 @@ pub struct StripOptions {
     pub shape: Shape,
     /// The grid direction layer A follows ([`Algorithm::Regular`]).
     pub direction: Direction,
+    /// What the strips economise on: sheets, strips, or a balance.
+    pub economy: Economy,
 }
 
 impl StripOptions {
@@ -84,6 +90,44 @@ impl StripOptions {
             algorithm,
             shape: Shape::Chain,
             direction: Direction::U,
+            economy: Economy::Balanced,
+        }
+    }
+
+    /// What one more piece is worth in sheet area when chains are cut for the sheet, mm²
+    /// (`None`: as few pieces as fit).
+    pub fn piece_cost(&self) -> Option<f64> {
+        let area = self.printable_width * self.printable_height;
+        match self.economy {
+            Economy::Sheets => Some(0.002 * area),
+            Economy::Balanced => Some(0.03 * area),
+            Economy::Strips => None,
+        }
+    }
+}
+
+/// What strip selection economises on (`[strips] economy`): card and cutting time (sheets),
+/// assembly time (strips), or a balance of both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Economy {
+    /// Fewest sheets: strips are cut wherever that saves sheet area.
+    Sheets,
+    /// A piece is cut off where it saves about 2 % of a sheet.
+    Balanced,
+    /// Fewest strips: cut only to fit the sheet.
+    Strips,
+}
+
+impl Economy {
+    /// Every setting, in the order the manifest documents them.
+    pub const ALL: [Economy; 3] = [Economy::Sheets, Economy::Balanced, Economy::Strips];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Economy::Sheets => "sheets",
+            Economy::Balanced => "balanced",
+            Economy::Strips => "strips",
         }
     }
 }
@@ -102,15 +146,24 @@ pub enum Algorithm {
     Regular,
     /// Two layers of chains covering every connection where possible (`cover.rs`).
     Cover,
+    /// Two layers of chains along a smooth direction field, cut for the sheet
+    /// (`straight.rs`).
+    Straight,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order the manifest documents them.
-    pub const ALL: [Algorithm; 4] =
-        [Algorithm::Auto, Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+    pub const ALL: [Algorithm; 5] = [
+        Algorithm::Auto,
+        Algorithm::Paper,
+        Algorithm::Regular,
+        Algorithm::Cover,
+        Algorithm::Straight,
+    ];
 
     /// The algorithms that select strips themselves (all but `auto`).
-    pub const CONCRETE: [Algorithm; 3] = [Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+    pub const CONCRETE: [Algorithm; 4] =
+        [Algorithm::Paper, Algorithm::Regular, Algorithm::Cover, Algorithm::Straight];
 
     /// The manifest's name for it.
     pub fn name(self) -> &'static str {
@@ -119,6 +172,7 @@ impl Algorithm {
             Algorithm::Paper => "paper",
             Algorithm::Regular => "regular",
             Algorithm::Cover => "cover",
+            Algorithm::Straight => "straight",
         }
     }
 }
@@ -191,6 +245,11 @@ pub struct StripSets {
     /// Every algorithm tried for this selection and its figures, the chosen one included, in
     /// the order tried (one entry unless `auto` chose).
     pub trials: Vec<Trial>,
+    /// What the strips take on the sheets: the sum over strips of the smallest bounding
+    /// rectangle that fits the sheet, its length along the sheet's long side counting part of
+    /// the row it leaves unfilled (`cut.rs`), mm².
+    #[serde(default)]
+    pub footprint: f64,
 }
 
 /// One algorithm tried by a selection.
@@ -226,10 +285,11 @@ pub fn select(
 ) -> Result<StripSets, Diagnostic> {
     let copy = Canonical::new(mesh);
     let candidates: &[Algorithm] = match options.algorithm {
-        Algorithm::Auto => &[Algorithm::Regular, Algorithm::Cover],
+        Algorithm::Auto => &[Algorithm::Regular, Algorithm::Cover, Algorithm::Straight],
         Algorithm::Paper => &[Algorithm::Paper],
         Algorithm::Regular => &[Algorithm::Regular],
         Algorithm::Cover => &[Algorithm::Cover],
+        Algorithm::Straight => &[Algorithm::Straight],
     };
     // One candidate: its strip sets, or `None` where `regular` finds no grid under `auto`;
     // with a note when `regular` was asked for by name and had to fall back.
@@ -261,8 +321,7 @@ pub fn select(
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         kept.push(sets);
     }
-    let mut best =
-        first_best(dual, options.shape, kept).expect("cover always runs or is the fallback");
+    let mut best = first_best(dual, options, kept).expect("cover always runs or is the fallback");
     best.warnings.extend(notes);
     best.trials = trials;
     number::number(mesh, &mut best.layers);
@@ -289,6 +348,9 @@ fn attempt(
     let results = match algorithm {
         Algorithm::Paper => vec![select_paper(mesh, copy_dual, &inner).map_err(too_large)?],
         Algorithm::Cover => select_cover(mesh, copy_dual, &inner).map_err(too_large)?,
+        Algorithm::Straight => {
+            straight::select_straight(mesh, copy_dual, &inner).map_err(too_large)?
+        }
         _ => match regular::select_regular(mesh, copy_dual, &inner).map_err(too_large)? {
             Ok(sets) => vec![sets],
             Err(why) => return Ok(Err(why.describe(|f| copy.original(f)))),
@@ -302,14 +364,27 @@ fn attempt(
             .map_err(too_large)?,
         _ => results,
     };
-    let best = first_best(copy_dual, options.shape, results).expect("a result");
+    // Cover's peelings differ in where their rings run, not in how they cut: the one with
+    // the fewest strips is the one worth cutting for the sheet.
+    let results = match algorithm {
+        Algorithm::Cover => vec![fewest_strips(copy_dual, options.shape, results)],
+        _ => results,
+    };
+    // Chains cut for the sheet, every result measured.
+    let rules = patch_rules(mesh, options);
+    let results: Vec<StripSets> = results
+        .into_par_iter()
+        .map(|sets| cut::for_sheet(mesh, copy_dual, sets, rules, options.piece_cost()))
+        .collect::<Result<_, _>>()
+        .map_err(too_large)?;
+    let best = first_best(copy_dual, options, results).expect("a result");
     Ok(Ok(copy.restore(dual, best)))
 }
 
-/// The first best of several selections (on the mesh of `dual`): fewer unconnected
-/// connections, then fewer strips that branch when chains were asked for, then fewer strips.
-fn first_best(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Option<StripSets> {
-    let score = |s: &StripSets| {
+/// The result with the fewest unconnected connections, then strips that branch (when chains
+/// were asked for), then strips; ties to the first.
+fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> StripSets {
+    let key = |s: &StripSets| {
         let branching = match shape {
             Shape::Chain => {
                 s.layers.iter().flatten().filter(|t| !invariants::is_chain(dual, t)).count()
@@ -318,8 +393,43 @@ fn first_best(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Option
         };
         (s.unconnected.len(), branching, s.layers[0].len() + s.layers[1].len())
     };
+    let mut best: Option<StripSets> = None;
+    for sets in results {
+        if best.as_ref().is_none_or(|b| key(&sets) < key(b)) {
+            best = Some(sets);
+        }
+    }
+    best.expect("an algorithm gives at least one result")
+}
+
+/// The first best of several selections (on the mesh of `dual`): fewer unconnected
+/// connections, then fewer strips that branch when chains were asked for, then the least
+/// material: the strips' footprint plus the economy's cost per strip (with `economy =
+/// "strips"`, the fewest strips, then the least footprint).
+fn first_best(
+    dual: &DualGraph,
+    options: &StripOptions,
+    results: Vec<StripSets>,
+) -> Option<StripSets> {
+    let piece_cost = options.piece_cost();
+    let score = |s: &StripSets| {
+        let branching = match options.shape {
+            Shape::Chain => {
+                s.layers.iter().flatten().filter(|t| !invariants::is_chain(dual, t)).count()
+            }
+            Shape::Tree => 0,
+        };
+        let strips = s.layers[0].len() + s.layers[1].len();
+        let (count, cost) = match piece_cost {
+            Some(c) => (0, s.footprint + c * strips as f64),
+            None => (strips, s.footprint),
+        };
+        (s.unconnected.len(), branching, count, cost)
+    };
     results.into_iter().fold(None, |best, sets| match best {
-        Some(b) if score(&b) <= score(&sets) => Some(b),
+        Some(b) if score(&b).partial_cmp(&score(&sets)) != Some(std::cmp::Ordering::Greater) => {
+            Some(b)
+        }
         _ => Some(sets),
     })
 }
@@ -638,7 +748,8 @@ fn assemble(
             .with_help("the assembly sheet marks them; a larger sheet can help"),
         );
     }
-    let sets = StripSets { layers, unconnected, warnings, algorithm, trials: Vec::new() };
+    let sets =
+        StripSets { layers, unconnected, warnings, algorithm, trials: Vec::new(), footprint: 0.0 };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
     sets
 }
@@ -675,6 +786,34 @@ fn strips_of(patches: &Patches<'_>, dual: &DualGraph, folded: &[bool]) -> Vec<St
     for (id, connection) in dual.connections.iter().enumerate() {
         if folded[id] {
             let k = index_of_owner[&patches.owner(connection.faces[0])];
+            strips[k].folds.push(ConnectionId(id as u32));
+        }
+    }
+    strips
+}
+
+/// The strips a set of folds makes: its connected components, ordered by their smallest face.
+fn strips_of_folds(mesh: &Mesh, dual: &DualGraph, folded: &[bool]) -> Vec<Strip> {
+    let faces = mesh.face_count();
+    let mut dsu = Dsu::new(faces);
+    for (id, c) in dual.connections.iter().enumerate() {
+        if folded[id] {
+            dsu.union(c.faces[0].index(), c.faces[1].index());
+        }
+    }
+    let mut index_of_root = vec![usize::MAX; faces];
+    let mut strips: Vec<Strip> = Vec::new();
+    for f in 0..faces {
+        let root = dsu.find(f);
+        if index_of_root[root] == usize::MAX {
+            index_of_root[root] = strips.len();
+            strips.push(Strip { faces: Vec::new(), folds: Vec::new() });
+        }
+        strips[index_of_root[root]].faces.push(FaceId(f as u32));
+    }
+    for (id, c) in dual.connections.iter().enumerate() {
+        if folded[id] {
+            let k = index_of_root[dsu.find(c.faces[0].index())];
             strips[k].folds.push(ConnectionId(id as u32));
         }
     }

@@ -195,6 +195,11 @@ impl<'m> Patches<'m> {
         self.patches[id as usize].as_ref().expect("owners point at live patches")
     }
 
+    /// Face `f` laid flat, in its patch's frame (every face of a patch in one frame).
+    pub fn placed(&self, f: FaceId) -> &[DVec2] {
+        &self.patch(self.owner(f)).points[self.slot[f.index()] as usize]
+    }
+
     /// The live patches' faces, each sorted, patches ordered by their smallest face.
     pub fn groups(&self) -> Vec<Vec<FaceId>> {
         let mut groups: Vec<Vec<FaceId>> = self

@@ -1,0 +1,456 @@
+//! Cutting chains for the sheet: where a layer's chains are cut, chosen so that the pieces
+//! fit the sheet and pack.
+//!
+//! A chain is cut only where the other layer folds too (so no connection is lost), and only
+//! into pieces that fit the sheet. Among those cuttings, a dynamic programme over each chain's
+//! cut points picks the one of least *cost*: the area of each piece's smallest bounding
+//! rectangle that fits the sheet, plus `piece_cost` per piece. A piece's rectangle is what it
+//! takes on the sheet when nested with others like it, so a curl is cut where the area it
+//! wastes outweighs a piece; a straight band's rectangle is its length times its width
+//! wherever it is cut, so it is cut only to fit. With no `piece_cost`, the fewest pieces win
+//! and the area only breaks ties.
+//!
+//! Where a stretch of chain longer than the sheet has no connection the other layer folds,
+//! the programme cuts elsewhere, at the price of a connection folded in neither layer (each
+//! such cut counts before any area); the caller offers those to the other layer again.
+
+use crate::geom::{DVec2, convex_hull};
+use crate::mesh::{FaceId, Mesh};
+use crate::stage::dual::{ConnectionId, DualGraph};
+
+use super::layer::Layer;
+use super::patch::{PatchRules, Patches};
+use super::{
+    Strip, StripSets, TooLarge, assemble, invariants, outward, singletons, strips_of_folds,
+};
+
+/// What pieces must fit and what a piece costs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct CutRules {
+    /// Width a piece must fit, mm.
+    pub width: f64,
+    /// Height a piece must fit, mm.
+    pub height: f64,
+    /// What one more piece is worth in sheet area, mm²; `None`: the fewest pieces.
+    pub piece_cost: Option<f64>,
+}
+
+/// Cuts both layers' chains for the sheet (layer A first, where B folds; then B, where A
+/// still folds), and measures the result: what every strip takes on the sheet. Strips that
+/// branch are measured but not cut. `fit` is what a strip must fit.
+pub(super) fn for_sheet(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    sets: StripSets,
+    fit: PatchRules,
+    piece_cost: Option<f64>,
+) -> Result<StripSets, TooLarge> {
+    let open = PatchRules { width: f64::INFINITY, height: f64::INFINITY, ..fit };
+    let singles = singletons(mesh, dual, open)?;
+    let rules = CutRules { width: fit.width, height: fit.height, piece_cost };
+    let chains = invariants::strips_are_chains(dual, &sets);
+    if !chains {
+        let footprint = measure(dual, &singles, &sets, &rules);
+        return Ok(StripSets { footprint, ..sets });
+    }
+    let mut layers = [Layer::new(singles.clone(), dual), Layer::new(singles.clone(), dual)];
+    for (layer, strips) in layers.iter_mut().zip(&sets.layers) {
+        for strip in strips {
+            for c in outward(dual, strip) {
+                // A strip that was laid flat once lays flat again; should rounding refuse a
+                // fold, the strip is cut there.
+                layer.try_fold(c);
+            }
+        }
+    }
+    let [mut a, mut b] = layers;
+    let lost = cut(&mut a, &b.folded, &rules);
+    for c in lost {
+        b.try_fold(c);
+    }
+    let lost = cut(&mut b, &a.folded, &rules);
+    for c in lost {
+        a.try_fold(c);
+    }
+    let cut_layers =
+        [strips_of_folds(mesh, dual, &a.folded), strips_of_folds(mesh, dual, &b.folded)];
+    // Each piece lies within one of its layer's patches, in that patch's frame.
+    let sheet = rules.width * rules.height;
+    let footprint: f64 = [(&cut_layers[0], &a.patches), (&cut_layers[1], &b.patches)]
+        .iter()
+        .flat_map(|(strips, patches)| {
+            strips.iter().map(|s| piece_area(patches, s, &rules).unwrap_or(sheet))
+        })
+        .sum();
+    let mut cut_sets = assemble(mesh, dual, cut_layers, [a.folded, b.folded], sets.algorithm);
+    cut_sets.footprint = footprint;
+    Ok(cut_sets)
+}
+
+/// What a set of strips takes on the sheet ([`piece_area`] summed, a whole sheet for a strip
+/// that fits in no orientation tried), each layer laid flat once.
+fn measure(dual: &DualGraph, singles: &Patches<'_>, sets: &StripSets, rules: &CutRules) -> f64 {
+    let sheet = rules.width * rules.height;
+    let mut total = 0.0;
+    for strips in &sets.layers {
+        let mut patches = singles.clone();
+        for strip in strips {
+            for c in outward(dual, strip) {
+                patches.try_join(c);
+            }
+        }
+        total +=
+            strips.iter().map(|s| piece_area(&patches, s, rules).unwrap_or(sheet)).sum::<f64>();
+    }
+    total
+}
+
+/// A strip's rectangle on the sheet, if it fits and was laid flat as one patch.
+fn piece_area(patches: &Patches<'_>, strip: &Strip, rules: &CutRules) -> Option<f64> {
+    let owner = patches.owner(*strip.faces.first()?);
+    if strip.faces.iter().any(|&f| patches.owner(f) != owner) {
+        return None;
+    }
+    let points: Vec<DVec2> =
+        strip.faces.iter().flat_map(|&f| patches.placed(f).iter().copied()).collect();
+    let hull = convex_hull(&points);
+    if strip.faces.len() == 1 {
+        return Some(footprint(&hull, f64::INFINITY, f64::INFINITY).area.unwrap_or(0.0));
+    }
+    footprint(&hull, rules.width, rules.height).area
+}
+
+/// The value of a cutting, compared in this order: connections lost, then (with no piece
+/// cost) pieces, then area plus piece costs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Value {
+    lost: u32,
+    pieces: u32,
+    cost: f64,
+}
+
+impl Value {
+    const ZERO: Value = Value { lost: 0, pieces: 0, cost: 0.0 };
+
+    fn better(&self, other: &Value, count_pieces: bool) -> bool {
+        if self.lost != other.lost {
+            return self.lost < other.lost;
+        }
+        if count_pieces && self.pieces != other.pieces {
+            return self.pieces < other.pieces;
+        }
+        self.cost < other.cost
+    }
+}
+
+/// How a piece sits on the sheet: its rectangle's area in the best orientation that fits, and
+/// whether it fits at all (`None`: it does not, in any hull-edge orientation).
+struct Footprint {
+    area: Option<f64>,
+    /// The piece can no longer fit, however it grows (wider than the sheet every way, or
+    /// longer than its diagonal).
+    hopeless: bool,
+}
+
+fn footprint(hull: &[DVec2], width: f64, height: f64) -> Footprint {
+    let (long, short) = (width.max(height), width.min(height));
+    let h = hull.len();
+    if h < 3 {
+        return Footprint { area: Some(0.0), hopeless: false };
+    }
+    // Rotating calipers over the hull's edges (counter-clockwise): for each edge direction the
+    // extreme points ahead (`far`), to the right (`right`) and to the left (`left`) move
+    // forward only, so all rectangles cost O(h).
+    let mut best: Option<f64> = None;
+    let mut narrowest = f64::INFINITY;
+    let mut longest: f64 = 0.0;
+    let (mut far, mut right, mut left) = (1usize, 1usize, 0usize);
+    let mut started = false;
+    for i in 0..h {
+        let a = hull[i];
+        let d = hull[(i + 1) % h] - a;
+        let length = d.length();
+        if length == 0.0 {
+            continue;
+        }
+        let u = d / length;
+        let v = DVec2::new(-u.y, u.x);
+        let along = |k: usize| (hull[k % h] - a).dot(u);
+        let up = |k: usize| (hull[k % h] - a).dot(v);
+        if !started {
+            far = i + 1;
+            right = i + 1;
+            started = true;
+        }
+        far = far.max(i + 1);
+        while up(far + 1) >= up(far) && far < i + h {
+            far += 1;
+        }
+        right = right.max(i + 1);
+        while along(right + 1) >= along(right) && right < i + h {
+            right += 1;
+        }
+        if left < far {
+            left = far;
+        }
+        while along(left + 1) <= along(left) && left < i + 2 * h {
+            left += 1;
+        }
+        let size = DVec2::new(along(right) - along(left), up(far));
+        narrowest = narrowest.min(size.y);
+        longest = longest.max(size.x);
+        let (x, y) = (size.x.max(size.y), size.x.min(size.y));
+        if x <= long && y <= short {
+            let area = y * row_length(x, long, short);
+            if best.is_none_or(|b| area < b) {
+                best = Some(area);
+            }
+        }
+    }
+    let hopeless = narrowest > short || longest * longest > long * long + short * short;
+    Footprint { area: best, hopeless }
+}
+
+/// Of a row along the sheet's long side, how much a piece `length` long takes: a piece
+/// longer than the sheet is wide can only lie along that side, and the rest of its row is
+/// filled only by pieces short enough, so half of that rest counts against it. Pieces that
+/// fill the side, or leave half of it or more, cost their length: a strip too long for the
+/// sheet is cut into a piece as long as the sheet and the rest, not into two halves that
+/// each take a row.
+fn row_length(length: f64, long: f64, short: f64) -> f64 {
+    if length > short && length < long { length + ROW_WASTE * (long - length) } else { length }
+}
+
+/// The share of a row's unfilled rest counted against a piece (see [`row_length`]).
+const ROW_WASTE: f64 = 0.5;
+
+/// A chain's faces in path order, and the connection between each face and the one before.
+fn chain_order(
+    dual: &DualGraph,
+    folded: &[bool],
+    faces: &[FaceId],
+) -> Option<(Vec<FaceId>, Vec<ConnectionId>)> {
+    let folds_of = |f: FaceId| {
+        dual.connections_of(f).iter().copied().filter(|c| folded[c.index()]).collect::<Vec<_>>()
+    };
+    let start = *faces.iter().find(|&&f| folds_of(f).len() <= 1)?;
+    let mut order = vec![start];
+    let mut via = Vec::new();
+    let (mut prev, mut at) = (None, start);
+    loop {
+        let folds = folds_of(at);
+        if folds.len() > 2 {
+            return None;
+        }
+        let Some(&c) = folds.iter().find(|&&c| Some(c) != prev) else { break };
+        at = dual.connection(c).other(at);
+        order.push(at);
+        via.push(c);
+        prev = Some(c);
+    }
+    (order.len() == faces.len()).then_some((order, via))
+}
+
+/// Cuts every chain of `layer` by the rules (see the module doc). `other` says which
+/// connections the other layer folds. Returns the connections cut that the other layer does
+/// not fold (lost unless someone folds them again).
+pub(super) fn cut(layer: &mut Layer<'_>, other: &[bool], rules: &CutRules) -> Vec<ConnectionId> {
+    let dual = layer.dual();
+    let groups = layer.patches.groups();
+    let mut lost = Vec::new();
+    let mut cuts = Vec::new();
+    for faces in groups {
+        if faces.len() < 2 {
+            continue;
+        }
+        let Some((order, via)) = chain_order(dual, &layer.folded, &faces) else { continue };
+        let points: Vec<&[DVec2]> = order.iter().map(|&f| layer.patches.placed(f)).collect();
+        for k in plan(&points, &via, other, rules) {
+            let c = via[k - 1];
+            cuts.push(c);
+            if !other[c.index()] {
+                lost.push(c);
+            }
+        }
+    }
+    for c in cuts {
+        layer.unfold(c);
+    }
+    lost.sort_unstable();
+    lost
+}
+
+/// Cut points per sheet diagonal the programme chooses among, at most: finer than that moves
+/// a cut by less than a tenth of a sheet's side, and the work grows with its square.
+const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
+
+/// The cut positions of one chain (`k`: between face `k − 1` and face `k`), by the dynamic
+/// programme of the module doc. `points` are the faces laid flat in one frame, `via[k − 1]`
+/// the connection between faces `k − 1` and `k`.
+///
+/// The programme runs over *cut points*: where the other layer folds, thinned to at most
+/// [`CUT_POINTS_PER_DIAGONAL`] per sheet diagonal of chain. Between two cut points the faces
+/// form a segment whose hull is computed once; a piece's hull is merged segment by segment.
+fn plan(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRules) -> Vec<usize> {
+    let n = points.len();
+    let count_pieces = rules.piece_cost.is_none();
+    let piece_cost = rules.piece_cost.unwrap_or(0.0);
+    let centre = |k: usize| {
+        points[k].iter().copied().fold(DVec2::ZERO, |a, p| a + p) / points[k].len() as f64
+    };
+    let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
+    let step = diagonal / CUT_POINTS_PER_DIAGONAL;
+    // A cut where the other layer does not fold loses that connection, so those are tried
+    // only if nothing else fits.
+    for strict in [true, false] {
+        // The cut points, 0 and n included.
+        let mut cuts = vec![0usize];
+        let mut run = 0.0;
+        for k in 1..n {
+            run += centre(k).distance(centre(k - 1));
+            if !strict || (other[via[k - 1].index()] && run >= step) {
+                cuts.push(k);
+                run = 0.0;
+            }
+        }
+        cuts.push(n);
+        let m = cuts.len();
+        let segments: Vec<Vec<DVec2>> = (0..m - 1)
+            .map(|j| {
+                let cloud: Vec<DVec2> =
+                    (cuts[j]..cuts[j + 1]).flat_map(|k| points[k].iter().copied()).collect();
+                convex_hull(&cloud)
+            })
+            .collect();
+        // best[j]: the best cutting of faces 0..cuts[j], a cut before face cuts[j].
+        let mut best: Vec<Option<(Value, usize)>> = vec![None; m];
+        best[0] = Some((Value::ZERO, 0));
+        for i in 0..m - 1 {
+            let Some((base, _)) = best[i] else { continue };
+            let mut hull: Vec<DVec2> = Vec::new();
+            for j in i + 1..m {
+                hull.extend_from_slice(&segments[j - 1]);
+                hull = convex_hull(&hull);
+                let single = cuts[j] - cuts[i] == 1;
+                let print = footprint(&hull, rules.width, rules.height);
+                if let Some(area) = print.area.or(single.then_some(0.0)) {
+                    let end = cuts[j];
+                    let lost = u32::from(end < n && !other[via[end - 1].index()]);
+                    let value = Value {
+                        lost: base.lost + lost,
+                        pieces: base.pieces + 1,
+                        cost: base.cost + area + piece_cost,
+                    };
+                    if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
+                        best[j] = Some((value, i));
+                    }
+                } else if print.hopeless {
+                    break;
+                }
+            }
+        }
+        if best[m - 1].is_none() {
+            continue;
+        }
+        let mut chosen = Vec::new();
+        let mut j = m - 1;
+        while j > 0 {
+            let Some((_, i)) = best[j] else { break };
+            if i > 0 {
+                chosen.push(cuts[i]);
+            }
+            j = i;
+        }
+        chosen.reverse();
+        return chosen;
+    }
+    // Every face alone fits the sheet, so the second pass always finds a cutting.
+    (1..n).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x: f64) -> Vec<DVec2> {
+        vec![
+            DVec2::new(x, 0.0),
+            DVec2::new(x + 10.0, 0.0),
+            DVec2::new(x + 10.0, 10.0),
+            DVec2::new(x, 10.0),
+        ]
+    }
+
+    /// The rectangles of every hull-edge direction, by projecting every point.
+    fn footprint_by_brute_force(hull: &[DVec2], width: f64, height: f64) -> Option<f64> {
+        let (long, short) = (width.max(height), width.min(height));
+        let mut best: Option<f64> = None;
+        for i in 0..hull.len() {
+            let d = hull[(i + 1) % hull.len()] - hull[i];
+            let (u, v) = (d.normalize(), d.perp().normalize());
+            let xs: Vec<f64> = hull.iter().map(|p| p.dot(u)).collect();
+            let ys: Vec<f64> = hull.iter().map(|p| p.dot(v)).collect();
+            let span = |z: &[f64]| {
+                z.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    - z.iter().copied().fold(f64::INFINITY, f64::min)
+            };
+            let (a, b) = (span(&xs), span(&ys));
+            let area = a.min(b) * row_length(a.max(b), long, short);
+            if a.max(b) <= long && a.min(b) <= short && best.is_none_or(|x| area < x) {
+                best = Some(area);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn calipers_agree_with_brute_force() {
+        let mut state = 7u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..500 {
+            let k = 3 + case % 40;
+            let points: Vec<DVec2> = (0..k)
+                .map(|_| DVec2::new(unit() * 300.0, unit() * (5.0 + 100.0 * unit())))
+                .collect();
+            let hull = convex_hull(&points);
+            if hull.len() < 3 {
+                continue;
+            }
+            let fast = footprint(&hull, 200.0, 120.0).area;
+            let slow = footprint_by_brute_force(&hull, 200.0, 120.0);
+            match (fast, slow) {
+                (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} {b}"),
+                (a, b) => assert_eq!(a.is_some(), b.is_some(), "case {case}: {a:?} {b:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_straight_band_is_cut_only_to_fit() {
+        // 30 squares of 10 mm in a row on a 100 × 50 sheet: three pieces of 100 mm.
+        let faces: Vec<Vec<DVec2>> = (0..30).map(|k| square(10.0 * k as f64)).collect();
+        let points: Vec<&[DVec2]> = faces.iter().map(Vec::as_slice).collect();
+        let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
+        let other = vec![true; 29];
+        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: Some(1.0) };
+        let cuts = plan(&points, &via, &other, &rules);
+        assert_eq!(cuts.len(), 2, "{cuts:?}");
+        assert!(cuts.iter().all(|k| k % 10 == 0), "{cuts:?}");
+    }
+
+    #[test]
+    fn cuts_fall_where_the_other_layer_folds() {
+        let faces: Vec<Vec<DVec2>> = (0..30).map(|k| square(10.0 * k as f64)).collect();
+        let points: Vec<&[DVec2]> = faces.iter().map(Vec::as_slice).collect();
+        let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
+        // The other layer folds only every third connection.
+        let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
+        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: Some(1.0) };
+        let cuts = plan(&points, &via, &other, &rules);
+        assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
+        assert_eq!(cuts.len(), 3, "{cuts:?}");
+    }
+}
