@@ -348,7 +348,15 @@ mod tests {
     use crate::stage::unfold::unfold;
 
     fn options(width: f64, height: f64, algorithm: Algorithm) -> StripOptions {
-        StripOptions::new(width, height, algorithm)
+        fitted(width, height, algorithm)
+    }
+
+    /// The algorithm's own strips: cut only to fit the sheet.
+    fn fitted(width: f64, height: f64, algorithm: Algorithm) -> StripOptions {
+        StripOptions {
+            economy: crate::stage::strips::Economy::Strips,
+            ..StripOptions::new(width, height, algorithm)
+        }
     }
 
     /// Coverage, strips per layer and the share of chains, as the report would show them.

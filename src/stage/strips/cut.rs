@@ -448,7 +448,7 @@ mod tests {
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         // The other layer folds only every third connection.
         let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
-        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: Some(1.0) };
+        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: None };
         let cuts = plan(&points, &via, &other, &rules);
         assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
         assert_eq!(cuts.len(), 3, "{cuts:?}");

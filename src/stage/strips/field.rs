@@ -122,69 +122,102 @@ fn halve(z: Complex) -> DVec2 {
 /// The smoothest line field of `mesh` (see the module doc). Faces of a part with no interior
 /// edge keep their first edge's direction.
 pub(super) fn smoothest(mesh: &Mesh, dual: &DualGraph) -> LineField {
-    let n = mesh.face_count();
-    let frames: Vec<Frame> = mesh.face_ids().map(|f| Frame::of(mesh, f)).collect();
-    let area: Vec<f64> = mesh
-        .face_ids()
-        .map(|f| mesh.face_area_normal_in(f, mesh.vertices()).length() / 2.0)
-        .collect();
-    let mean_area = area.iter().sum::<f64>() / n.max(1) as f64;
-    // Per connection: the two faces, the transport f → g, and a weight (edge length over the
-    // distance of the centroids: the cotangent-like dual-edge ratio, scale-free).
-    let links: Vec<(usize, usize, Complex, f64)> = dual
-        .connections
-        .iter()
-        .map(|c| {
-            let [f, g] = c.faces;
-            let [a, b] = c.edge;
-            let d = mesh.position(b) - mesh.position(a);
-            let zf = double(frames[f.index()].local(d));
-            let zg = double(frames[g.index()].local(d));
-            let r = zg.mul(zf.conj());
-            let span = mesh.face_centroid(f).distance(mesh.face_centroid(g));
-            let weight = if span > 0.0 { d.length() / span } else { 1.0 };
-            (f.index(), g.index(), r, weight)
-        })
-        .collect();
-    let mass: Vec<f64> = area.iter().map(|a| a / mean_area.max(f64::MIN_POSITIVE)).collect();
-    // (L + ε M): ε small against the Laplacian's spectrum, so the iteration finds its bottom.
-    let epsilon = 1e-4;
-    let apply = |x: &[Complex], out: &mut [Complex]| {
-        for (o, (m, v)) in out.iter_mut().zip(mass.iter().zip(x)) {
-            *o = v.scale(epsilon * m);
-        }
-        for &(f, g, r, w) in &links {
-            // w |x_g − r x_f|²: gradient w (x_f − r̄ x_g) at f, w (x_g − r x_f) at g.
-            let at_f = x[f].sub(r.conj().mul(x[g])).scale(w);
-            let at_g = x[g].sub(r.mul(x[f])).scale(w);
-            out[f] = out[f].add(at_f);
-            out[g] = out[g].add(at_g);
-        }
-    };
-    // A deterministic start: every face's first edge, which varies enough to excite every mode.
-    let mut z: Vec<Complex> = (0..n)
-        .map(|f| {
-            let t = (f as f64 * 0.618_033_988_749_894_9).fract();
-            Complex { re: 1.0 - 2.0 * t, im: 1.0 - t }
-        })
-        .collect();
-    normalise(&mut z, &mass);
-    let mut rhs = vec![Complex::default(); n];
-    for _ in 0..INVERSE_STEPS {
-        for (r, (v, m)) in rhs.iter_mut().zip(z.iter().zip(&mass)) {
-            *r = v.scale(*m);
-        }
-        let start = z.clone();
-        z = conjugate_gradient(&apply, &rhs, start);
-        normalise(&mut z, &mass);
+    Solver::new(mesh, dual).field()
+}
+
+/// The connection Laplacian of a mesh and what solving with it needs.
+struct Solver {
+    frames: Vec<Frame>,
+    mass: Vec<f64>,
+    /// Per connection: the two faces, the transport f → g, and a weight (edge length over the
+    /// distance of the centroids: the cotangent-like dual-edge ratio, scale-free).
+    links: Vec<(usize, usize, Complex, f64)>,
+}
+
+impl Solver {
+    fn new(mesh: &Mesh, dual: &DualGraph) -> Solver {
+        let n = mesh.face_count();
+        let frames: Vec<Frame> = mesh.face_ids().map(|f| Frame::of(mesh, f)).collect();
+        let area: Vec<f64> = mesh
+            .face_ids()
+            .map(|f| mesh.face_area_normal_in(f, mesh.vertices()).length() / 2.0)
+            .collect();
+        let mean_area = area.iter().sum::<f64>() / n.max(1) as f64;
+        let links = dual
+            .connections
+            .iter()
+            .map(|c| {
+                let [f, g] = c.faces;
+                let [a, b] = c.edge;
+                let d = mesh.position(b) - mesh.position(a);
+                let zf = double(frames[f.index()].local(d));
+                let zg = double(frames[g.index()].local(d));
+                let r = zg.mul(zf.conj());
+                let span = mesh.face_centroid(f).distance(mesh.face_centroid(g));
+                let weight = if span > 0.0 { d.length() / span } else { 1.0 };
+                (f.index(), g.index(), r, weight)
+            })
+            .collect();
+        let mass = area.iter().map(|a| a / mean_area.max(f64::MIN_POSITIVE)).collect();
+        Solver { frames, mass, links }
     }
-    let directions = (0..n)
-        .map(|f| {
-            let d = halve(z[f]);
-            frames[f].x * d.x + frames[f].y * d.y
-        })
-        .collect();
-    LineField { directions }
+
+    /// A deterministic start that varies enough to excite every mode.
+    fn start(&self) -> Vec<Complex> {
+        (0..self.frames.len())
+            .map(|f| {
+                let t = (f as f64 * 0.618_033_988_749_894_9).fract();
+                Complex { re: 1.0 - 2.0 * t, im: 1.0 - t }
+            })
+            .collect()
+    }
+
+    /// The field's lines as 3D directions.
+    fn lines(&self, z: &[Complex]) -> LineField {
+        let directions = (0..z.len())
+            .map(|f| {
+                let d = halve(z[f]);
+                self.frames[f].x * d.x + self.frames[f].y * d.y
+            })
+            .collect();
+        LineField { directions }
+    }
+
+    /// The smoothest field: inverse iteration from [`Solver::start`].
+    fn field(&self) -> LineField {
+        self.lines(&self.solve(self.start()))
+    }
+
+    /// Inverse iteration from `z`.
+    fn solve(&self, mut z: Vec<Complex>) -> Vec<Complex> {
+        let n = self.frames.len();
+        let mass = &self.mass;
+        // (L + ε M): ε small against the Laplacian's spectrum, so the iteration finds its bottom.
+        let epsilon = 1e-4;
+        let apply = |x: &[Complex], out: &mut [Complex]| {
+            for (o, (m, v)) in out.iter_mut().zip(mass.iter().zip(x)) {
+                *o = v.scale(epsilon * m);
+            }
+            for &(f, g, r, w) in &self.links {
+                // w |x_g − r x_f|²: gradient w (x_f − r̄ x_g) at f, w (x_g − r x_f) at g.
+                let at_f = x[f].sub(r.conj().mul(x[g])).scale(w);
+                let at_g = x[g].sub(r.mul(x[f])).scale(w);
+                out[f] = out[f].add(at_f);
+                out[g] = out[g].add(at_g);
+            }
+        };
+        normalise(&mut z, mass);
+        let mut rhs = vec![Complex::default(); n];
+        for _ in 0..INVERSE_STEPS {
+            for (r, (v, m)) in rhs.iter_mut().zip(z.iter().zip(mass)) {
+                *r = v.scale(*m);
+            }
+            let start = z.clone();
+            z = conjugate_gradient(&apply, &rhs, start);
+            normalise(&mut z, mass);
+        }
+        z
+    }
 }
 
 fn normalise(z: &mut [Complex], mass: &[f64]) {

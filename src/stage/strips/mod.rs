@@ -95,9 +95,12 @@ impl StripOptions {
     }
 
     /// What one more piece is worth in sheet area when chains are cut for the sheet, mm²
-    /// (`None`: as few pieces as fit).
+    /// (`None`: as few pieces as fit; always so for trees, which are asked for to have fewer).
     pub fn piece_cost(&self) -> Option<f64> {
         let area = self.printable_width * self.printable_height;
+        if self.shape == Shape::Tree {
+            return None;
+        }
         match self.economy {
             Economy::Sheets => Some(0.002 * area),
             Economy::Balanced => Some(0.03 * area),
@@ -356,10 +359,13 @@ fn attempt(
             Err(why) => return Ok(Err(why.describe(|f| copy.original(f)))),
         },
     };
+    let rules = patch_rules(mesh, options);
+    let for_sheet = |sets, piece_cost| cut::for_sheet(mesh, copy_dual, sets, rules, piece_cost);
+    // Trees grow from chains that fit the sheet.
     let results: Vec<StripSets> = match options.shape {
         Shape::Tree if algorithm != Algorithm::Paper => results
             .into_par_iter()
-            .map(|sets| grow_trees(mesh, copy_dual, &inner, sets))
+            .map(|sets| grow_trees(mesh, copy_dual, &inner, for_sheet(sets, None)?))
             .collect::<Result<_, _>>()
             .map_err(too_large)?,
         _ => results,
@@ -371,10 +377,9 @@ fn attempt(
         _ => results,
     };
     // Chains cut for the sheet, every result measured.
-    let rules = patch_rules(mesh, options);
     let results: Vec<StripSets> = results
         .into_par_iter()
-        .map(|sets| cut::for_sheet(mesh, copy_dual, sets, rules, options.piece_cost()))
+        .map(|sets| for_sheet(sets, options.piece_cost()))
         .collect::<Result<_, _>>()
         .map_err(too_large)?;
     let best = first_best(copy_dual, options, results).expect("a result");
@@ -947,6 +952,9 @@ pub struct Figures {
     pub chains: f64,
     /// Faces in the longest strip per layer.
     pub longest: [usize; 2],
+    /// What the strips take on the sheets ([`StripSets::footprint`]), mm².
+    #[serde(default)]
+    pub footprint: f64,
 }
 
 impl StripSets {
@@ -966,6 +974,7 @@ impl StripSets {
             strips: [self.layers[0].len(), self.layers[1].len()],
             chains: if all.is_empty() { 1.0 } else { chains as f64 / all.len() as f64 },
             longest: [longest(0), longest(1)],
+            footprint: self.footprint,
         }
     }
 }
@@ -1049,10 +1058,20 @@ mod tests {
     use crate::stage::dual::dual_graph;
 
     fn run(shape: &shapes::Shape, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
+        run_for(shape, algorithm, shape_of_strips, Economy::Balanced)
+    }
+
+    fn run_for(
+        shape: &shapes::Shape,
+        algorithm: Algorithm,
+        shape_of_strips: Shape,
+        economy: Economy,
+    ) -> StripSets {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
         let mut options = StripOptions::new(410.0, 287.0, algorithm);
         options.shape = shape_of_strips;
+        options.economy = economy;
         let sets = select(&mesh, &dual, &options).expect("selects");
         assert!(invariants::hold(&mesh, &dual, &sets));
         sets
@@ -1071,7 +1090,8 @@ mod tests {
         ] {
             let paper = run(&shape, Algorithm::Paper, Shape::Chain);
             let trees = run(&shape, Algorithm::Auto, Shape::Tree);
-            let chains = run(&shape, Algorithm::Auto, Shape::Chain);
+            // Chains cut only to fit the sheet, as the trees are grown from.
+            let chains = run_for(&shape, Algorithm::Auto, Shape::Chain, Economy::Strips);
             assert!(trees.unconnected.is_empty(), "{name}");
             assert!(
                 total(&trees) < total(&paper),
@@ -1115,16 +1135,19 @@ mod tests {
     fn auto_reports_every_candidate_and_keeps_the_best() {
         let sets = run(&shapes::hypar_triangular(10), Algorithm::Auto, Shape::Chain);
         let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
-        assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover]);
+        assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover, Algorithm::Straight]);
         let chosen = sets.trials.iter().find(|t| t.algorithm == sets.algorithm).expect("chosen");
+        let piece_cost = StripOptions::new(410.0, 287.0, Algorithm::Auto).piece_cost().unwrap();
         for t in &sets.trials {
-            let key = |f: &Figures| (f.unconnected, f.strips[0] + f.strips[1]);
+            let key = |f: &Figures| {
+                (f.unconnected, f.footprint + piece_cost * (f.strips[0] + f.strips[1]) as f64)
+            };
             assert!(key(&chosen.figures) <= key(&t.figures), "{:?}", sets.trials);
         }
-        // Not a grid: only cover is tried.
+        // Not a grid: regular is not among them.
         let sets = run(&shapes::icosphere(2, 60.0), Algorithm::Auto, Shape::Chain);
-        assert_eq!(sets.trials.len(), 1);
-        assert_eq!(sets.algorithm, Algorithm::Cover);
+        let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
+        assert_eq!(tried, [Algorithm::Cover, Algorithm::Straight]);
     }
 
     #[test]

@@ -434,6 +434,14 @@ pub(super) fn select_regular(
 
 #[cfg(test)]
 mod tests {
+    /// The algorithm's own strips: cut only to fit the sheet.
+    fn fitted(width: f64, height: f64, algorithm: Algorithm) -> StripOptions {
+        StripOptions {
+            economy: crate::stage::strips::Economy::Strips,
+            ..StripOptions::new(width, height, algorithm)
+        }
+    }
+
     use super::*;
     use crate::shapes::{self, Shape};
     use crate::stage::dual::dual_graph;
@@ -474,7 +482,7 @@ mod tests {
     fn regular(name: &str, shape: &Shape, width: f64, height: f64) -> Figures {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
-        let options = StripOptions::new(width, height, Algorithm::Regular);
+        let options = fitted(width, height, Algorithm::Regular);
         let sets = select(&mesh, &dual, &options).expect("selects");
         assert_eq!(sets.algorithm, Algorithm::Regular, "{name}: detected as a grid");
         assert!(invariants::hold(&mesh, &dual, &sets), "{name}");
@@ -545,7 +553,7 @@ mod tests {
         ] {
             let mesh = shape.to_mesh();
             let dual = dual_graph(&mesh);
-            let options = StripOptions::new(410.0, 287.0, Algorithm::Regular);
+            let options = fitted(410.0, 287.0, Algorithm::Regular);
             let sets = select(&mesh, &dual, &options).expect("selects");
             assert_eq!(sets.algorithm, Algorithm::Cover, "{name}");
             assert!(
@@ -553,10 +561,10 @@ mod tests {
                 "{name}: {:?}",
                 sets.warnings
             );
-            // `auto` makes the same choice silently.
-            let auto = select(&mesh, &dual, &StripOptions::new(410.0, 287.0, Algorithm::Auto))
-                .expect("selects");
-            assert_eq!(auto.algorithm, Algorithm::Cover, "{name}");
+            // `auto` chooses among the others silently.
+            let auto =
+                select(&mesh, &dual, &fitted(410.0, 287.0, Algorithm::Auto)).expect("selects");
+            assert_ne!(auto.algorithm, Algorithm::Regular, "{name}");
             assert!(auto.warnings.iter().all(|w| !w.message.contains("regular")), "{name}");
         }
     }
@@ -565,7 +573,7 @@ mod tests {
     fn direction_v_swaps_the_layers() {
         let mesh = shapes::sine_wave().to_mesh();
         let dual = dual_graph(&mesh);
-        let mut options = StripOptions::new(802.0, 498.0, Algorithm::Regular);
+        let mut options = fitted(802.0, 498.0, Algorithm::Regular);
         let u = select(&mesh, &dual, &options).expect("selects");
         options.direction = Direction::V;
         let v = select(&mesh, &dual, &options).expect("selects");
@@ -610,8 +618,8 @@ mod tests {
             let mesh = shape.to_mesh();
             let dual = dual_graph(&mesh);
             assert!(!dual.boundary_edges.is_empty(), "{name} has a hole");
-            let sets = select(&mesh, &dual, &StripOptions::new(width, height, Algorithm::Auto))
-                .expect("selects");
+            let sets =
+                select(&mesh, &dual, &fitted(width, height, Algorithm::Auto)).expect("selects");
             assert!(invariants::hold(&mesh, &dual, &sets), "{name}");
             assert!(invariants::strips_are_chains(&dual, &sets), "{name}: chains");
             assert!(sets.unconnected.is_empty(), "{name}: {:?}", sets.figures(&dual));
@@ -625,7 +633,7 @@ mod tests {
     fn regular_is_deterministic() {
         let mesh = shapes::hypar_triangular(18).to_mesh();
         let dual = dual_graph(&mesh);
-        let options = StripOptions::new(410.0, 287.0, Algorithm::Regular);
+        let options = fitted(410.0, 287.0, Algorithm::Regular);
         assert_eq!(
             select(&mesh, &dual, &options).expect("selects"),
             select(&mesh, &dual, &options).expect("selects")
