@@ -247,7 +247,7 @@ mod tests {
             warnings: vec![],
             algorithm: crate::stage::strips::Algorithm::Paper,
             trials: vec![],
-            footprint: 0.0,
+            footprint: [0.0; 2],
         };
         (mesh, dual, sets)
     }

@@ -3,16 +3,21 @@
 //!
 //! A chain is cut only where the other layer folds too (so no connection is lost), and only
 //! into pieces that fit the sheet. Among those cuttings, a dynamic programme over each chain's
-//! cut points picks the one of least *cost*: the area of each piece's smallest bounding
-//! rectangle that fits the sheet, plus `piece_cost` per piece. A piece's rectangle is what it
-//! takes on the sheet when nested with others like it, so a curl is cut where the area it
-//! wastes outweighs a piece; a straight band's rectangle is its length times its width
-//! wherever it is cut, so it is cut only to fit. With no `piece_cost`, the fewest pieces win
-//! and the area only breaks ties.
+//! cut points picks the one of least *cost*: the area each piece takes on the sheet (its
+//! smallest bounding rectangle that fits, its length along the sheet's long side counting part
+//! of the row it leaves unfilled, [`row_length`]), plus a *piece cost* per piece. A curl is so
+//! cut where the area it wastes outweighs a piece; a straight band takes its length times its
+//! width wherever it is cut, so it is cut only to fit, into a piece as long as the sheet and a
+//! rest. With no piece cost the fewest pieces win, the area breaking ties.
+//!
+//! Each layer tries every piece cost it is given and keeps the cutting whose pieces are
+//! predicted to take the fewest sheets (their area over [`PACKING`] of a sheet), then the one
+//! with the fewest pieces: cuts are made where they save sheets, not where the layer fits its
+//! sheets anyway.
 //!
 //! Where a stretch of chain longer than the sheet has no connection the other layer folds,
 //! the programme cuts elsewhere, at the price of a connection folded in neither layer (each
-//! such cut counts before any area); the caller offers those to the other layer again.
+//! such cut counts before anything else).
 
 use crate::geom::{DVec2, convex_hull};
 use crate::mesh::{FaceId, Mesh};
@@ -24,32 +29,40 @@ use super::{
     Strip, StripSets, TooLarge, assemble, invariants, outward, singletons, strips_of_folds,
 };
 
-/// What pieces must fit and what a piece costs.
+/// The share of a sheet's printable area that the nester fills with the pieces' rectangles
+/// (measured 0.7 to 1.0 on the examples: true shapes nest closer than their rectangles).
+pub(super) const PACKING: f64 = 0.85;
+
+/// The sheets pieces of this total [`footprint`] area are predicted to take, on sheets of
+/// `sheet` printable area.
+pub(super) fn predicted_sheets(area: f64, sheet: f64) -> usize {
+    if area <= 0.0 { 0 } else { (area / (PACKING * sheet)).ceil() as usize }
+}
+
+/// What pieces must fit: the printable area less the fit slack, mm.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct CutRules {
     /// Width a piece must fit, mm.
     pub width: f64,
     /// Height a piece must fit, mm.
     pub height: f64,
-    /// What one more piece is worth in sheet area, mm²; `None`: the fewest pieces.
-    pub piece_cost: Option<f64>,
 }
 
 /// Cuts both layers' chains for the sheet (layer A first, where B folds; then B, where A
-/// still folds), and measures the result: what every strip takes on the sheet. Strips that
-/// branch are measured but not cut. `fit` is what a strip must fit.
+/// still folds), each layer with the best of `piece_costs` (see the module doc), and measures
+/// the result: what each layer's strips take on the sheet. Strips that branch are measured but
+/// not cut. `fit` is what a strip must fit.
 pub(super) fn for_sheet(
     mesh: &Mesh,
     dual: &DualGraph,
     sets: StripSets,
     fit: PatchRules,
-    piece_cost: Option<f64>,
+    piece_costs: &[Option<f64>],
 ) -> Result<StripSets, TooLarge> {
     let open = PatchRules { width: f64::INFINITY, height: f64::INFINITY, ..fit };
     let singles = singletons(mesh, dual, open)?;
-    let rules = CutRules { width: fit.width, height: fit.height, piece_cost };
-    let chains = invariants::strips_are_chains(dual, &sets);
-    if !chains {
+    let rules = CutRules { width: fit.width, height: fit.height };
+    if !invariants::strips_are_chains(dual, &sets) {
         let footprint = measure(dual, &singles, &sets, &rules);
         return Ok(StripSets { footprint, ..sets });
     }
@@ -64,45 +77,48 @@ pub(super) fn for_sheet(
         }
     }
     let [mut a, mut b] = layers;
-    let lost = cut(&mut a, &b.folded, &rules);
+    // What A's cuts lose, B may still fold before it is cut in turn (its patches check
+    // overlap only; the cut after them makes every piece fit). What B's cuts lose stays
+    // unfolded: A is cut already, and folding it there would join pieces unchecked.
+    let lost = cut(&mut a, &b.folded, &rules, piece_costs);
     for c in lost {
         b.try_fold(c);
     }
-    let lost = cut(&mut b, &a.folded, &rules);
-    for c in lost {
-        a.try_fold(c);
-    }
+    cut(&mut b, &a.folded, &rules, piece_costs);
     let cut_layers =
         [strips_of_folds(mesh, dual, &a.folded), strips_of_folds(mesh, dual, &b.folded)];
     // Each piece lies within one of its layer's patches, in that patch's frame.
-    let sheet = rules.width * rules.height;
-    let footprint: f64 = [(&cut_layers[0], &a.patches), (&cut_layers[1], &b.patches)]
-        .iter()
-        .flat_map(|(strips, patches)| {
-            strips.iter().map(|s| piece_area(patches, s, &rules).unwrap_or(sheet))
-        })
-        .sum();
+    let footprint = [(&cut_layers[0], &a.patches), (&cut_layers[1], &b.patches)]
+        .map(|(strips, patches)| layer_area(patches, strips, &rules));
     let mut cut_sets = assemble(mesh, dual, cut_layers, [a.folded, b.folded], sets.algorithm);
     cut_sets.footprint = footprint;
     Ok(cut_sets)
 }
 
-/// What a set of strips takes on the sheet ([`piece_area`] summed, a whole sheet for a strip
-/// that fits in no orientation tried), each layer laid flat once.
-fn measure(dual: &DualGraph, singles: &Patches<'_>, sets: &StripSets, rules: &CutRules) -> f64 {
-    let sheet = rules.width * rules.height;
-    let mut total = 0.0;
-    for strips in &sets.layers {
+/// What each layer's strips take on the sheet, each layer laid flat once.
+fn measure(
+    dual: &DualGraph,
+    singles: &Patches<'_>,
+    sets: &StripSets,
+    rules: &CutRules,
+) -> [f64; 2] {
+    [0, 1].map(|l| {
+        let strips = &sets.layers[l];
         let mut patches = singles.clone();
         for strip in strips {
             for c in outward(dual, strip) {
                 patches.try_join(c);
             }
         }
-        total +=
-            strips.iter().map(|s| piece_area(&patches, s, rules).unwrap_or(sheet)).sum::<f64>();
-    }
-    total
+        layer_area(&patches, strips, rules)
+    })
+}
+
+/// [`piece_area`] summed over a layer's strips, a whole sheet for a strip that fits in no
+/// orientation tried.
+fn layer_area(patches: &Patches<'_>, strips: &[Strip], rules: &CutRules) -> f64 {
+    let sheet = rules.width * rules.height;
+    strips.iter().map(|s| piece_area(patches, s, rules).unwrap_or(sheet)).sum()
 }
 
 /// A strip's rectangle on the sheet, if it fits and was laid flat as one patch.
@@ -127,10 +143,11 @@ struct Value {
     lost: u32,
     pieces: u32,
     cost: f64,
+    area: f64,
 }
 
 impl Value {
-    const ZERO: Value = Value { lost: 0, pieces: 0, cost: 0.0 };
+    const ZERO: Value = Value { lost: 0, pieces: 0, cost: 0.0, area: 0.0 };
 
     fn better(&self, other: &Value, count_pieces: bool) -> bool {
         if self.lost != other.lost {
@@ -251,28 +268,58 @@ fn chain_order(
     (order.len() == faces.len()).then_some((order, via))
 }
 
-/// Cuts every chain of `layer` by the rules (see the module doc). `other` says which
-/// connections the other layer folds. Returns the connections cut that the other layer does
-/// not fold (lost unless someone folds them again).
-pub(super) fn cut(layer: &mut Layer<'_>, other: &[bool], rules: &CutRules) -> Vec<ConnectionId> {
+/// One chain's cutting: the positions cut, and what its pieces take.
+struct Plan {
+    cuts: Vec<usize>,
+    value: Value,
+}
+
+/// Cuts every chain of `layer` (see the module doc), with the best of `piece_costs`. `other`
+/// says which connections the other layer folds. Returns the connections cut that the other
+/// layer does not fold (lost unless someone folds them again).
+fn cut(
+    layer: &mut Layer<'_>,
+    other: &[bool],
+    rules: &CutRules,
+    piece_costs: &[Option<f64>],
+) -> Vec<ConnectionId> {
     let dual = layer.dual();
-    let groups = layer.patches.groups();
-    let mut lost = Vec::new();
-    let mut cuts = Vec::new();
-    for faces in groups {
-        if faces.len() < 2 {
-            continue;
-        }
-        let Some((order, via)) = chain_order(dual, &layer.folded, &faces) else { continue };
-        let points: Vec<&[DVec2]> = order.iter().map(|&f| layer.patches.placed(f)).collect();
-        for k in plan(&points, &via, other, rules) {
-            let c = via[k - 1];
-            cuts.push(c);
-            if !other[c.index()] {
-                lost.push(c);
+    let mut chains: Vec<(Vec<&[DVec2]>, Vec<ConnectionId>)> = Vec::new();
+    // Pieces that are not chains of two or more (single faces) take what they take whatever
+    // the cutting.
+    let mut fixed = (0usize, 0.0);
+    for faces in layer.patches.groups() {
+        let order = (faces.len() > 1).then(|| chain_order(dual, &layer.folded, &faces)).flatten();
+        match order {
+            Some((order, via)) => {
+                chains.push((order.iter().map(|&f| layer.patches.placed(f)).collect(), via));
+            }
+            None => {
+                let strip = Strip { faces, folds: Vec::new() };
+                fixed.0 += 1;
+                fixed.1 += piece_area(&layer.patches, &strip, rules).unwrap_or(0.0);
             }
         }
     }
+    let sheet = rules.width * rules.height;
+    let mut best: Option<((u32, usize, u32), Vec<ConnectionId>)> = None;
+    for &piece_cost in piece_costs {
+        let mut cuts = Vec::new();
+        let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
+        for (points, via) in &chains {
+            let plan = plan(points, via, other, rules, piece_cost);
+            cuts.extend(plan.cuts.iter().map(|&k| via[k - 1]));
+            total.lost += plan.value.lost;
+            total.pieces += plan.value.pieces;
+            total.area += plan.value.area;
+        }
+        let key = (total.lost, predicted_sheets(total.area, sheet), total.pieces);
+        if best.as_ref().is_none_or(|(b, _)| key < *b) {
+            best = Some((key, cuts));
+        }
+    }
+    let cuts = best.map(|(_, cuts)| cuts).unwrap_or_default();
+    let mut lost: Vec<ConnectionId> = cuts.iter().copied().filter(|c| !other[c.index()]).collect();
     for c in cuts {
         layer.unfold(c);
     }
@@ -284,17 +331,24 @@ pub(super) fn cut(layer: &mut Layer<'_>, other: &[bool], rules: &CutRules) -> Ve
 /// a cut by less than a tenth of a sheet's side, and the work grows with its square.
 const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 
-/// The cut positions of one chain (`k`: between face `k − 1` and face `k`), by the dynamic
-/// programme of the module doc. `points` are the faces laid flat in one frame, `via[k − 1]`
-/// the connection between faces `k − 1` and `k`.
+/// The cutting of one chain (positions `k`: between face `k − 1` and face `k`) by the dynamic
+/// programme of the module doc, with `piece_cost` per piece (`None`: the fewest pieces).
+/// `points` are the faces laid flat in one frame, `via[k − 1]` the connection between faces
+/// `k − 1` and `k`.
 ///
 /// The programme runs over *cut points*: where the other layer folds, thinned to at most
 /// [`CUT_POINTS_PER_DIAGONAL`] per sheet diagonal of chain. Between two cut points the faces
 /// form a segment whose hull is computed once; a piece's hull is merged segment by segment.
-fn plan(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRules) -> Vec<usize> {
+fn plan(
+    points: &[&[DVec2]],
+    via: &[ConnectionId],
+    other: &[bool],
+    rules: &CutRules,
+    piece_cost: Option<f64>,
+) -> Plan {
     let n = points.len();
-    let count_pieces = rules.piece_cost.is_none();
-    let piece_cost = rules.piece_cost.unwrap_or(0.0);
+    let count_pieces = piece_cost.is_none();
+    let piece_cost = piece_cost.unwrap_or(0.0);
     let centre = |k: usize| {
         points[k].iter().copied().fold(DVec2::ZERO, |a, p| a + p) / points[k].len() as f64
     };
@@ -340,6 +394,7 @@ fn plan(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRu
                         lost: base.lost + lost,
                         pieces: base.pieces + 1,
                         cost: base.cost + area + piece_cost,
+                        area: base.area + area,
                     };
                     if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
                         best[j] = Some((value, i));
@@ -349,9 +404,7 @@ fn plan(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRu
                 }
             }
         }
-        if best[m - 1].is_none() {
-            continue;
-        }
+        let Some((value, _)) = best[m - 1] else { continue };
         let mut chosen = Vec::new();
         let mut j = m - 1;
         while j > 0 {
@@ -362,10 +415,12 @@ fn plan(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRu
             j = i;
         }
         chosen.reverse();
-        return chosen;
+        return Plan { cuts: chosen, value };
     }
-    // Every face alone fits the sheet, so the second pass always finds a cutting.
-    (1..n).collect()
+    // Every face alone counts as fitting, so the second pass always finds a cutting; were it
+    // not so, every connection would be cut.
+    let lost = (1..n).filter(|&k| !other[via[k - 1].index()]).count() as u32;
+    Plan { cuts: (1..n).collect(), value: Value { lost, pieces: n as u32, ..Value::ZERO } }
 }
 
 #[cfg(test)]
@@ -435,8 +490,8 @@ mod tests {
         let points: Vec<&[DVec2]> = faces.iter().map(Vec::as_slice).collect();
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         let other = vec![true; 29];
-        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: Some(1.0) };
-        let cuts = plan(&points, &via, &other, &rules);
+        let rules = CutRules { width: 100.0, height: 50.0 };
+        let cuts = plan(&points, &via, &other, &rules, Some(1.0)).cuts;
         assert_eq!(cuts.len(), 2, "{cuts:?}");
         assert!(cuts.iter().all(|k| k % 10 == 0), "{cuts:?}");
     }
@@ -448,8 +503,8 @@ mod tests {
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         // The other layer folds only every third connection.
         let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
-        let rules = CutRules { width: 100.0, height: 50.0, piece_cost: None };
-        let cuts = plan(&points, &via, &other, &rules);
+        let rules = CutRules { width: 100.0, height: 50.0 };
+        let cuts = plan(&points, &via, &other, &rules, None).cuts;
         assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
         assert_eq!(cuts.len(), 3, "{cuts:?}");
     }

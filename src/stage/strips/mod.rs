@@ -94,17 +94,15 @@ impl StripOptions {
         }
     }
 
-    /// What one more piece is worth in sheet area when chains are cut for the sheet, mm²
-    /// (`None`: as few pieces as fit; always so for trees, which are asked for to have fewer).
-    pub fn piece_cost(&self) -> Option<f64> {
+    /// The piece costs chains are cut with, mm² of sheet area per piece (`None`: as few pieces
+    /// as fit); each layer keeps the one whose pieces are predicted to take the fewest sheets,
+    /// then the fewest pieces (`cut.rs`).
+    pub fn piece_costs(&self) -> Vec<Option<f64>> {
         let area = self.printable_width * self.printable_height;
-        if self.shape == Shape::Tree {
-            return None;
-        }
         match self.economy {
-            Economy::Sheets => Some(0.002 * area),
-            Economy::Balanced => Some(0.03 * area),
-            Economy::Strips => None,
+            Economy::Sheets => vec![Some(0.002 * area)],
+            Economy::Balanced => vec![None, Some(0.08 * area), Some(0.03 * area)],
+            Economy::Strips => vec![None],
         }
     }
 }
@@ -115,7 +113,8 @@ impl StripOptions {
 pub enum Economy {
     /// Fewest sheets: strips are cut wherever that saves sheet area.
     Sheets,
-    /// A piece is cut off where it saves about 2 % of a sheet.
+    /// Strips are cut where that saves sheets (as predicted from the pieces' rectangles), no
+    /// more.
     Balanced,
     /// Fewest strips: cut only to fit the sheet.
     Strips,
@@ -248,11 +247,11 @@ pub struct StripSets {
     /// Every algorithm tried for this selection and its figures, the chosen one included, in
     /// the order tried (one entry unless `auto` chose).
     pub trials: Vec<Trial>,
-    /// What the strips take on the sheets: the sum over strips of the smallest bounding
-    /// rectangle that fits the sheet, its length along the sheet's long side counting part of
-    /// the row it leaves unfilled (`cut.rs`), mm².
+    /// What each layer's strips take on the sheets: the sum over its strips of the smallest
+    /// bounding rectangle that fits the sheet, its length along the sheet's long side counting
+    /// part of the row it leaves unfilled (`cut.rs`), mm².
     #[serde(default)]
-    pub footprint: f64,
+    pub footprint: [f64; 2],
 }
 
 /// One algorithm tried by a selection.
@@ -360,12 +359,16 @@ fn attempt(
         },
     };
     let rules = patch_rules(mesh, options);
-    let for_sheet = |sets, piece_cost| cut::for_sheet(mesh, copy_dual, sets, rules, piece_cost);
-    // Trees grow from chains that fit the sheet.
+    let for_sheet =
+        |sets, costs: &[Option<f64>]| cut::for_sheet(mesh, copy_dual, sets, rules, costs);
+    // Trees grow from the chains as they would be cut for the sheet, so they never do worse
+    // than those chains; asked for to have fewer strips, they are then only measured.
     let results: Vec<StripSets> = match options.shape {
         Shape::Tree if algorithm != Algorithm::Paper => results
             .into_par_iter()
-            .map(|sets| grow_trees(mesh, copy_dual, &inner, for_sheet(sets, None)?))
+            .map(|sets| {
+                grow_trees(mesh, copy_dual, &inner, for_sheet(sets, &options.piece_costs())?)
+            })
             .collect::<Result<_, _>>()
             .map_err(too_large)?,
         _ => results,
@@ -379,11 +382,20 @@ fn attempt(
     // Chains cut for the sheet, every result measured.
     let results: Vec<StripSets> = results
         .into_par_iter()
-        .map(|sets| for_sheet(sets, options.piece_cost()))
+        .map(|sets| for_sheet(sets, &economy_costs(options)))
         .collect::<Result<_, _>>()
         .map_err(too_large)?;
     let best = first_best(copy_dual, options, results).expect("a result");
     Ok(Ok(copy.restore(dual, best)))
+}
+
+/// The piece costs selection cuts chains with: the economy's, but only to fit for trees
+/// (asked for to have fewer strips).
+fn economy_costs(options: &StripOptions) -> Vec<Option<f64>> {
+    match options.shape {
+        Shape::Chain => options.piece_costs(),
+        Shape::Tree => vec![None],
+    }
 }
 
 /// The result with the fewest unconnected connections, then strips that branch (when chains
@@ -408,15 +420,17 @@ fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Str
 }
 
 /// The first best of several selections (on the mesh of `dual`): fewer unconnected
-/// connections, then fewer strips that branch when chains were asked for, then the least
-/// material: the strips' footprint plus the economy's cost per strip (with `economy =
-/// "strips"`, the fewest strips, then the least footprint).
+/// connections, then fewer strips that branch when chains were asked for, then what the
+/// economy asks for: the fewest sheets their pieces are predicted to take and then the fewest
+/// strips (`balanced`), the fewest sheets (`sheets`), or the fewest strips (`strips`, and
+/// trees); last, the least footprint.
 fn first_best(
     dual: &DualGraph,
     options: &StripOptions,
     results: Vec<StripSets>,
 ) -> Option<StripSets> {
-    let piece_cost = options.piece_cost();
+    let (width, height) = fit_size(options);
+    let sheet = width * height;
     let score = |s: &StripSets| {
         let branching = match options.shape {
             Shape::Chain => {
@@ -425,11 +439,14 @@ fn first_best(
             Shape::Tree => 0,
         };
         let strips = s.layers[0].len() + s.layers[1].len();
-        let (count, cost) = match piece_cost {
-            Some(c) => (0, s.footprint + c * strips as f64),
-            None => (strips, s.footprint),
+        let sheets: usize = s.footprint.iter().map(|&a| cut::predicted_sheets(a, sheet)).sum();
+        let (first, second) = match (options.shape, options.economy) {
+            (Shape::Tree, _) | (_, Economy::Strips) => (strips, 0),
+            (_, Economy::Balanced) => (sheets, strips),
+            (_, Economy::Sheets) => (sheets, 0),
         };
-        (s.unconnected.len(), branching, count, cost)
+        let footprint = s.footprint[0] + s.footprint[1];
+        (s.unconnected.len(), branching, first, second, footprint)
     };
     results.into_iter().fold(None, |best, sets| match best {
         Some(b) if score(&b).partial_cmp(&score(&sets)) != Some(std::cmp::Ordering::Greater) => {
@@ -621,14 +638,20 @@ fn outward(dual: &DualGraph, strip: &Strip) -> Vec<ConnectionId> {
 
 /// The patch rules for a mesh and sheet: the printable area less the fit slack.
 fn patch_rules(mesh: &Mesh, options: &StripOptions) -> PatchRules {
-    let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
+    let (width, height) = fit_size(options);
     PatchRules {
-        width: shrink(options.printable_width),
-        height: shrink(options.printable_height),
+        width,
+        height,
         // Tiny meshes (wrong units, say) keep a clearance in proportion to their faces.
         clearance: CLEARANCE_MM.min(0.05 * mesh.average_edge_length()),
         cell: collision_cell(mesh),
     }
+}
+
+/// What a strip must fit: the printable area less the fit slack, mm.
+fn fit_size(options: &StripOptions) -> (f64, f64) {
+    let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
+    (shrink(options.printable_width), shrink(options.printable_height))
 }
 
 /// A face too large for the sheet on its own: the one way selection fails.
@@ -753,8 +776,14 @@ fn assemble(
             .with_help("the assembly sheet marks them; a larger sheet can help"),
         );
     }
-    let sets =
-        StripSets { layers, unconnected, warnings, algorithm, trials: Vec::new(), footprint: 0.0 };
+    let sets = StripSets {
+        layers,
+        unconnected,
+        warnings,
+        algorithm,
+        trials: Vec::new(),
+        footprint: [0.0; 2],
+    };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
     sets
 }
@@ -952,9 +981,9 @@ pub struct Figures {
     pub chains: f64,
     /// Faces in the longest strip per layer.
     pub longest: [usize; 2],
-    /// What the strips take on the sheets ([`StripSets::footprint`]), mm².
+    /// What each layer's strips take on the sheets ([`StripSets::footprint`]), mm².
     #[serde(default)]
-    pub footprint: f64,
+    pub footprint: [f64; 2],
 }
 
 impl StripSets {
@@ -1137,10 +1166,14 @@ mod tests {
         let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
         assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover, Algorithm::Straight]);
         let chosen = sets.trials.iter().find(|t| t.algorithm == sets.algorithm).expect("chosen");
-        let piece_cost = StripOptions::new(410.0, 287.0, Algorithm::Auto).piece_cost().unwrap();
+        let options = StripOptions::new(410.0, 287.0, Algorithm::Auto);
+        let (width, height) = fit_size(&options);
+        let sheet = width * height;
         for t in &sets.trials {
             let key = |f: &Figures| {
-                (f.unconnected, f.footprint + piece_cost * (f.strips[0] + f.strips[1]) as f64)
+                let sheets: usize =
+                    f.footprint.iter().map(|&a| cut::predicted_sheets(a, sheet)).sum();
+                (f.unconnected, sheets, f.strips[0] + f.strips[1])
             };
             assert!(key(&chosen.figures) <= key(&t.figures), "{:?}", sets.trials);
         }
