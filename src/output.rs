@@ -181,12 +181,17 @@ pub struct LayoutFace {
     pub openings: Vec<Vec<[Mm; 2]>>,
 }
 
+/// Bump when `report.json` changes its format (fields added, removed or redefined); the
+/// report's `version`. 2: `build.material_use`, `models[].pieces`, each sheet's
+/// `printable_density`.
+pub const REPORT_VERSION: u32 = 2;
+
 /// `report.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Report {
     /// Always `"twofold-report"`.
     pub format: String,
-    /// Format version, 1.
+    /// Format version, [`REPORT_VERSION`].
     pub version: u32,
     /// Project name.
     pub project: String,
@@ -291,6 +296,139 @@ pub struct ModelReport {
     /// Whether `unconnected_optimum` is proven (a theorem for triangle meshes, the exact union
     /// of two forests otherwise); when `false` it is a counting bound, perhaps below the optimum.
     pub unconnected_optimum_proven: bool,
+    /// Every strip as cut: its sheet and the figures of its shape, per layer, in the order of
+    /// the strips' ids (see [`crate::stage::material`]).
+    pub pieces: PerLayer<Vec<PieceReport>>,
+}
+
+/// One strip as cut (`models[].pieces`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PieceReport {
+    /// The strip's id (`A7`).
+    pub strip: String,
+    /// The sheet it is on (`S2`).
+    pub sheet: String,
+    /// Faces.
+    pub faces: usize,
+    /// Face area, mm².
+    pub area: Mm,
+    /// Long side of its smallest bounding rectangle (at any angle), mm.
+    pub length: Mm,
+    /// Short side of that rectangle, mm.
+    pub width: Mm,
+    /// Face area over that rectangle's area: 1 for a rectangle, about 0.85 for a straight
+    /// zigzag band of triangles, low for a curled strip.
+    pub fill: Mm,
+    /// Total turning of its unfolded centreline (the midpoints of its folds along its longest
+    /// path), degrees: the sum of the absolute angles between consecutive segments; 0 for a
+    /// straight band.
+    pub turning: Mm,
+}
+
+impl PieceReport {
+    /// The report of one piece of `layer`.
+    pub fn of(layer: crate::stage::Layer, piece: &crate::stage::material::PieceShape) -> Self {
+        PieceReport {
+            strip: layer.strip_id(piece.strip),
+            sheet: format!("S{}", piece.sheet),
+            faces: piece.faces,
+            area: Mm(piece.area),
+            length: Mm(piece.length),
+            width: Mm(piece.width),
+            fill: Mm(piece.fill),
+            turning: Mm(piece.turning),
+        }
+    }
+}
+
+/// Material figures of a build (`build.material_use`): per layer, over every model, and in all.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MaterialUseReport {
+    /// Layer A.
+    #[serde(rename = "A")]
+    pub a: LayerUseReport,
+    /// Layer B.
+    #[serde(rename = "B")]
+    pub b: LayerUseReport,
+    /// Both layers.
+    pub total: MaterialTotalReport,
+}
+
+/// One layer's material figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LayerUseReport {
+    /// Sheets used.
+    pub sheets: usize,
+    /// `ceil(face_area / printable_area)`: no layout can use fewer sheets.
+    pub area_bound: usize,
+    /// `ceil(face_area / (0.6 × printable_area))`: the sheets of a nest at 60 % printable
+    /// density.
+    pub area_bound_60: usize,
+    /// Face area of the layer's pieces as placed (openings not taken off), mm².
+    pub face_area: Mm,
+    /// One sheet's area inside the margins, mm².
+    pub printable_area: Mm,
+    /// `face_area / printable_area`: the face area in sheets (`area_bound` is its ceiling).
+    pub area_in_sheets: Mm,
+    /// Face area over the printable area of the sheets used, `face_area / (sheets ×
+    /// printable_area)` (each sheet's own is its `printable_density`).
+    pub printable_density: Mm,
+    /// Median fill of the layer's pieces.
+    pub fill_median: Mm,
+    /// Pieces (strips) of the layer.
+    pub pieces: usize,
+}
+
+/// Material figures of both layers together.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MaterialTotalReport {
+    /// Sheets used.
+    pub sheets: usize,
+    /// The layers' area bounds, added.
+    pub area_bound: usize,
+    /// The layers' area bounds at 60 %, added.
+    pub area_bound_60: usize,
+    /// `sheets / area_bound` (1 at the bound).
+    pub ratio: Mm,
+    /// `sheets / area_bound_60` (at most 1: as good as a 60 % dense nest).
+    pub ratio_60: Mm,
+    /// Median fill of every piece.
+    pub fill_median: Mm,
+    /// Pieces.
+    pub pieces: usize,
+}
+
+impl MaterialUseReport {
+    /// The report of a build's material figures.
+    pub fn of(figures: &crate::stage::material::MaterialUse) -> Self {
+        let layer = |l: &crate::stage::material::LayerUse| LayerUseReport {
+            sheets: l.sheets,
+            area_bound: l.area_bound,
+            area_bound_60: l.area_bound_60,
+            face_area: Mm(l.face_area),
+            printable_area: Mm(l.printable_area),
+            area_in_sheets: Mm(l.area_in_sheets()),
+            printable_density: Mm(l.printable_density()),
+            fill_median: Mm(l.fill_median),
+            pieces: l.pieces,
+        };
+        let [a, b] = &figures.layers;
+        let sheets = figures.sheets();
+        let over = |bound: usize| Mm(sheets as f64 / bound.max(1) as f64);
+        MaterialUseReport {
+            a: layer(a),
+            b: layer(b),
+            total: MaterialTotalReport {
+                sheets,
+                area_bound: figures.area_bound(),
+                area_bound_60: figures.area_bound_60(),
+                ratio: over(figures.area_bound()),
+                ratio_60: over(figures.area_bound_60()),
+                fill_median: Mm(figures.fill_median),
+                pieces: figures.pieces(),
+            },
+        }
+    }
 }
 
 /// One strip selection algorithm tried, and what it gave.
@@ -344,11 +482,15 @@ pub struct BuildReport {
     pub sheets_per_layer: PerLayer<usize>,
     /// Sheet size, mm.
     pub sheet_size: [Mm; 2],
+    /// Sheets against what the face area needs, per layer and in all, and how well the pieces'
+    /// shapes fill their rectangles (see [`crate::stage::material`]).
+    pub material_use: MaterialUseReport,
     /// Total length of cut lines, mm.
     pub cut_length: Mm,
     /// Total length of fold lines, mm.
     pub fold_length: Mm,
-    /// Placed face area over total sheet area.
+    /// Placed face area over total sheet area, margins included (the card used of the card
+    /// bought; `material_use` measures against the printable area inside the margins).
     pub utilisation: Mm,
     /// How the sheets were nested, and each sheet's figures.
     pub nesting: NestingReport,
@@ -430,8 +572,9 @@ pub struct NestingReport {
     pub packer: PerLayer<String>,
     /// Sheets the shelf packer needs per layer (the floor of the true-shape nester).
     pub shelf_sheets: PerLayer<usize>,
-    /// Face area of all sheets over the sum of their pieces' bounding box areas: how tightly
-    /// the pieces are nested, even where the sheet count cannot change.
+    /// Face area of all sheets over the sum of the areas of each sheet's pieces' joint
+    /// axis-aligned bounding box: how tightly the pieces are nested, even where the sheet count
+    /// cannot change (not the printable density of `material_use`).
     pub density: Mm,
     /// Every sheet's figures, in sheet order.
     pub sheets: Vec<SheetReport>,
@@ -468,6 +611,7 @@ impl NestingReport {
                     material: None,
                     utilisation: ratio(area, sheet.width * sheet.height),
                     density: ratio(area, used),
+                    printable_density: Mm(crate::stage::material::printable_density(sheet)),
                 })
                 .collect(),
         }
@@ -486,11 +630,14 @@ pub struct SheetReport {
     /// The card it is cut from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<LayoutMaterial>,
-    /// Its pieces' face area over the sheet's area.
+    /// Its pieces' face area over the sheet's area, margins included.
     pub utilisation: Mm,
-    /// Its pieces' face area over the area of their bounding box: how tightly they are nested,
-    /// whatever the sheet's size (the rest of the sheet is one free offcut).
+    /// Its pieces' face area over the area of their joint axis-aligned bounding box: how tightly
+    /// they are nested, whatever the sheet's size (the rest of the sheet is one free offcut).
     pub density: Mm,
+    /// Its pieces' face area over the sheet's printable area (inside the margins): the density
+    /// the area bounds of `material_use` speak of.
+    pub printable_density: Mm,
 }
 
 /// JSON text of a value: compact for the layout (large), pretty for the report (read by

@@ -300,29 +300,66 @@ pub(super) fn explanation(stages: &[crate::output::StageRun]) -> String {
     text
 }
 
-/// The `--compare-algorithms` table; `*` marks the algorithm the build used.
+/// The `--compare-algorithms` tables; `*` marks the algorithm the build used. The first gives
+/// each algorithm's strips, the second the sheets they take, each model nested alone.
 fn comparison_table(project: &Project, build: &Build) -> String {
+    let comparisons = pipeline::compare_algorithms(project, &build.models);
+    let name = |comparison: &pipeline::Comparison, algorithm: crate::manifest::StripAlgorithm| {
+        let used = if algorithm == comparison.used { "*" } else { " " };
+        format!("{}{used}", algorithm.name())
+    };
     let mut text = String::from(
         "model            algorithm  strips A/B  coverage  unconnected  chains  longest A/B\n",
     );
-    for comparison in pipeline::compare_algorithms(project, &build.models) {
-        for (algorithm, figures) in &comparison.figures {
-            let used = if *algorithm == comparison.used { "*" } else { " " };
-            let name = format!("{}{used}", algorithm.name());
-            let row = match figures {
-                Some(f) => format!(
-                    "{:>5} / {:<4} {:>7.1} % {:>12} {:>5.0} % {:>6} / {}",
-                    f.strips[0],
-                    f.strips[1],
-                    f.coverage * 100.0,
-                    f.unconnected,
-                    f.chains * 100.0,
-                    f.longest[0],
-                    f.longest[1]
-                ),
+    for comparison in &comparisons {
+        for (algorithm, compared) in &comparison.figures {
+            let row = match compared {
+                Some(c) => {
+                    let f = &c.strips;
+                    format!(
+                        "{:>5} / {:<4} {:>7.1} % {:>12} {:>5.0} % {:>6} / {}",
+                        f.strips[0],
+                        f.strips[1],
+                        f.coverage * 100.0,
+                        f.unconnected,
+                        f.chains * 100.0,
+                        f.longest[0],
+                        f.longest[1]
+                    )
+                }
                 None => "    -   (not a grid)".to_string(),
             };
-            text.push_str(&format!("{:<16} {:<10} {row}\n", comparison.model, name));
+            let name = name(comparison, *algorithm);
+            text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));
+        }
+    }
+    text.push_str(
+        "\nsheets per layer: used (area bound, at 60 % density); density: face area over the \
+         sheets' printable area\n\
+         model            algorithm  sheets A      sheets B      density A/B  fill median\n",
+    );
+    for comparison in &comparisons {
+        for (algorithm, compared) in &comparison.figures {
+            let row = match compared.as_ref().map(|c| c.material.as_ref()) {
+                Some(Some(m)) => {
+                    let layer = |l: &crate::stage::material::LayerUse| {
+                        format!("{} ({}, {})", l.sheets, l.area_bound, l.area_bound_60)
+                    };
+                    let [a, b] = &m.layers;
+                    format!(
+                        "{:<13} {:<13} {:>3.0} / {:<3.0} %   {:>5.2}",
+                        layer(a),
+                        layer(b),
+                        a.printable_density() * 100.0,
+                        b.printable_density() * 100.0,
+                        m.fill_median
+                    )
+                }
+                Some(None) => "    -   (a strip fits no sheet)".to_string(),
+                None => "    -   (not a grid)".to_string(),
+            };
+            let name = name(comparison, *algorithm);
+            text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));
         }
     }
     text

@@ -56,6 +56,7 @@ fn key(project: &Project) -> Key {
         assembly::VERSION,
         render::VERSION,
         crate::output::LAYOUT_VERSION,
+        crate::output::REPORT_VERSION,
         crate::verify::VERSION,
     ];
     let mut builder = KeyBuilder::new("remembered build", VERSION);

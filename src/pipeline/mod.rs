@@ -20,6 +20,7 @@ use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
 use crate::stage::dual::{self, DualGraph};
 use crate::stage::load::{self, LoadOptions};
+use crate::stage::material::{self, MaterialUse};
 use crate::stage::nest::{self, NestItem, NestOptions, Nesting};
 use crate::stage::offset::{self, OffsetMeshes, OffsetOptions};
 use crate::stage::strips::{self, StripOptions, StripSets};
@@ -346,14 +347,7 @@ fn model_stages_with(
     };
     warnings
         .extend(strips.warnings.iter().chain(&cuts).map(|d| d.clone().in_file(&spec.mesh_display)));
-    let labels = Layer::BOTH.map(|layer| {
-        (0..strips.layer(layer).len())
-            .map(|k| {
-                let id = layer.strip_id(k);
-                if several { format!("{} {id}", spec.name) } else { id }
-            })
-            .collect()
-    });
+    let labels = strip_labels(several, &spec.name, &strips);
     let stages = runner.runs;
     Ok((
         ModelBuild {
@@ -409,7 +403,7 @@ fn strip_options(
     }
 }
 
-/// One model's strip figures under every algorithm (`twofold build --compare-algorithms`).
+/// One model's figures under every algorithm (`twofold build --compare-algorithms`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Comparison {
     /// Model name.
@@ -418,31 +412,113 @@ pub struct Comparison {
     pub used: StripAlgorithm,
     /// Per algorithm, in [`StripAlgorithm::CONCRETE`] order; `None` where it does not apply
     /// (`regular` on a mesh that is not a grid) or selection failed.
-    pub figures: Vec<(StripAlgorithm, Option<strips::Figures>)>,
+    pub figures: Vec<(StripAlgorithm, Option<Compared>)>,
 }
 
-/// Selects each model's strips with every algorithm, for comparison. Pure: the built models
-/// carry their meshes and dual graphs.
+/// What one algorithm gives on one model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Compared {
+    /// The strips' figures, as cut (after unfold's cuts, as `report.json`'s).
+    pub strips: strips::Figures,
+    /// The strips unfolded and nested on the project's sheets, the model alone; `None` when a
+    /// strip fits no sheet.
+    pub material: Option<MaterialUse>,
+}
+
+/// Selects, unfolds and nests each model's strips with every algorithm, for comparison: each
+/// model on sheets of its own (in a build of several models they share sheets), with the
+/// build's offsets, sheet and nesting options. Pure: the built models carry their meshes, dual
+/// graphs and offsets. The runs are independent and run in parallel, collected in order.
 pub fn compare_algorithms(project: &Project, models: &[ModelBuild]) -> Vec<Comparison> {
-    models
-        .iter()
-        .zip(&project.models)
-        .map(|(m, spec)| {
+    let runs: Vec<(usize, StripAlgorithm)> = (0..models.len())
+        .flat_map(|m| StripAlgorithm::CONCRETE.into_iter().map(move |a| (m, a)))
+        .collect();
+    let several = project.models.len() > 1;
+    let results: Vec<Option<Compared>> = runs
+        .par_iter()
+        .map(|&(k, algorithm)| {
+            let (m, spec) = (&models[k], &project.models[k]);
             let seed_face =
                 spec.seed_face.map(|c| FaceId(c.face)).filter(|f| f.index() < m.mesh.face_count());
-            let figures = StripAlgorithm::CONCRETE
-                .iter()
-                .map(|&algorithm| {
-                    let choice = StripChoice { algorithm, ..spec.strips };
-                    let options = strip_options(project, seed_face, choice);
-                    let sets = strips::select(&m.mesh, &m.dual, &options).ok();
-                    let sets = sets.filter(|s| s.algorithm == algorithm);
-                    (algorithm, sets.map(|s| s.figures(&m.dual)))
-                })
-                .collect();
-            Comparison { model: m.name.clone(), used: m.strips.algorithm, figures }
+            let choice = StripChoice { algorithm, ..spec.strips };
+            let options = strip_options(project, seed_face, choice);
+            let sets = strips::select(&m.mesh, &m.dual, &options).ok();
+            let sets = sets.filter(|s| s.algorithm == algorithm)?;
+            let unfolded = unfold::unfold(&m.mesh, &m.dual, &sets, &m.offsets);
+            let labels = strip_labels(several, &m.name, &unfolded.strips);
+            let items: Vec<NestItem<'_>> = nest_items(0, &unfolded.nets, &labels).collect();
+            let material = nest::nest(&items, &nest_options(project)).ok().map(|nesting| {
+                let strips = material::ModelStrips {
+                    mesh: &m.mesh,
+                    dual: &m.dual,
+                    strips: &unfolded.strips,
+                };
+                material::measure(&[strips], &nesting, printable_area(project))
+            });
+            Some(Compared { strips: unfolded.strips.figures(&m.dual), material })
+        })
+        .collect();
+    let mut results = results.into_iter();
+    models
+        .iter()
+        .map(|m| Comparison {
+            model: m.name.clone(),
+            used: m.strips.algorithm,
+            figures: StripAlgorithm::CONCRETE
+                .into_iter()
+                .map(|a| (a, results.next().flatten()))
+                .collect(),
         })
         .collect()
+}
+
+/// The tag texts of a model's strips per layer: their ids, after the model's name in a build of
+/// several models.
+fn strip_labels(several: bool, name: &str, strips: &StripSets) -> [Vec<String>; 2] {
+    Layer::BOTH.map(|layer| {
+        (0..strips.layer(layer).len())
+            .map(|k| {
+                let id = layer.strip_id(k);
+                if several { format!("{name} {id}") } else { id }
+            })
+            .collect()
+    })
+}
+
+/// The nets of model `model` to nest, layer A first.
+fn nest_items<'a>(
+    model: usize,
+    nets: &'a Nets,
+    labels: &'a [Vec<String>; 2],
+) -> impl Iterator<Item = NestItem<'a>> {
+    Layer::BOTH.into_iter().flat_map(move |layer| {
+        nets.layers[layer.index()].iter().enumerate().map(move |(k, net)| NestItem {
+            model,
+            layer,
+            strip: k,
+            label: &labels[layer.index()][k],
+            layer_labels: &labels[layer.index()],
+            net,
+        })
+    })
+}
+
+/// What nesting reads from the project.
+fn nest_options(project: &Project) -> NestOptions {
+    let paper = &project.paper;
+    NestOptions {
+        width: paper.sheet.width,
+        height: paper.sheet.height,
+        margin: paper.margin,
+        spacing: paper.spacing,
+        strategy: project.nesting,
+    }
+}
+
+/// One sheet's area inside the margins, mm².
+fn printable_area(project: &Project) -> f64 {
+    let paper = &project.paper;
+    (paper.sheet.width - 2.0 * paper.margin) * (paper.sheet.height - 2.0 * paper.margin)
 }
 
 /// The stages over all models: nesting, the assembly plan, rendering, the layout check.
@@ -474,26 +550,9 @@ pub fn finish_cached(
     let items: Vec<NestItem<'_>> = models
         .iter()
         .enumerate()
-        .flat_map(|(m, model)| {
-            Layer::BOTH.into_iter().flat_map(move |layer| {
-                model.nets.layers[layer.index()].iter().enumerate().map(move |(k, net)| NestItem {
-                    model: m,
-                    layer,
-                    strip: k,
-                    label: &model.labels[layer.index()][k],
-                    layer_labels: &model.labels[layer.index()],
-                    net,
-                })
-            })
-        })
+        .flat_map(|(m, model)| nest_items(m, &model.nets, &model.labels))
         .collect();
-    let nest_options = NestOptions {
-        width: paper.sheet.width,
-        height: paper.sheet.height,
-        margin: paper.margin,
-        spacing: paper.spacing,
-        strategy: project.nesting,
-    };
+    let nest_options = nest_options(project);
     // Nesting reads every model's nets and labels, in order; the assembly plan also reads the
     // meshes (the dual graphs are functions of them) and the final strips.
     let mut nest_key = StageKey::new("nest", nest::VERSION);
@@ -556,7 +615,8 @@ pub fn finish_cached(
         }
     })?;
     stages.append(&mut runner.runs);
-    let mut report = report(project, &models, &nesting, &warnings);
+    let material = material_use(project, &models, &nesting);
+    let mut report = report(project, &models, &nesting, &material, &warnings);
 
     progress("rendering");
     let begun = Instant::now();
@@ -656,9 +716,15 @@ pub fn finish_cached(
             .sheets
             .iter()
             .zip(&sheets)
-            .map(|(sheet, (_, _, e))| (sheet.id(), sheet.layer, *e))
+            .map(|(sheet, (_, _, e))| render::SheetLine {
+                id: sheet.id(),
+                layer: sheet.layer,
+                estimate: *e,
+                printable_density: material::printable_density(sheet),
+            })
             .collect(),
         utilisation: report.build.utilisation.0,
+        layers: material.layers,
     };
     let assembly = {
         let mut runner = Runner::new(cache, None);
@@ -802,14 +868,25 @@ fn layout(
     }
 }
 
+/// The material figures of a nesting of `models`' final strips (not cached: measuring is a
+/// small part of writing the report, and a no-op rebuild reuses the report).
+fn material_use(project: &Project, models: &[ModelBuild], nesting: &Nesting) -> MaterialUse {
+    let strips: Vec<material::ModelStrips<'_>> = models
+        .iter()
+        .map(|m| material::ModelStrips { mesh: &m.mesh, dual: &m.dual, strips: &m.strips })
+        .collect();
+    material::measure(&strips, nesting, printable_area(project))
+}
+
 /// `report.json` from the build.
 fn report(
     project: &Project,
     models: &[ModelBuild],
     nesting: &Nesting,
+    material: &MaterialUse,
     warnings: &[Diagnostic],
 ) -> Report {
-    use output::{BuildReport, ModelReport, PerLayer, TrialReport};
+    use output::{BuildReport, ModelReport, PerLayer, PieceReport, TrialReport};
     let length = |segments: &mut dyn Iterator<Item = &[crate::geom::DVec2; 2]>| -> f64 {
         segments.map(|s| s[0].distance(s[1])).sum()
     };
@@ -822,11 +899,12 @@ fn report(
     let count = |layer: Layer| nesting.sheets.iter().filter(|s| s.layer == layer).count();
     Report {
         format: "twofold-report".into(),
-        version: 1,
+        version: output::REPORT_VERSION,
         project: project.name.clone(),
         models: models
             .iter()
-            .map(|m| {
+            .zip(&material.pieces)
+            .map(|(m, pieces)| {
                 let figures = m.strips.figures(&m.dual);
                 let optimum = strips::optimum(&m.dual);
                 let edge = m.mesh.average_edge_length();
@@ -855,6 +933,15 @@ fn report(
                         .collect(),
                     unconnected_optimum: optimum.unconnected,
                     unconnected_optimum_proven: optimum.proven,
+                    pieces: {
+                        let of = |layer: Layer| {
+                            pieces[layer.index()]
+                                .iter()
+                                .map(|p| PieceReport::of(layer, p))
+                                .collect()
+                        };
+                        PerLayer { a: of(Layer::A), b: of(Layer::B) }
+                    },
                 }
             })
             .collect(),
@@ -862,6 +949,7 @@ fn report(
             sheets: nesting.sheets.len(),
             sheets_per_layer: PerLayer { a: count(Layer::A), b: count(Layer::B) },
             sheet_size: [Mm(project.paper.sheet.width), Mm(project.paper.sheet.height)],
+            material_use: output::MaterialUseReport::of(material),
             cut_length: Mm(cut_length),
             fold_length: Mm(fold_length),
             utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),

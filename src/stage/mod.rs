@@ -8,6 +8,7 @@ pub mod folds;
 pub mod guidance;
 pub mod load;
 pub mod marks;
+pub mod material;
 pub mod nest;
 pub mod offset;
 pub mod openings;

@@ -6,6 +6,7 @@
 use super::{Group, GroupKind, Node, Page, Path, Pen, Polyline, SheetsSummary, parse_color, text};
 use crate::geom::DVec2;
 use crate::manifest::Material;
+use crate::stage::Layer;
 use crate::stage::assembly::{AssemblyPlan, LayerView, ModelAssembly, Order, Piece, Step};
 
 /// Page width (A3 landscape), mm.
@@ -87,10 +88,13 @@ pub(super) fn page(
     }
 }
 
-/// The sheets used, their utilisation and, per sheet, the lengths of each operation in metres
-/// and the estimated minutes, as a table from `top`; returns its lines and its bottom.
+/// The cutting table from `top`: the sheets used and their utilisation; per layer, the sheets
+/// against the area bounds, the printable density and the median fill; per sheet, its printable
+/// density, the lengths of each operation in metres and the estimated minutes. Returns its
+/// lines and its bottom.
 fn cutting_table(summary: &SheetsSummary, top: f64) -> (Vec<Node>, f64) {
-    let total = summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.plus(s.2));
+    let total =
+        summary.sheets.iter().fold(super::cutting::Estimate::default(), |t, s| t.plus(s.estimate));
     let mut y = top;
     let caption = format!(
         "Cutting: {} sheets, utilisation {:.1} percent, about {:.0} min in all",
@@ -100,37 +104,92 @@ fn cutting_table(summary: &SheetsSummary, top: f64) -> (Vec<Node>, f64) {
     );
     let mut nodes = vec![text_path(&caption, CAPTION_HEIGHT, DVec2::new(MARGIN, y))];
     y += CAPTION_HEIGHT + GAP;
-    const COLUMNS: [&str; 7] =
-        ["sheet", "layer", "cut m", "score m", "perforate m", "engrave m", "min"];
-    const WIDTH: f64 = 28.0;
-    // Rows in as many blocks across the page as fit, so a long list stays on the page.
+
+    // Per layer: the material figures.
+    const LAYER_COLUMNS: [&str; 7] =
+        ["layer", "sheets", "area bound", "at 60 %", "density", "fill median", "strips"];
+    const LAYER_WIDTH: f64 = 30.0;
+    let cell = |text: &str, column: usize, width: f64, x0: f64, y: f64| {
+        text_path(text, STEP_HEIGHT, DVec2::new(x0 + column as f64 * width, y))
+    };
+    for (c, name) in LAYER_COLUMNS.iter().enumerate() {
+        nodes.push(cell(name, c, LAYER_WIDTH, MARGIN, y));
+    }
+    for (layer, figures) in Layer::BOTH.into_iter().zip(&summary.layers) {
+        if figures.sheets == 0 && figures.pieces == 0 {
+            continue;
+        }
+        y += STEP_PITCH;
+        let cells = [
+            layer.letter().to_owned(),
+            figures.sheets.to_string(),
+            figures.area_bound.to_string(),
+            figures.area_bound_60.to_string(),
+            percent(figures.printable_density()),
+            format!("{:.2}", figures.fill_median),
+            figures.pieces.to_string(),
+        ];
+        for (c, text) in cells.iter().enumerate() {
+            nodes.push(cell(text, c, LAYER_WIDTH, MARGIN, y));
+        }
+    }
+    y += STEP_PITCH + GAP * 0.5;
+    for note in [
+        "area bound: the fewest sheets the strips can take (their face area over the area within \
+         the margins of one sheet, rounded up), at 60 %: the sheets of a nest 60 % dense",
+        "density: face area over the area within the margins of the sheets used, fill: the area \
+         of a strip over that of its smallest rectangle (1 for a rectangle, low for a curled strip)",
+    ] {
+        nodes.push(class("note", vec![text_path(note, STEP_HEIGHT, DVec2::new(MARGIN, y))]));
+        y += STEP_PITCH;
+    }
+    y += GAP;
+
+    // Per sheet: its density and cutting estimate, in blocks of rows side by side, and the
+    // blocks in bands down the page, so a long list stays within the page's width.
+    const COLUMNS: [&str; 8] =
+        ["sheet", "layer", "density", "cut", "score", "perforate", "engrave", "min"];
+    const WIDTH: f64 = 24.0;
+    let units = "lengths in m, times in min";
+    nodes.push(class("note", vec![text_path(units, STEP_HEIGHT, DVec2::new(MARGIN, y))]));
+    y += STEP_PITCH + GAP * 0.5;
     let rows_per_block = 24;
     let block_width = WIDTH * COLUMNS.len() as f64 + COLUMN_GAP;
+    let usable = PAGE_WIDTH - 2.0 * MARGIN;
+    let blocks_across = (((usable + COLUMN_GAP) / block_width) as usize).max(1);
+    let band_height = STEP_PITCH * (rows_per_block + 1) as f64 + GAP;
     let mut bottom = y;
     for (block, rows) in summary.sheets.chunks(rows_per_block).enumerate() {
-        let x0 = MARGIN + block as f64 * block_width;
-        let mut row_y = y;
+        let x0 = MARGIN + (block % blocks_across) as f64 * block_width;
+        let mut row_y = y + (block / blocks_across) as f64 * band_height;
         for (c, name) in COLUMNS.iter().enumerate() {
-            nodes.push(text_path(name, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+            nodes.push(cell(name, c, WIDTH, x0, row_y));
         }
-        for (id, layer, e) in rows {
+        for line in rows {
             row_y += STEP_PITCH;
+            let e = &line.estimate;
             let cells = [
-                id.clone(),
-                layer.letter().to_owned(),
+                line.id.clone(),
+                line.layer.letter().to_owned(),
+                percent(line.printable_density),
                 format!("{:.2}", e.cut / 1000.0),
                 format!("{:.2}", e.score / 1000.0),
                 format!("{:.2}", e.perforate / 1000.0),
                 format!("{:.2}", e.engrave / 1000.0),
                 format!("{:.1}", e.seconds / 60.0),
             ];
-            for (c, cell) in cells.iter().enumerate() {
-                nodes.push(text_path(cell, STEP_HEIGHT, DVec2::new(x0 + c as f64 * WIDTH, row_y)));
+            for (c, text) in cells.iter().enumerate() {
+                nodes.push(cell(text, c, WIDTH, x0, row_y));
             }
         }
         bottom = bottom.max(row_y + STEP_PITCH);
     }
     (nodes, bottom)
+}
+
+/// A share as a whole percentage, `17 %`.
+fn percent(share: f64) -> String {
+    format!("{:.0} %", share * 100.0)
 }
 
 /// The line under the title saying how the steps go.
@@ -715,6 +774,92 @@ mod tests {
         }
         assert!(max_y <= page.height - MARGIN + 1e-9, "{max_y} {}", page.height);
         assert!(max_x <= PAGE_WIDTH - MARGIN + 1e-9, "{max_x}");
+    }
+
+    /// The greatest x and y of everything drawn on a page.
+    fn extent(page: &Page) -> DVec2 {
+        let mut max = DVec2::splat(f64::NEG_INFINITY);
+        let mut stack: Vec<&Node> = page.nodes.iter().collect();
+        while let Some(node) = stack.pop() {
+            match node {
+                Node::Group(g) => stack.extend(&g.nodes),
+                Node::Path(p) => {
+                    for q in p.lines.iter().flat_map(|l| &l.points) {
+                        max = max.max(*q);
+                    }
+                }
+            }
+        }
+        max
+    }
+
+    #[test]
+    fn a_long_cutting_table_stays_within_the_page() {
+        for count in [1, 24, 48, 49, 130] {
+            let summary = SheetsSummary {
+                sheets: (0..count)
+                    .map(|k| super::super::SheetLine {
+                        id: format!("S{}", k + 1),
+                        layer: if k < count / 2 { Layer::A } else { Layer::B },
+                        estimate: super::super::cutting::Estimate::default(),
+                        printable_density: 0.5,
+                    })
+                    .collect(),
+                utilisation: 0.4,
+                layers: Default::default(),
+            };
+            let page = page(&plan(four_steps(), vec![]), &summary, None);
+            let max = extent(&page);
+            assert!(max.x <= PAGE_WIDTH - MARGIN + 1e-9, "{count} sheets: {max}");
+            assert!(max.y <= page.height - MARGIN + 1e-9, "{count} sheets: {max} {}", page.height);
+            let svg = super::super::svg::write(&page);
+            let document = roxmltree::Document::parse(&svg).unwrap();
+            assert_eq!(groups(&document, "cutting"), 1);
+        }
+    }
+
+    #[test]
+    fn the_cutting_table_shows_each_layers_sheets_and_bounds() {
+        let figures = crate::stage::material::LayerUse {
+            sheets: 4,
+            pieces: 20,
+            face_area: 0.68 * 1000.0,
+            printable_area: 1000.0,
+            area_bound: 1,
+            area_bound_60: 2,
+            fill_median: 0.25,
+        };
+        let summary = SheetsSummary {
+            sheets: vec![super::super::SheetLine {
+                id: "S1".into(),
+                layer: Layer::A,
+                estimate: super::super::cutting::Estimate::default(),
+                printable_density: 0.29,
+            }],
+            utilisation: 0.16,
+            layers: [figures, crate::stage::material::LayerUse::default()],
+        };
+        let (nodes, _) = cutting_table(&summary, 0.0);
+        let drawn = |text: &str| {
+            let want = text_path(text, STEP_HEIGHT, DVec2::ZERO);
+            let Node::Path(want) = want else { unreachable!() };
+            nodes.iter().any(|n| match n {
+                Node::Path(p) => {
+                    p.lines.len() == want.lines.len()
+                        && p.lines.iter().zip(&want.lines).all(|(a, b)| {
+                            let d = a.points[0] - b.points[0];
+                            a.points
+                                .iter()
+                                .zip(&b.points)
+                                .all(|(p, q)| (*p - *q - d).length() < 1e-9)
+                        })
+                }
+                Node::Group(_) => false,
+            })
+        };
+        for cell in ["17 %", "0.25", "20", "29 %", "AREA BOUND", "AT 60 %", "FILL MEDIAN"] {
+            assert!(drawn(cell), "{cell}");
+        }
     }
 
     #[test]

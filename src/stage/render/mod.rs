@@ -32,7 +32,7 @@ use std::collections::BTreeMap;
 pub use lettering::{EDGE_CLEARANCE, Lettering, TEXT_CLEARANCE, Text, lettering};
 
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// One drawing in every format asked for, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -75,14 +75,29 @@ pub fn sheet(
     Drawing { dxf, estimate, ..Drawing::of(&page) }
 }
 
-/// What the assembly sheet says about the cut sheets: each one's estimate, and the
-/// utilisation of all of them.
+/// What the assembly sheet says about the cut sheets: each one's estimate and printable
+/// density, the utilisation of all of them, and each layer's material figures.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct SheetsSummary {
-    /// Per sheet, in order: its id, layer and estimate.
-    pub sheets: Vec<(String, crate::stage::Layer, cutting::Estimate)>,
+    /// Per sheet, in order.
+    pub sheets: Vec<SheetLine>,
     /// Placed face area over sheet area.
     pub utilisation: f64,
+    /// Per layer: sheets against the area bounds, printable density, median fill.
+    pub layers: [crate::stage::material::LayerUse; 2],
+}
+
+/// One sheet's line of the assembly sheet's cutting table.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct SheetLine {
+    /// `S3`.
+    pub id: String,
+    /// Its layer.
+    pub layer: crate::stage::Layer,
+    /// Its cutting estimate.
+    pub estimate: cutting::Estimate,
+    /// Its face area over its printable area.
+    pub printable_density: f64,
 }
 
 /// The assembly sheet as SVG and PDF, with the table of the sheets' estimates, naming each
