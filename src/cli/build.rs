@@ -333,11 +333,12 @@ fn comparison_table(project: &Project, build: &Build) -> String {
             text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));
         }
     }
-    text.push_str(
+    let alone = if comparisons.len() > 1 { ", each model nested alone" } else { "" };
+    text.push_str(&format!(
         "\nsheets per layer: used (area bound, at 60 % density); density: face area over the \
-         sheets' printable area\n\
-         model            algorithm  sheets A      sheets B      density A/B  fill median\n",
-    );
+         sheets' printable area{alone}\n\
+         model            algorithm  sheets A    sheets B    density A/B  fill median\n"
+    ));
     for comparison in &comparisons {
         for (algorithm, compared) in &comparison.figures {
             let row = match compared.as_ref().map(|c| c.material.as_ref()) {
@@ -346,17 +347,20 @@ fn comparison_table(project: &Project, build: &Build) -> String {
                         format!("{} ({}, {})", l.sheets, l.area_bound, l.area_bound_60)
                     };
                     let [a, b] = &m.layers;
+                    let density = format!(
+                        "{:.0} / {:.0} %",
+                        a.printable_density() * 100.0,
+                        b.printable_density() * 100.0
+                    );
                     format!(
-                        "{:<13} {:<13} {:>3.0} / {:<3.0} %   {:>5.2}",
+                        "{:<11} {:<11} {density:<12} {:>11.2}",
                         layer(a),
                         layer(b),
-                        a.printable_density() * 100.0,
-                        b.printable_density() * 100.0,
                         m.fill_median
                     )
                 }
-                Some(None) => "    -   (a strip fits no sheet)".to_string(),
-                None => "    -   (not a grid)".to_string(),
+                Some(None) => "-   (a strip fits no sheet)".to_string(),
+                None => "-   (not a grid)".to_string(),
             };
             let name = name(comparison, *algorithm);
             text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));

@@ -235,36 +235,40 @@ pub struct Rectangle {
 }
 
 /// The smallest-area rectangle around `points`, any way turned: one of its sides lies along an
-/// edge of their convex hull (Freeman and Shapira), so each hull edge's direction is tried and
-/// the smallest kept (the first of equals, in hull order). Zero for points on a line.
+/// edge of their convex hull (Freeman and Shapira), so each hull edge's direction is tried.
+/// Among rectangles of the same area (within 1e-9 of it: the three of an acute triangle), the
+/// longest, so rounding cannot pick another. Zero for points on a line.
 pub fn smallest_rectangle(points: &[DVec2]) -> Rectangle {
     let hull = convex_hull(points);
-    let mut best = Rectangle { area: 0.0, length: 0.0, width: 0.0 };
+    let none = Rectangle { area: 0.0, length: 0.0, width: 0.0 };
     if hull.len() < 3 {
-        return best;
+        return none;
     }
-    let mut best_area = f64::INFINITY;
-    for i in 0..hull.len() {
-        let edge = hull[(i + 1) % hull.len()] - hull[i];
-        let length = edge.length();
-        if length == 0.0 {
-            continue;
-        }
-        let u = edge / length;
-        let (mut s0, mut s1, mut t0, mut t1) =
-            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-        for p in &hull {
-            let s = p.dot(u);
-            let t = u.perp_dot(*p);
-            (s0, s1, t0, t1) = (s0.min(s), s1.max(s), t0.min(t), t1.max(t));
-        }
-        let (a, b) = (s1 - s0, t1 - t0);
-        if a * b < best_area {
-            best_area = a * b;
-            best = Rectangle { area: a * b, length: a.max(b), width: a.min(b) };
-        }
-    }
-    best
+    let candidates: Vec<Rectangle> = (0..hull.len())
+        .filter_map(|i| {
+            let edge = hull[(i + 1) % hull.len()] - hull[i];
+            let length = edge.length();
+            if length == 0.0 {
+                return None;
+            }
+            let u = edge / length;
+            let (mut s0, mut s1, mut t0, mut t1) =
+                (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+            for p in &hull {
+                let s = p.dot(u);
+                let t = u.perp_dot(*p);
+                (s0, s1, t0, t1) = (s0.min(s), s1.max(s), t0.min(t), t1.max(t));
+            }
+            let (a, b) = (s1 - s0, t1 - t0);
+            Some(Rectangle { area: a * b, length: a.max(b), width: a.min(b) })
+        })
+        .collect();
+    let smallest = candidates.iter().map(|r| r.area).fold(f64::INFINITY, f64::min);
+    candidates
+        .into_iter()
+        .filter(|r| r.area <= smallest * (1.0 + 1e-9))
+        .reduce(|best, r| if r.length > best.length { r } else { best })
+        .unwrap_or(none)
 }
 
 /// The centreline of a strip laid out as `faces` (its net or its piece): the midpoints of its

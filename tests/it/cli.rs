@@ -254,7 +254,8 @@ fn compare_algorithms_prints_both_and_marks_the_one_used() {
     let run =
         twofold(project.path(), &["build", "twofold.toml", "--quiet", "--compare-algorithms"]);
     assert_eq!(run.code, Some(0), "{}", run.stderr);
-    let rows: Vec<&str> = run.stdout.lines().filter(|l| l.starts_with("hypar")).collect();
+    let (strips, sheets) = run.stdout.split_once("\n\n").expect("two tables");
+    let rows: Vec<&str> = strips.lines().filter(|l| l.starts_with("hypar")).collect();
     assert_eq!(rows.len(), 3, "{}", run.stdout);
     assert!(rows[0].contains("paper*"), "{}", run.stdout);
     assert!(rows[1].contains("regular ") && rows[1].contains("100 %"), "{}", run.stdout);
@@ -268,6 +269,27 @@ fn compare_algorithms_prints_both_and_marks_the_one_used() {
             .unwrap();
     let chains = report["models"][0]["chains"].as_f64().unwrap();
     assert!(chains > 0.0 && chains < 1.0, "the paper's strips include trees: {chains}");
+    // Issue 11: each algorithm's strips nested; the build's own algorithm on its own sheets
+    // (one model: the same nest as the build's), with its area bounds, density and fill.
+    let rows: Vec<&str> = sheets.lines().filter(|l| l.starts_with("hypar")).collect();
+    assert_eq!(rows.len(), 3, "{}", run.stdout);
+    let m = &report["build"]["material_use"];
+    let layer = |l: &str| {
+        let f = &m[l];
+        format!("{} ({}, {})", f["sheets"], f["area_bound"], f["area_bound_60"])
+    };
+    let percent = |l: &str| (m[l]["printable_density"].as_f64().unwrap() * 100.0).round();
+    let used = format!(
+        "paper*     {:<11} {:<11} {:<12} {:>11.2}",
+        layer("A"),
+        layer("B"),
+        format!("{} / {} %", percent("A"), percent("B")),
+        m["total"]["fill_median"].as_f64().unwrap()
+    );
+    assert!(rows[0].ends_with(&used), "{:?} against {used:?}", rows[0]);
+    for row in &rows[1..] {
+        assert!(row.contains(" (1, 1) ") && row.contains(" %"), "{}", run.stdout);
+    }
 }
 
 /// Copies the hypar-110 example's mesh to `to`.

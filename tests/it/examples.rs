@@ -78,6 +78,8 @@ fn check_example(manifest: &Path) {
         let sheets = layout.sheets.iter().filter(|s| s.layer == layer).count();
         assert!(sheets as u64 <= nesting["shelf_sheets"][layer].as_u64().unwrap(), "{name}");
     }
+    // Issue 11: the material figures agree with sheet_bound.py and with the layout.
+    crate::material::check_sheet_bound(&name, out.path());
 }
 
 #[test]

@@ -14,6 +14,10 @@
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
 //! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
 //!   `verify`, the assembly sheet's ids.
+//! - `material`: material figures (issue 11): the report's sheets, area bounds, densities,
+//!   fills and turnings recomputed from the layout on random meshes and against
+//!   `../shared/tools/sheet_bound.py`; the smallest rectangle against a sweep; centrelines of
+//!   straight and bent bands.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
@@ -31,6 +35,7 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod material;
 mod openings;
 mod shapes_build;
 mod strip_ids;
