@@ -17,7 +17,9 @@
 //! 5. [`stage::unfold::unfold`]: strips + offset meshes → [`stage::unfold::Net`]s.
 //! 6. [`stage::nest::nest`]: nets of every model → [`stage::nest::Nesting`], sheets per layer,
 //!    the nets' outlines nested (jagua-rs collision detection), the shelf packer as the floor.
-//! 7. [`stage::assembly::plan`] and [`stage::render`]: sheets and the assembly plan → SVG and
+//! 7. [`stage::material::measure`]: the nesting → [`stage::material::MaterialUse`], sheets per
+//!    layer against the area bounds, printable density, each piece's fill and turning.
+//! 8. [`stage::assembly::plan`] and [`stage::render`]: sheets and the assembly plan → SVG and
 //!    PDF bytes; [`output`] builds `layout.json` and `report.json`.
 //!
 //! The manifest is read by [`manifest`] (raw serde types, then a resolved [`manifest::Project`]).
