@@ -253,6 +253,18 @@ fn summary(
         );
     }
     let b = &report.build;
+    let m = &b.material_use;
+    eprintln!(
+        "sheets against the area bound (at 60 % density): A {} / {} ({}), B {} / {} ({}); \
+         strip fill median {:.2}",
+        m.a.sheets,
+        m.a.area_bound,
+        m.a.area_bound_60,
+        m.b.sheets,
+        m.b.area_bound,
+        m.b.area_bound_60,
+        m.total.fill_median.0
+    );
     let stages = &report.stages;
     let cached = stages.iter().filter(|s| s.status == crate::output::StageStatus::Cached).count();
     let how = if cached == stages.len() && stages.iter().all(|s| s.ms.0 == 0.0) {
