@@ -351,7 +351,7 @@ fn small_shape() -> impl Strategy<Value = (String, shapes::Shape)> {
 }
 
 proptest! {
-    #![proptest_config(config(12))]
+    #![proptest_config(config(24))]
 
     /// Random small meshes (one model or two sharing the sheets), sheets, packers and strip
     /// shapes through the whole pipeline: every material figure of the report equals the one
