@@ -291,6 +291,69 @@ pub struct ModelReport {
     /// Whether `unconnected_optimum` is proven (a theorem for triangle meshes, the exact union
     /// of two forests otherwise); when `false` it is a counting bound, perhaps below the optimum.
     pub unconnected_optimum_proven: bool,
+    /// What loading repaired in the mesh (`[[model]] repair`); all 0 for a mesh taken as it was.
+    pub repairs: RepairReport,
+}
+
+/// The repair step's counts for one model (`stage::load::Repairs`, as the report writes them).
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RepairReport {
+    /// Faces out of their plane beyond the tolerance, split into triangles.
+    pub non_planar_faces_split: usize,
+    /// Faces flat on the mesh but not in a layer after thickness compensation, split.
+    pub offset_faces_split: usize,
+    /// Concave faces split into triangles.
+    pub concave_faces_split: usize,
+    /// Faces running round a hole along a bridge edge, split into triangles.
+    pub bridged_faces_split: usize,
+    /// Triangles the split faces became.
+    pub triangles_from_splits: usize,
+    /// Faces with fewer than three distinct corners, dropped.
+    pub collapsed_faces_dropped: usize,
+    /// Faces of zero area, dropped.
+    pub zero_area_faces_dropped: usize,
+    /// Faces repeating an earlier face, dropped.
+    pub duplicate_faces_dropped: usize,
+    /// Edges shared by three or more faces, cut apart.
+    pub non_manifold_edges_cut: usize,
+    /// Faces cut loose at those edges.
+    pub faces_cut_loose: usize,
+    /// Bow-tie vertices split.
+    pub bow_tie_vertices_split: usize,
+    /// Vertex copies made by cutting edges and splitting bow-ties.
+    pub vertices_added: usize,
+    /// Loose parts smaller than `min_part_faces`, dropped.
+    pub small_parts_dropped: usize,
+    /// The faces of those parts.
+    pub small_part_faces_dropped: usize,
+    /// Faces re-oriented to match their neighbours.
+    pub faces_reoriented: usize,
+    /// Closed parts turned so that their faces point outwards.
+    pub parts_turned_outwards: usize,
+}
+
+impl RepairReport {
+    /// The report of one model's repairs.
+    pub fn new(r: &crate::stage::load::Repairs) -> Self {
+        RepairReport {
+            non_planar_faces_split: r.non_planar_faces_split,
+            offset_faces_split: r.offset_faces_split,
+            concave_faces_split: r.concave_faces_split,
+            bridged_faces_split: r.bridged_faces_split,
+            triangles_from_splits: r.triangles_from_splits,
+            collapsed_faces_dropped: r.collapsed_faces_dropped,
+            zero_area_faces_dropped: r.zero_area_faces_dropped,
+            duplicate_faces_dropped: r.duplicate_faces_dropped,
+            non_manifold_edges_cut: r.non_manifold_edges_cut,
+            faces_cut_loose: r.faces_cut_loose,
+            bow_tie_vertices_split: r.bow_tie_vertices_split,
+            vertices_added: r.vertices_added,
+            small_parts_dropped: r.small_parts_dropped,
+            small_part_faces_dropped: r.small_part_faces_dropped,
+            faces_reoriented: r.faces_reoriented,
+            parts_turned_outwards: r.parts_turned_outwards,
+        }
+    }
 }
 
 /// One strip selection algorithm tried, and what it gave.

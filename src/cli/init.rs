@@ -12,7 +12,7 @@ use crate::manifest;
 const SCHEMA_FILE: &str = "twofold.schema.json";
 
 /// The mesh extensions twofold reads (any case).
-const MESH_EXTENSIONS: [&str; 4] = ["obj", "stl", "gltf", "glb"];
+const MESH_EXTENSIONS: [&str; 6] = ["obj", "stl", "gltf", "glb", "ply", "off"];
 
 /// The project name used when the folder has none (the file system root).
 const FALLBACK_NAME: &str = "my-model";
@@ -109,8 +109,8 @@ fn check_mesh(mesh: &Path) -> Result<(), String> {
     let extension = mesh.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
     match extension {
         Some(e) if MESH_EXTENSIONS.contains(&e.as_str()) => Ok(()),
-        _ => Err("twofold reads .obj, .stl, .gltf and .glb meshes; for another extension, \
-                  give the file one of these or set `format` in the written [[model]]"
+        _ => Err("twofold reads .obj, .stl, .gltf, .glb, .ply and .off meshes; for another \
+                  extension, give the file one of these or set `format` in the written [[model]]"
             .to_owned()),
     }
 }
@@ -287,9 +287,9 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
                 &mut t,
                 &format!("mesh = {}", quoted(&model.mesh)),
                 if Path::new(&model.mesh).is_absolute() {
-                    "required: OBJ, STL or glTF/GLB (outside this folder)"
+                    "required: OBJ, STL, glTF/GLB, PLY or OFF (outside this folder)"
                 } else {
-                    "required: OBJ, STL or glTF/GLB, relative to this file"
+                    "required: OBJ, STL, glTF/GLB, PLY or OFF, relative to this file"
                 },
             );
         }
@@ -298,12 +298,22 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
             line(
                 &mut t,
                 "mesh = \"model.obj\"",
-                "required: replace with your OBJ, STL or glTF/GLB",
+                "required: replace with your OBJ, STL, glTF/GLB, PLY or OFF",
             );
         }
     }
     line(&mut t, "scale = 1.0", "mm per mesh unit: 10 for cm, 1000 for m, 25.4 for inches");
-    line(&mut t, "# format = \"obj\"", "\"obj\", \"stl\" or \"gltf\"; default: from the extension");
+    line(
+        &mut t,
+        "# format = \"obj\"",
+        "\"obj\", \"stl\", \"gltf\", \"ply\", \"off\"; default: from the extension",
+    );
+    line(
+        &mut t,
+        "repair = \"auto\"",
+        "mend what modellers export (reported) or \"strict\": refuse it",
+    );
+    line(&mut t, "min_part_faces = 3", "loose parts with fewer faces are dropped (auto)");
     line(
         &mut t,
         "# seed_face = 0",

@@ -227,6 +227,85 @@ pub enum MeshFormat {
     Stl,
     /// glTF 2.0, JSON (`.gltf`) or binary (`.glb`).
     Gltf,
+    /// Stanford PLY, ASCII or binary (either byte order).
+    Ply,
+    /// Object File Format (`OFF`, ASCII).
+    Off,
+}
+
+impl MeshFormat {
+    /// Every format, in documentation order.
+    pub const ALL: [MeshFormat; 5] =
+        [MeshFormat::Obj, MeshFormat::Stl, MeshFormat::Gltf, MeshFormat::Ply, MeshFormat::Off];
+
+    /// Its name in the manifest (`format = "..."`).
+    pub fn name(self) -> &'static str {
+        match self {
+            MeshFormat::Obj => "obj",
+            MeshFormat::Stl => "stl",
+            MeshFormat::Gltf => "gltf",
+            MeshFormat::Ply => "ply",
+            MeshFormat::Off => "off",
+        }
+    }
+
+    /// The format a file extension (lower case, without the dot) names.
+    pub fn of_extension(extension: &str) -> Option<MeshFormat> {
+        match extension {
+            "obj" => Some(MeshFormat::Obj),
+            "stl" => Some(MeshFormat::Stl),
+            "gltf" | "glb" => Some(MeshFormat::Gltf),
+            "ply" => Some(MeshFormat::Ply),
+            "off" => Some(MeshFormat::Off),
+            _ => None,
+        }
+    }
+}
+
+/// `[[model]] repair`: what `load` does with a mesh a paper model can be made of only after
+/// changes (faces out of plane, edges shared by three faces, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum RepairMode {
+    /// Repair it, count every change in `report.json` and warn once per kind.
+    Auto,
+    /// Refuse it with the error that names the first problem.
+    Strict,
+}
+
+impl RepairMode {
+    /// Both modes, in documentation order.
+    pub const ALL: [RepairMode; 2] = [RepairMode::Auto, RepairMode::Strict];
+
+    /// Its name in the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            RepairMode::Auto => "auto",
+            RepairMode::Strict => "strict",
+        }
+    }
+}
+
+/// How `load` treats one model's mesh: `[[model]] repair` and `min_part_faces`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct RepairOptions {
+    /// Repair or refuse.
+    pub mode: RepairMode,
+    /// Loose parts with fewer faces are dropped (under `Auto`).
+    pub min_part_faces: u32,
+}
+
+impl RepairOptions {
+    /// The default of `min_part_faces`: a stray triangle or a stray pair of triangles goes,
+    /// the smallest closed part (a tetrahedron, 4 faces) and anything with a face more stays.
+    pub const DEFAULT_MIN_PART_FACES: u32 = 3;
+    /// The largest `min_part_faces` the manifest accepts.
+    pub const MAX_MIN_PART_FACES: u32 = 1_000_000;
+}
+
+impl Default for RepairOptions {
+    fn default() -> Self {
+        RepairOptions { mode: RepairMode::Auto, min_part_faces: Self::DEFAULT_MIN_PART_FACES }
+    }
 }
 
 /// One `[[model]]`.
@@ -247,6 +326,8 @@ pub struct ModelSpec {
     pub seed_face: Option<FaceChoice>,
     /// How its faces are grouped into strips.
     pub strips: StripChoice,
+    /// How its mesh is repaired on loading.
+    pub repair: RepairOptions,
 }
 
 /// `[strips]` for one model (its own keys over the project's).

@@ -254,10 +254,23 @@ pub struct Model {
     /// than 0. Default: 1.
     #[schemars(extend("default" = 1.0, "exclusiveMinimum" = 0))]
     pub scale: Option<Located<f64>>,
-    /// The mesh file's format: `"obj"`, `"stl"` or `"gltf"` (which covers `.glb` too).
-    /// Default: from the file's extension (`.obj`, `.stl`, `.gltf`, `.glb`, any case).
-    #[schemars(extend("enum" = ["obj", "stl", "gltf"]))]
+    /// The mesh file's format: `"obj"`, `"stl"`, `"gltf"` (which covers `.glb` too), `"ply"`
+    /// or `"off"`. Default: from the file's extension (`.obj`, `.stl`, `.gltf`, `.glb`, `.ply`,
+    /// `.off`, any case).
+    #[schemars(extend("enum" = ["obj", "stl", "gltf", "ply", "off"]))]
     pub format: Option<Located<String>>,
+    /// `"auto"`: repair what a paper model can still be made of (split faces that are not
+    /// flat or are concave into triangles, drop degenerate and duplicate faces, cut edges
+    /// shared by three or more faces apart, drop tiny loose parts), counting every change in
+    /// `report.json` and warning once per kind. `"strict"`: refuse such a mesh with an error
+    /// naming the first problem, to fix it in the modeller. Default: `"auto"`.
+    #[schemars(extend("enum" = ["auto", "strict"], "default" = "auto"))]
+    pub repair: Option<Located<String>>,
+    /// With `repair = "auto"`, loose parts of the mesh (faces joined through edges) with fewer
+    /// faces than this are dropped with a warning: stray triangles from an export. 1 keeps
+    /// every face. From 1 to 1000000. Default: 3.
+    #[schemars(extend("default" = 3, "minimum" = 1, "maximum" = 1_000_000))]
+    pub min_part_faces: Option<Located<u32>>,
     /// Index (from 0) of the face whose corners seed the unfolding of a closed mesh.
     /// Default: chosen by position, not by the file's order (`cover` tries the faces reaching
     /// farthest along each axis and keeps the best; `paper` starts at the lowest face).

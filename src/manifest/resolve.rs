@@ -20,8 +20,8 @@ use toml::de::{DeTable, DeValue};
 use super::raw::{self, Located};
 use super::{
     AssemblyOrder, Bridges, CutterProfile, Direction, FaceChoice, Material, MeshFormat, ModelSpec,
-    NestPacker, NestStrategy, Openings, Output, OutputFormat, Paper, Project, SheetSize, SideUp,
-    StripAlgorithm, StripChoice, StripShape, TagStyle, Tags,
+    NestPacker, NestStrategy, Openings, Output, OutputFormat, Paper, Project, RepairMode,
+    RepairOptions, SheetSize, SideUp, StripAlgorithm, StripChoice, StripShape, TagStyle, Tags,
 };
 use crate::diagnostic::{Diagnostic, location_of};
 
@@ -809,6 +809,7 @@ impl Report<'_> {
             None => mesh.as_ref().and_then(|mesh| self.format_of(mesh, raw.mesh.span())),
         };
         let strips = self.strip_choice(strips, &raw.algorithm, &raw.shape, &raw.direction);
+        let repair = self.repair(raw);
         let mesh = mesh?;
         Some(ModelSpec {
             name: name?,
@@ -821,7 +822,22 @@ impl Report<'_> {
                 location: location_of(&self.source, f.span().start),
             }),
             strips: strips?,
+            repair: repair?,
         })
+    }
+
+    /// `repair` and `min_part_faces` of one `[[model]]`.
+    fn repair(&mut self, raw: &raw::Model) -> Option<RepairOptions> {
+        let defaults = RepairOptions::default();
+        let mode = match &raw.repair {
+            Some(name) => self.choice(name, "repair mode", &RepairMode::ALL, RepairMode::name),
+            None => Some(defaults.mode),
+        };
+        let min_part_faces = match &raw.min_part_faces {
+            Some(value) => self.count(value, "min_part_faces", RepairOptions::MAX_MIN_PART_FACES),
+            None => Some(defaults.min_part_faces),
+        };
+        Some(RepairOptions { mode: mode?, min_part_faces: min_part_faces? })
     }
 
     /// `algorithm`, `shape` and `direction`, in `[strips]` or a `[[model]]`, over `inherited`.
@@ -902,14 +918,9 @@ impl Report<'_> {
     /// `format = "..."`.
     fn format_named(&mut self, format: &Located<String>) -> Option<MeshFormat> {
         let name = format.get();
-        let found = match name.as_str() {
-            "obj" => Some(MeshFormat::Obj),
-            "stl" => Some(MeshFormat::Stl),
-            "gltf" => Some(MeshFormat::Gltf),
-            _ => None,
-        };
+        let found = MeshFormat::ALL.into_iter().find(|f| f.name() == name.as_str());
         if found.is_none() {
-            let formats = ["obj", "stl", "gltf"];
+            let formats = MeshFormat::ALL.map(MeshFormat::name);
             let help = match closest(&name.to_ascii_lowercase(), &formats) {
                 Some(known) => format!("did you mean `{known}`?"),
                 None => {
@@ -924,12 +935,7 @@ impl Report<'_> {
     /// The format a mesh file's extension names.
     fn format_of(&mut self, mesh: &Path, span: Range<usize>) -> Option<MeshFormat> {
         let extension = mesh.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-        let found = match extension.as_deref() {
-            Some("obj") => Some(MeshFormat::Obj),
-            Some("stl") => Some(MeshFormat::Stl),
-            Some("gltf" | "glb") => Some(MeshFormat::Gltf),
-            _ => None,
-        };
+        let found = extension.as_deref().and_then(MeshFormat::of_extension);
         if found.is_none() {
             let message = match &extension {
                 Some(extension) => {
@@ -937,8 +943,9 @@ impl Report<'_> {
                 }
                 None => "cannot tell the mesh format: the file has no extension".to_owned(),
             };
-            let help = "set `format = \"obj\"`, `\"stl\"` or `\"gltf\"` in this [[model]] \
-                        (the readable extensions are .obj, .stl, .gltf and .glb)";
+            let help = "set `format = \"obj\"`, `\"stl\"`, `\"gltf\"`, `\"ply\"` or `\"off\"` \
+                        in this [[model]] (the readable extensions are .obj, .stl, .gltf, .glb, \
+                        .ply and .off)";
             self.error(span, message, Some(help.to_owned()));
         }
         found
@@ -1165,6 +1172,7 @@ mesh = "m.obj"
                     },
                 }),
                 strips: StripChoice::default(),
+                repair: RepairOptions::default(),
             }]
         );
     }

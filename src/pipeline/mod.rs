@@ -46,6 +46,8 @@ pub struct ModelBuild {
     pub labels: [Vec<String>; 2],
     /// The stages run for this model, in order, each built or read from the cache.
     pub stages: Vec<StageRun>,
+    /// What loading repaired in its mesh (none for a mesh handed in built).
+    pub repairs: load::Repairs,
     /// Content hashes of its results, for the keys of the stages over all models.
     pub hashes: ModelHashes,
 }
@@ -141,14 +143,47 @@ pub fn build_cached(
     for spec in &project.models {
         progress(&format!("loading {}", spec.name));
         let mut runner = Runner::new(cache, Some(&spec.name));
-        let (loaded, mesh_hash) = load_stage(spec, files, &mut runner)?;
+        let (loaded, mesh_hash) = load_stage(project, spec, files, &mut runner)?;
+        let spec = &seed_in_mesh(project, spec, &loaded.source_faces)?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
-        let (model, model_warnings) =
+        let (mut model, model_warnings) =
             model_stages_with(project, spec, loaded.mesh, mesh_hash, runner, progress)?;
+        model.repairs = loaded.repairs;
         warnings.extend(model_warnings);
         models.push(model);
     }
     finish_cached(project, models, warnings, cache, progress)
+}
+
+/// The model with its `seed_face`, which counts the file's faces, moved to the mesh's
+/// numbering: repairs split and drop faces, and the first face made from the file's face
+/// stands for it. A face past the file's is left for the strips' own check to report.
+fn seed_in_mesh(
+    project: &Project,
+    spec: &ModelSpec,
+    source_faces: &[u32],
+) -> Result<ModelSpec, BuildError> {
+    let mut spec = spec.clone();
+    if let Some(choice) = spec.seed_face.as_mut() {
+        // Sources rise with the mesh's faces (repairs keep the file's order).
+        let first = source_faces.partition_point(|&s| s < choice.face);
+        let beyond = source_faces.last().is_none_or(|&last| choice.face > last);
+        match source_faces.get(first) {
+            Some(&s) if s == choice.face => choice.face = first as u32,
+            _ if beyond => {}
+            _ => {
+                return Err(Diagnostic::error(format!(
+                    "seed_face {} of model `{}` was dropped when its mesh was repaired",
+                    choice.face, spec.name
+                ))
+                .in_file(&project.manifest_path)
+                .at_line(choice.location.line)
+                .with_help("pick another face; the build's warnings list the faces dropped")
+                .into());
+            }
+        }
+    }
+    Ok(spec)
 }
 
 /// What the load stage stores: the loaded mesh and the content of each resource it read (a
@@ -161,6 +196,7 @@ struct LoadEntry {
 
 /// Loads one model's mesh through the cache: keyed by the file's bytes and the load options.
 fn load_stage(
+    project: &Project,
     spec: &ModelSpec,
     files: &Files,
     runner: &mut Runner<'_>,
@@ -170,10 +206,17 @@ fn load_stage(
             .in_file(&spec.mesh_display)
     })?;
     let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
-    let options = LoadOptions { format: spec.format, scale: spec.scale };
+    let options = LoadOptions {
+        format: spec.format,
+        scale: spec.scale,
+        repair: spec.repair,
+        compensation: project.paper.compensation,
+    };
+    // Compensation is a load option (faces must stay flat in both layers), but a mesh that
+    // loads the same under a new thickness has the same content hash: nothing after reruns.
     let key = StageKey::new("load", load::VERSION)
         .input("mesh file", bytes_hash)
-        .option("format and scale", &options);
+        .option("format, scale, repair, min_part_faces and compensation", &options);
     let unchanged = |entry: &LoadEntry| {
         entry.resources.iter().all(|(uri, hash)| {
             files.read_hashed(&base.join(uri)).is_ok_and(|(_, read)| read == *hash)
@@ -365,6 +408,7 @@ fn model_stages_with(
             nets,
             labels,
             stages,
+            repairs: load::Repairs::default(),
             hashes: ModelHashes {
                 mesh: mesh_hash,
                 unfolded: unfold_hash,
@@ -855,6 +899,7 @@ fn report(
                         .collect(),
                     unconnected_optimum: optimum.unconnected,
                     unconnected_optimum_proven: optimum.proven,
+                    repairs: output::RepairReport::new(&m.repairs),
                 }
             })
             .collect(),

@@ -56,6 +56,7 @@ pub fn build_shapes_with(
             scale: 1.0,
             seed_face: None,
             strips,
+            repair: twofold::manifest::RepairOptions::default(),
         })
         .collect();
     let quiet = |_: &str| {};

@@ -12,6 +12,9 @@
 //! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
 //!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `meshes`: issue 12, real meshes in: a corpus of faulty mesh files and Blender's exports
+//!   repaired, reported, refused when strict, checked by `verify` and `verify_layout.py`;
+//!   broken files refused with a message under a memory limit.
 //! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
 //!   `verify`, the assembly sheet's ids.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
@@ -31,6 +34,7 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod meshes;
 mod openings;
 mod shapes_build;
 mod strip_ids;

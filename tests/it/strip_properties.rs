@@ -169,7 +169,12 @@ impl Generator {
         let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
             Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
         };
-        let options = LoadOptions { format: MeshFormat::Obj, scale: 1.0 };
+        let options = LoadOptions {
+            format: MeshFormat::Obj,
+            scale: 1.0,
+            repair: twofold::manifest::RepairOptions::default(),
+            compensation: 0.0,
+        };
         load::load(text.as_bytes(), &no_resources, &options)
             .map(|loaded| loaded.mesh)
             .map_err(|d| TestCaseError::fail(format!("the generated mesh does not load: {d}")))
@@ -502,6 +507,7 @@ fn check_build(
         scale: 1.0,
         seed_face: None,
         strips: choice,
+        repair: twofold::manifest::RepairOptions::default(),
     }];
     let quiet = |_: &str| {};
     let (model, warnings) =

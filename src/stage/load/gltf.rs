@@ -6,6 +6,12 @@
 //! with checked arithmetic, because the crate's accessor reader asserts on inconsistent
 //! strides and can overflow on hostile counts. The default scene (else scene 0, else every
 //! mesh untransformed) is walked depth first, applying node transforms in f64.
+//!
+//! Triangle lists, strips and fans are read (strips and fans unrolled into triangles, the
+//! degenerate triangles that stitch strips together skipped); primitives drawn as points or
+//! lines are skipped with a warning when the file has triangles too. A required extension that
+//! only concerns materials, textures or techniques is ignored (with a warning); mesh
+//! compression (Draco, meshopt) is refused by name, and so is any other required extension.
 
 use ::gltf::Gltf;
 use ::gltf::accessor::{Accessor, DataType, Dimensions};
@@ -35,8 +41,11 @@ pub(super) fn parse(bytes: &[u8], resources: Resources<'_>) -> Result<RawMesh, D
         |error: ::gltf::Error| Diagnostic::error(format!("not a valid glTF file: {error}"));
     let unvalidated = Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     check_attribute_indices(unvalidated.document.as_json())?;
+    let mut json = unvalidated.document.into_json();
+    let mut warnings = Vec::new();
+    check_extensions(&mut json, &mut warnings)?;
     let gltf = Gltf {
-        document: ::gltf::Document::from_json(unvalidated.document.into_json()).map_err(invalid)?,
+        document: ::gltf::Document::from_json(json).map_err(invalid)?,
         blob: unvalidated.blob,
     };
     let buffers = resolve_buffers(&gltf, resources)?;
@@ -45,8 +54,10 @@ pub(super) fn parse(bytes: &[u8], resources: Resources<'_>) -> Result<RawMesh, D
         mesh: RawMesh {
             vertex_naming: VertexNaming::FromZero,
             face_numbering: NUMBERING,
+            warnings,
             ..RawMesh::default()
         },
+        skipped: Vec::new(),
     };
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
     match scene {
@@ -81,7 +92,66 @@ pub(super) fn parse(bytes: &[u8], resources: Resources<'_>) -> Result<RawMesh, D
             }
         }
     }
+    if let Some(first) = reader.skipped.first() {
+        let count = reader.skipped.len();
+        if reader.mesh.faces.is_empty() {
+            return Err(Diagnostic::error(format!(
+                "the glTF file draws only points and lines ({count} primitives, the first is \
+                 {first}), no triangles"
+            ))
+            .with_help("a paper model needs faces: export the mesh's faces"));
+        }
+        reader.mesh.warnings.push(Diagnostic::warning(format!(
+            "ignored {count} primitives drawn as points or lines (the first is {first}); only \
+             triangles become paper"
+        )));
+    }
     Ok(reader.mesh)
+}
+
+/// Required extensions twofold can ignore: they only change how the surface looks.
+const LOOKS_ONLY: [&str; 5] =
+    ["KHR_materials_", "KHR_techniques_", "KHR_texture_", "EXT_texture_", "EXT_materials_"];
+
+/// Mesh compression extensions, by name and what to call them.
+const COMPRESSION: [(&str, &str); 3] = [
+    ("KHR_draco_mesh_compression", "Draco"),
+    ("EXT_meshopt_compression", "meshopt"),
+    ("KHR_meshopt_compression", "meshopt"),
+];
+
+/// Refuses compressed meshes and other required extensions that change the geometry, drops the
+/// ones that only concern materials (the crate's validation would refuse them) with a warning.
+fn check_extensions(
+    root: &mut ::gltf::json::Root,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<(), Diagnostic> {
+    let mut ignored = Vec::new();
+    for name in &root.extensions_required {
+        if let Some((_, what)) = COMPRESSION.iter().find(|(n, _)| n == name) {
+            return Err(Diagnostic::error(format!(
+                "the glTF file's meshes are compressed with {what} (`{name}`), which twofold \
+                 cannot decode"
+            ))
+            .with_help("export the glTF without mesh compression"));
+        }
+        if LOOKS_ONLY.iter().any(|prefix| name.starts_with(prefix)) {
+            ignored.push(name.clone());
+        } else if !::gltf::json::extensions::ENABLED_EXTENSIONS.contains(&name.as_str()) {
+            return Err(Diagnostic::error(format!(
+                "the glTF file requires the extension `{name}`, which twofold does not read"
+            ))
+            .with_help("export the glTF without it"));
+        }
+    }
+    if !ignored.is_empty() {
+        root.extensions_required.retain(|name| !ignored.contains(name));
+        warnings.push(Diagnostic::warning(format!(
+            "ignored the required extension(s) {}: they only concern materials and textures",
+            ignored.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+        )));
+    }
+    Ok(())
 }
 
 /// The `gltf` crate subtracts the header size from the declared length unchecked, which
@@ -235,6 +305,25 @@ fn multiply(a: &Matrix, b: &Matrix) -> Matrix {
     product
 }
 
+/// The triangles of a strip or fan, as the glTF specification numbers them: strip triangle `i`
+/// is `(i, i + 1 + i % 2, i + 2 - i % 2)`, fan triangle `i` is `(i + 1, i + 2, 0)`. The
+/// degenerate triangles that stitch strips together (a repeated index) are left out.
+fn unroll(mode: Mode, indices: &[usize]) -> Vec<[usize; 3]> {
+    let n = indices.len();
+    let mut triangles = Vec::with_capacity(n.saturating_sub(2));
+    for i in 0..n.saturating_sub(2) {
+        let t = match mode {
+            Mode::TriangleFan => [indices[i + 1], indices[i + 2], indices[0]],
+            _ if i % 2 == 0 => [indices[i], indices[i + 1], indices[i + 2]],
+            _ => [indices[i], indices[i + 2], indices[i + 1]],
+        };
+        if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+            triangles.push(t);
+        }
+    }
+    triangles
+}
+
 fn apply(m: &Matrix, p: [f32; 3]) -> DVec3 {
     let [x, y, z] = p.map(f64::from);
     let coordinate = |row: usize| m[0][row] * x + m[1][row] * y + m[2][row] * z + m[3][row];
@@ -252,6 +341,8 @@ fn determinant(m: &Matrix) -> f64 {
 struct Reader {
     buffers: Vec<Vec<u8>>,
     mesh: RawMesh,
+    /// Primitives drawn as points or lines, named, in file order.
+    skipped: Vec<String>,
 }
 
 impl Reader {
@@ -262,12 +353,10 @@ impl Reader {
         let mirrored = determinant(world) < 0.0;
         for primitive in mesh.primitives() {
             let what = format!("primitive {} of {mesh_name}", primitive.index());
-            if primitive.mode() != Mode::Triangles {
-                return Err(Diagnostic::error(format!(
-                    "{what} is drawn as {:?}; only triangle lists are supported",
-                    primitive.mode()
-                ))
-                .with_help("export with triangle lists (the default of most exporters)"));
+            let mode = primitive.mode();
+            if matches!(mode, Mode::Points | Mode::Lines | Mode::LineLoop | Mode::LineStrip) {
+                self.skipped.push(format!("{what}, drawn as {mode:?}"));
+                continue;
             }
             let Some(positions) = primitive.get(&::gltf::Semantic::Positions) else {
                 return Err(Diagnostic::error(format!("{what} has no POSITION attribute")));
@@ -294,13 +383,20 @@ impl Reader {
                 Some(accessor) => self.read_indices(&accessor, &what)?,
                 None => (0..count).collect(),
             };
-            if !indices.len().is_multiple_of(3) {
-                return Err(Diagnostic::error(format!(
-                    "{what} has {} vertex indices, not a multiple of 3 (one triangle is 3)",
-                    indices.len()
-                )));
-            }
-            for (triangle, corners) in indices.chunks_exact(3).enumerate() {
+            let triangles = match mode {
+                Mode::TriangleStrip | Mode::TriangleFan => unroll(mode, &indices),
+                _ => {
+                    if !indices.len().is_multiple_of(3) {
+                        return Err(Diagnostic::error(format!(
+                            "{what} has {} vertex indices, not a multiple of 3 (one triangle is \
+                             3)",
+                            indices.len()
+                        )));
+                    }
+                    indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+                }
+            };
+            for (triangle, corners) in triangles.iter().enumerate() {
                 let mut face = Vec::with_capacity(3);
                 for &corner in corners {
                     if corner >= count {

@@ -1,10 +1,14 @@
-//! Stage 0, `load`: mesh file bytes (OBJ, STL, glTF/GLB) to a validated, welded [`Mesh`].
+//! Stage 0, `load`: mesh file bytes (OBJ, STL, glTF/GLB, PLY, OFF) to a validated, welded
+//! [`Mesh`].
 //!
-//! Each format has its own small reader (`obj`, `stl`, `gltf`) that turns bytes into a
-//! `validate::RawMesh`: positions in file units, faces as index lists and, where the format
-//! has lines, the line of each face and vertex. `validate::validate` then does everything that
-//! does not depend on the format (scaling, welding, face and manifold checks, orientation), so
-//! every format gets the same guarantees and the same messages.
+//! Each format has its own small reader (`obj`, `stl`, `gltf`, `ply`, `off`) that turns bytes
+//! into a `validate::RawMesh`: positions in file units, faces as index lists and, where the
+//! format has lines, the line of each face and vertex. `validate::validate` then does
+//! everything that does not depend on the format (scaling, welding, face and manifold checks,
+//! orientation), so every format gets the same guarantees and the same messages. Under
+//! `repair = "auto"` (the default) the repair step (`repair.rs`, with `triangulate.rs`) mends
+//! what a paper model can still be made of and counts it in [`Repairs`]; under `"strict"` the
+//! same problems are errors.
 //!
 //! The stage does no IO: the bytes come in, and the only other input, a glTF's external
 //! buffers, comes through the [`Resources`] callback, which the driver implements through its
@@ -16,15 +20,24 @@
 
 mod gltf;
 mod obj;
+mod off;
+mod ply;
+mod repair;
+#[cfg(test)]
+mod repair_tests;
 mod stl;
+mod triangulate;
 mod validate;
 
+pub use repair::Repairs;
+pub use validate::MAX_FACES;
+
 use crate::diagnostic::Diagnostic;
-use crate::manifest::MeshFormat;
+use crate::manifest::{MeshFormat, RepairOptions};
 use crate::mesh::Mesh;
 
 /// Bump when the loaded mesh or its warnings change for the same bytes and options.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 
 /// What the load stage needs besides the bytes.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -33,6 +46,10 @@ pub struct LoadOptions {
     pub format: MeshFormat,
     /// Mesh units to millimetres.
     pub scale: f64,
+    /// `repair` and `min_part_faces`.
+    pub repair: RepairOptions,
+    /// `[paper] compensation`, mm: faces must stay flat in both layers' offset meshes.
+    pub compensation: f64,
 }
 
 /// A loaded mesh and the non-fatal findings about it (faces re-oriented, ...).
@@ -42,6 +59,11 @@ pub struct Loaded {
     pub mesh: Mesh,
     /// Warnings, without a file name (the driver adds it).
     pub warnings: Vec<Diagnostic>,
+    /// What the repair step changed.
+    pub repairs: Repairs,
+    /// Per face of the mesh, the face of the file it came from (numbered from 0 in file
+    /// order): a face split into triangles gives several, dropped faces none.
+    pub source_faces: Vec<u32>,
 }
 
 /// Reads a resource a mesh file refers to (a glTF's external `.bin` buffer), by the relative
@@ -59,9 +81,16 @@ pub fn load(
         MeshFormat::Obj => obj::parse(bytes)?,
         MeshFormat::Stl => stl::parse(bytes)?,
         MeshFormat::Gltf => gltf::parse(bytes, resources)?,
+        MeshFormat::Ply => ply::parse(bytes)?,
+        MeshFormat::Off => off::parse(bytes)?,
     };
-    let (mesh, warnings) = validate::validate(raw, options.scale)?;
-    Ok(Loaded { mesh, warnings })
+    let validated = validate::validate(raw, options.scale, options.compensation, &options.repair)?;
+    Ok(Loaded {
+        mesh: validated.mesh,
+        warnings: validated.warnings,
+        repairs: validated.repairs,
+        source_faces: validated.source_faces,
+    })
 }
 
 #[cfg(test)]
@@ -72,6 +101,7 @@ mod tests {
     use super::validate::interior_edges_run_both_ways;
     use super::*;
     use crate::diagnostic::Severity;
+    use crate::manifest::RepairMode;
     use crate::mesh::FaceId;
 
     fn no_resources(uri: &str) -> std::io::Result<Vec<u8>> {
@@ -79,7 +109,16 @@ mod tests {
     }
 
     fn load_as(format: MeshFormat, bytes: &[u8]) -> Result<Loaded, Diagnostic> {
-        load(bytes, &no_resources, &LoadOptions { format, scale: 1.0 })
+        load(bytes, &no_resources, &options(format, 1.0))
+    }
+
+    fn options(format: MeshFormat, scale: f64) -> LoadOptions {
+        LoadOptions {
+            format,
+            scale,
+            repair: RepairOptions { mode: RepairMode::Strict, min_part_faces: 1 },
+            compensation: 0.0,
+        }
     }
 
     /// Loads `input`, expects an error whose message contains `message`, at `line` if given.
@@ -125,7 +164,7 @@ mod tests {
     #[test]
     fn obj_line_continuation_and_scale() {
         let obj = b"v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0\nf 1 \\\n2 3\n";
-        let options = LoadOptions { format: MeshFormat::Obj, scale: 10.0 };
+        let options = options(MeshFormat::Obj, 10.0);
         let loaded = load(obj, &no_resources, &options).unwrap();
         assert_eq!(loaded.mesh.face_count(), 1);
         assert_eq!(loaded.mesh.position(crate::mesh::VertexId(1)), DVec3::new(10.0, 0.0, 0.0));
@@ -166,7 +205,7 @@ mod tests {
         );
         let huge = b"v 0 0 0\nv 1e300 0 0\nv 0 1 0\nf 1 2 3\n";
         check_error(MeshFormat::Obj, huge, "too large", Some(2));
-        let options = LoadOptions { format: MeshFormat::Obj, scale: 1e7 };
+        let options = options(MeshFormat::Obj, 1e7);
         let scaled = load(b"v 0 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\n", &no_resources, &options);
         assert!(scaled.unwrap_err().message.contains("too large"));
     }
@@ -193,7 +232,7 @@ mod tests {
     }
 
     /// A band of six quads (as triangle pairs) around a hexagon with a half twist.
-    fn mobius_obj() -> Vec<u8> {
+    pub(super) fn mobius_obj() -> Vec<u8> {
         // cos and sin of 60° · i (centre line) and of 30° · i (twist), written out because
         // trigonometry is banned for bit-identical results.
         const H: f64 = 0.866_025_403_784_438_6;
@@ -376,7 +415,7 @@ mod tests {
     #[test]
     fn gltf_triangle_with_translation_from_data_uri() {
         let gltf = triangle_gltf("", &triangle_buffer());
-        let options = LoadOptions { format: MeshFormat::Gltf, scale: 1000.0 };
+        let options = options(MeshFormat::Gltf, 1000.0);
         let loaded = load(gltf.as_bytes(), &no_resources, &options).unwrap();
         assert_eq!(
             loaded.mesh.vertices(),
@@ -396,7 +435,7 @@ mod tests {
             assert_eq!(uri, "tri angle.bin");
             Ok(triangle_buffer())
         };
-        let options = LoadOptions { format: MeshFormat::Gltf, scale: 1.0 };
+        let options = options(MeshFormat::Gltf, 1.0);
         let loaded = load(gltf.as_bytes(), &resources, &options).unwrap();
         assert_eq!(loaded.mesh.face_count(), 1);
         let missing = load_as(MeshFormat::Gltf, gltf.as_bytes()).unwrap_err();
@@ -461,7 +500,7 @@ mod tests {
         check_error(
             MeshFormat::Gltf,
             lines.as_bytes(),
-            "primitive 0 of mesh 0 is drawn as Lines",
+            "primitive 0 of mesh 0, drawn as Lines",
             None,
         );
         let mut bad_index = buffer.clone();

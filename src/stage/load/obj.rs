@@ -1,24 +1,45 @@
 //! Wavefront OBJ reader: `v` and `f` statements to a [`RawMesh`], with the line of every
 //! vertex and face.
 //!
-//! Our own parser rather than a crate, because every error must name its line. Supported:
+//! Our own parser rather than `tobj`, because every error must name its line (tobj's errors
+//! carry none) and because tobj triangulates n-gons only as fans, which is wrong for concave
+//! ones (the repair step splits them by ear clipping instead). It accepts what tobj accepts:
 //! `v x y z [w]` (extra numbers such as vertex colours are checked and ignored), `f` with
-//! `v`, `v/vt`, `v//vn` and `v/vt/vn` forms, negative (relative) indices, `#` comments and
-//! line continuation with a trailing `\`. Faces stay n-gons (validation checks they are flat
-//! and convex). Texture coordinates, normals, groups, materials, lines, points and unknown
-//! statements are ignored: a paper model needs only the shape.
+//! `v`, `v/vt`, `v//vn` and `v/vt/vn` forms, negative (relative) indices, `#` comments, line
+//! continuation with a trailing `\`, `o`, `g`, `s`, `mtllib`, `usemtl`, `vt`, `vn`, `vp`, `l`
+//! and `p` (read past), in UTF-8 or, with a byte-order mark, UTF-16. Faces stay n-gons
+//! (validation checks they are flat and convex, or the repair step splits them). Texture
+//! coordinates, normals, groups, materials, lines, points and unknown statements are ignored:
+//! a paper model needs only the shape.
 
 use glam::DVec3;
 
 use super::validate::{RawMesh, VertexNaming};
 use crate::diagnostic::Diagnostic;
 
-/// Parses OBJ bytes. Invalid UTF-8 is tolerated outside numbers (comments, names).
-pub(super) fn parse(bytes: &[u8]) -> Result<RawMesh, Diagnostic> {
+/// The text of an OBJ file: UTF-16 when it starts with a UTF-16 byte-order mark (some Windows
+/// tools write that), else UTF-8, a UTF-8 byte-order mark dropped. Invalid sequences become
+/// U+FFFD, which only matters inside numbers (reported there) or names (ignored).
+fn decode(bytes: &[u8]) -> std::borrow::Cow<'_, str> {
+    let utf16 = |rest: &[u8], from: fn([u8; 2]) -> u16| {
+        let units: Vec<u16> =
+            rest.chunks(2).map(|c| from([c[0], c.get(1).copied().unwrap_or(0)])).collect();
+        std::borrow::Cow::Owned(String::from_utf16_lossy(&units))
+    };
+    if let Some(rest) = bytes.strip_prefix(b"\xff\xfe") {
+        return utf16(rest, u16::from_le_bytes);
+    }
+    if let Some(rest) = bytes.strip_prefix(b"\xfe\xff") {
+        return utf16(rest, u16::from_be_bytes);
+    }
     // Editors on Windows may start the file with a byte-order mark; it is not part of the
     // first statement.
-    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-    let text = String::from_utf8_lossy(bytes);
+    String::from_utf8_lossy(bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes))
+}
+
+/// Parses OBJ bytes. Invalid UTF-8 is tolerated outside numbers (comments, names).
+pub(super) fn parse(bytes: &[u8]) -> Result<RawMesh, Diagnostic> {
+    let text = decode(bytes);
     let mut reader = Reader {
         mesh: RawMesh {
             vertex_naming: VertexNaming::FromOne,

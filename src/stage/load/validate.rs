@@ -13,12 +13,17 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::repair::{self, Faces, Repairs};
 use crate::diagnostic::Diagnostic;
+use crate::manifest::{RepairMode, RepairOptions};
 use crate::mesh::{Mesh, newell_normal};
 
 /// Coordinates beyond this (in mm, after scaling) are a unit mistake, not a paper model, and
 /// would make the relative tolerances below meaningless.
 const MAX_COORDINATE_MM: f64 = 1e7;
+/// More faces than this (in the file, or after splitting) are refused: a paper model has
+/// hundreds or thousands, and a mesh this large would take the strip selection hours.
+pub const MAX_FACES: usize = 1_000_000;
 /// Welding tolerance relative to the bounding-box diagonal.
 const WELD_RELATIVE: f64 = 1e-9;
 /// The welding tolerance never drops below this, so a mesh of one repeated point still welds.
@@ -49,6 +54,8 @@ pub(super) struct RawMesh {
     pub vertex_naming: VertexNaming,
     /// How faces are numbered, for messages about faces without a line (ends a help text).
     pub face_numbering: &'static str,
+    /// What the reader skipped or ignored (glTF points and lines, ...).
+    pub warnings: Vec<Diagnostic>,
 }
 
 /// How to name a raw vertex so the user can find it in the file.
@@ -61,11 +68,13 @@ pub(super) enum VertexNaming {
     PerFacet,
     /// glTF: numbered from 0 across all primitives in scene order.
     FromZero,
+    /// OFF, ASCII PLY: numbered from 0 in file order, each on its own line.
+    FromZeroWithLines,
 }
 
 impl RawMesh {
     /// "face 17", with the line when known.
-    fn face_label(&self, face: usize) -> String {
+    pub(super) fn face_label(&self, face: usize) -> String {
         match self.face_line(face) {
             Some(line) => format!("face {face} (line {line})"),
             None => format!("face {face}"),
@@ -76,13 +85,36 @@ impl RawMesh {
         self.face_lines.get(face).copied().flatten()
     }
 
+    /// A warning about several faces; the location is the first face with a line, and the help
+    /// explains the numbering when one has none.
+    pub(super) fn faces_warning(&self, faces: &[usize], message: String) -> Diagnostic {
+        let mut warning = Diagnostic::warning(message);
+        if let Some(line) = faces.iter().find_map(|&f| self.face_line(f)) {
+            warning = warning.at_line(line);
+        }
+        if !faces.iter().all(|&f| self.face_line(f).is_some()) {
+            warning = warning.with_help(self.face_numbering);
+        }
+        warning
+    }
+
     /// An error about one face: points at its line, or explains the face numbering.
-    fn face_error(&self, face: usize, message: String, help: Option<&str>) -> Diagnostic {
+    pub(super) fn face_error(
+        &self,
+        face: usize,
+        message: String,
+        help: Option<&str>,
+    ) -> Diagnostic {
         self.faces_error(&[face], message, help)
     }
 
     /// An error about several faces; the location is the first face with a line.
-    fn faces_error(&self, faces: &[usize], message: String, help: Option<&str>) -> Diagnostic {
+    pub(super) fn faces_error(
+        &self,
+        faces: &[usize],
+        message: String,
+        help: Option<&str>,
+    ) -> Diagnostic {
         let mut diagnostic = Diagnostic::error(message);
         if let Some(line) = faces.iter().find_map(|&f| self.face_line(f)) {
             diagnostic = diagnostic.at_line(line);
@@ -117,6 +149,13 @@ impl RawMesh {
                     None => diagnostic.with_help("facets are numbered from 0 in file order"),
                 }
             }
+            VertexNaming::FromZeroWithLines => {
+                let diagnostic = Diagnostic::error(format!("vertex {vertex} {problem}"));
+                match self.vertex_lines.get(vertex).copied().flatten() {
+                    Some(line) => diagnostic.at_line(line),
+                    None => diagnostic.with_help("vertices are numbered from 0 in file order"),
+                }
+            }
             VertexNaming::FromZero => Diagnostic::error(format!("vertex {vertex} {problem}"))
                 .with_help(
                     "vertices are numbered from 0 across all primitives, in the order of the \
@@ -126,9 +165,27 @@ impl RawMesh {
     }
 }
 
+/// What validation produced: the mesh and, per face, the file's face it came from.
+pub(super) struct Validated {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// Non-fatal findings (the reader's first), without a file name.
+    pub warnings: Vec<Diagnostic>,
+    /// What the repair step changed.
+    pub repairs: Repairs,
+    /// Per face of the mesh, the face of the file (as the reader numbers them) it came from.
+    pub source_faces: Vec<u32>,
+}
+
 /// Validates `raw` (in file units, scaled by `scale` to mm) and builds the [`Mesh`], with the
-/// warnings found on the way.
-pub(super) fn validate(raw: RawMesh, scale: f64) -> Result<(Mesh, Vec<Diagnostic>), Diagnostic> {
+/// warnings found on the way. Under [`RepairMode::Auto`] the repair step (`repair.rs`) mends
+/// what it can; under [`RepairMode::Strict`] the same problems are errors.
+pub(super) fn validate(
+    raw: RawMesh,
+    scale: f64,
+    compensation: f64,
+    repair: &RepairOptions,
+) -> Result<Validated, Diagnostic> {
     let positions = scaled_positions(&raw, scale)?;
     if raw.faces.is_empty() {
         return Err(Diagnostic::error("the mesh has no faces").with_help(
@@ -136,15 +193,84 @@ pub(super) fn validate(raw: RawMesh, scale: f64) -> Result<(Mesh, Vec<Diagnostic
              points or lines",
         ));
     }
-    if u32::try_from(raw.faces.len()).is_err() {
-        return Err(Diagnostic::error(format!("the mesh has {} faces, too many", raw.faces.len())));
+    if raw.faces.len() > MAX_FACES {
+        return Err(Diagnostic::error(format!(
+            "the mesh has {} faces, more than twofold reads ({MAX_FACES})",
+            raw.faces.len()
+        ))
+        .with_help(
+            "decimate it in your modeller: a paper model has hundreds or thousands of faces",
+        ));
     }
     let welded = weld(&raw, &positions)?;
-    let faces = checked_faces(&raw, &welded)?;
-    let mut warnings = Vec::new();
-    let faces = orient(&raw, &welded.positions, faces, &mut warnings)?;
+    let mut warnings = raw.warnings.clone();
+    let mut repairs = Repairs::default();
+    let mut positions = welded.positions.clone();
+    let faces = match repair.mode {
+        RepairMode::Strict => {
+            let faces = checked_faces(&raw, &welded)?;
+            let sources = (0..faces.len()).collect();
+            Faces { faces, sources }
+        }
+        RepairMode::Auto => {
+            let min_area = AREA_RELATIVE * welded.diagonal * welded.diagonal;
+            let tolerances = repair::Tolerances { min_area };
+            let faces = repair::clean_faces(
+                &raw,
+                &welded.of_raw,
+                &positions,
+                tolerances,
+                &mut repairs,
+                &mut warnings,
+            )?;
+            let faces = repair::drop_duplicates(&raw, faces, &mut repairs, &mut warnings);
+            let faces =
+                repair::split_fans(&raw, faces, &mut positions, &mut repairs, &mut warnings)?;
+            let min_part_faces = usize::try_from(repair.min_part_faces).unwrap_or(usize::MAX);
+            repair::drop_small_parts(&raw, faces, min_part_faces, &mut repairs, &mut warnings)?
+        }
+    };
+    if faces.faces.is_empty() {
+        return Err(Diagnostic::error("the mesh has no faces left after repair").with_help(
+            "every face was degenerate or a duplicate; check that this is the right file",
+        ));
+    }
+    let oriented = orient(&raw, &positions, faces, &mut warnings)?;
+    repairs.faces_reoriented = oriented.reoriented;
+    repairs.parts_turned_outwards = oriented.turned_parts;
+    let strict = repair.mode == RepairMode::Strict;
+    let flat = repair::split_for_offsets(
+        &raw,
+        &positions,
+        oriented.faces,
+        compensation,
+        strict,
+        &mut repairs,
+        &mut warnings,
+    )?;
+    let Faces { faces, sources } = flat;
     debug_assert!(interior_edges_run_both_ways(&faces));
-    Ok((Mesh::new_validated(welded.positions, &faces), warnings))
+    let (positions, faces) = compact(&positions, faces);
+    let source_faces = sources.into_iter().map(|s| s as u32).collect();
+    Ok(Validated { mesh: Mesh::new_validated(positions, &faces), warnings, repairs, source_faces })
+}
+
+/// Drops unreferenced vertices (of dropped faces), numbering the rest in order of first use
+/// by the faces, as welding does.
+fn compact(positions: &[DVec3], mut faces: Vec<Vec<u32>>) -> (Vec<DVec3>, Vec<Vec<u32>>) {
+    let mut new_id = vec![u32::MAX; positions.len()];
+    let mut kept = Vec::with_capacity(positions.len());
+    for face in &mut faces {
+        for v in face.iter_mut() {
+            let slot = &mut new_id[*v as usize];
+            if *slot == u32::MAX {
+                *slot = kept.len() as u32;
+                kept.push(positions[*v as usize]);
+            }
+            *v = *slot;
+        }
+    }
+    (kept, faces)
 }
 
 /// Step 1: every coordinate finite before and after scaling, and within a sane range.
@@ -272,17 +398,7 @@ fn checked_faces(raw: &RawMesh, welded: &Welded) -> Result<Vec<Vec<u32>>, Diagno
     let min_area = AREA_RELATIVE * welded.diagonal * welded.diagonal;
     let mut faces = Vec::with_capacity(raw.faces.len());
     for (f, raw_face) in raw.faces.iter().enumerate() {
-        let mut face: Vec<u32> = Vec::with_capacity(raw_face.len());
-        for &v in raw_face {
-            let w = welded.of_raw.get(v).copied().unwrap_or(u32::MAX);
-            if face.last() != Some(&w) {
-                face.push(w);
-            }
-        }
-        // The face is a cycle, so its last vertex also follows its first.
-        while face.len() > 1 && face.first() == face.last() {
-            face.pop();
-        }
+        let face = welded_face(raw_face, &welded.of_raw);
         let degenerate = |why: &str| {
             raw.face_error(
                 f,
@@ -315,13 +431,28 @@ fn checked_faces(raw: &RawMesh, welded: &Welded) -> Result<Vec<Vec<u32>>, Diagno
     Ok(faces)
 }
 
-/// Quads and n-gons must be flat and convex: later stages unfold them as one rigid polygon.
-fn check_planar_convex(
-    raw: &RawMesh,
-    f: usize,
-    points: &[DVec3],
-    unit_normal: DVec3,
-) -> Result<(), Diagnostic> {
+/// A raw face's welded vertices, with consecutive repeats (a vertex welded onto its
+/// neighbour) removed.
+pub(super) fn welded_face(raw_face: &[usize], of_raw: &[u32]) -> Vec<u32> {
+    let mut face: Vec<u32> = Vec::with_capacity(raw_face.len());
+    for &v in raw_face {
+        let w = of_raw.get(v).copied().unwrap_or(u32::MAX);
+        if face.last() != Some(&w) {
+            face.push(w);
+        }
+    }
+    // The face is a cycle, so its last vertex also follows its first.
+    while face.len() > 1 && face.first() == face.last() {
+        face.pop();
+    }
+    face
+}
+
+/// How far the polygon's corners leave the plane through their centroid, and how far they
+/// may: a fraction of the polygon's diameter. Within it, the face unfolds whole and stays
+/// isometric within `verify`'s tolerance (a corner `h` out of plane shortens the flat
+/// distances by about `h² / 2d`, a millionth of `d` at the limit).
+pub(super) fn out_of_plane(points: &[DVec3], unit_normal: DVec3) -> (f64, f64) {
     let centroid = points.iter().copied().sum::<DVec3>() / points.len() as f64;
     let mut diameter: f64 = 0.0;
     for (i, &p) in points.iter().enumerate() {
@@ -331,15 +462,20 @@ fn check_planar_convex(
     }
     let out_of_plane =
         points.iter().map(|&p| (p - centroid).dot(unit_normal).abs()).fold(0.0, f64::max);
-    if out_of_plane > PLANARITY_RELATIVE * diameter + PLANARITY_ABSOLUTE_MM {
-        return Err(raw.face_error(
-            f,
-            format!("face {f} is not planar ({out_of_plane:.3} mm out of its plane)"),
-            Some("triangulate it or flatten it in your modeller"),
-        ));
-    }
-    // Convex (and simple) means every vertex lies on the inner side of every edge; checking
-    // only the corners would accept a pentagram, whose corners all turn the same way.
+    (out_of_plane, PLANARITY_RELATIVE * diameter + PLANARITY_ABSOLUTE_MM)
+}
+
+/// Whether the polygon is flat enough to unfold whole (see [`out_of_plane`]).
+pub(super) fn is_planar(points: &[DVec3], unit_normal: DVec3) -> bool {
+    let (out, tolerance) = out_of_plane(points, unit_normal);
+    out <= tolerance
+}
+
+/// Whether the polygon is convex (and so simple) around `unit_normal`.
+///
+/// Convex (and simple) means every vertex lies on the inner side of every edge; checking only
+/// the corners would accept a pentagram, whose corners all turn the same way.
+pub(super) fn is_convex(points: &[DVec3], unit_normal: DVec3) -> bool {
     let n = points.len();
     for i in 0..n {
         let (Some(&a), Some(&b)) = (points.get(i), points.get((i + 1) % n)) else { continue };
@@ -347,16 +483,37 @@ fn check_planar_convex(
         for &p in points {
             let side = edge.cross(p - a).dot(unit_normal);
             if side < -CONVEXITY_RELATIVE * edge.length() * (p - a).length() {
-                return Err(raw.face_error(
-                    f,
-                    format!("face {f} is not convex"),
-                    Some(
-                        "triangulate it in your modeller (twofold keeps polygons whole, so each \
-                         must be convex)",
-                    ),
-                ));
+                return false;
             }
         }
+    }
+    true
+}
+
+/// Quads and n-gons must be flat and convex: later stages unfold them as one rigid polygon.
+fn check_planar_convex(
+    raw: &RawMesh,
+    f: usize,
+    points: &[DVec3],
+    unit_normal: DVec3,
+) -> Result<(), Diagnostic> {
+    let (out, tolerance) = out_of_plane(points, unit_normal);
+    if out > tolerance {
+        return Err(raw.face_error(
+            f,
+            format!("face {f} is not planar ({out:.3} mm out of its plane)"),
+            Some("triangulate it or flatten it in your modeller"),
+        ));
+    }
+    if !is_convex(points, unit_normal) {
+        return Err(raw.face_error(
+            f,
+            format!("face {f} is not convex"),
+            Some(
+                "triangulate it in your modeller (twofold keeps polygons whole, so each \
+                 must be convex)",
+            ),
+        ));
     }
     Ok(())
 }
@@ -399,14 +556,25 @@ struct Link {
     same_direction: bool,
 }
 
+/// The faces in their final orientation, and what orienting changed.
+struct Oriented {
+    faces: Faces,
+    /// Faces turned to match their neighbours.
+    reoriented: usize,
+    /// Closed parts turned outwards.
+    turned_parts: usize,
+}
+
 /// Step 4: manifold checks, then consistent orientation per connected part, closed parts
-/// turned outwards. Returns the faces in their final orientation.
+/// turned outwards. Messages name each face by its source face in the file.
 fn orient(
     raw: &RawMesh,
     positions: &[DVec3],
-    mut faces: Vec<Vec<u32>>,
+    faces: Faces,
     warnings: &mut Vec<Diagnostic>,
-) -> Result<Vec<Vec<u32>>, Diagnostic> {
+) -> Result<Oriented, Diagnostic> {
+    let Faces { mut faces, sources } = faces;
+    let source = |f: usize| sources.get(f).copied().unwrap_or(f);
     let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
     let uses = edge_uses(&faces);
     let mut links: Vec<Link> = Vec::new();
@@ -424,7 +592,7 @@ fn orient(
                 links.push(Link { from: y.face, to: x.face, same_direction });
             }
             [first, ..] => {
-                let sharing: Vec<usize> = group.iter().map(|u| u.face as usize).collect();
+                let sharing: Vec<usize> = group.iter().map(|u| source(u.face as usize)).collect();
                 let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
                 return Err(raw.faces_error(
                     &sharing,
@@ -448,7 +616,7 @@ fn orient(
     // `links` holds each face pair once per shared edge and direction, so a repeated
     // (from, to) means two faces share more than one edge.
     if let Some(pair) = links.windows(2).find(|p| (p[0].from, p[0].to) == (p[1].from, p[1].to)) {
-        let (f, g) = (pair[0].from as usize, pair[0].to as usize);
+        let (f, g) = (source(pair[0].from as usize), source(pair[0].to as usize));
         return Err(raw.faces_error(
             &[f, g],
             format!(
@@ -498,6 +666,7 @@ fn orient(
                         queue.push_back(g);
                     }
                     Some(actual) if actual != wanted => {
+                        let g = source(g);
                         return Err(raw.face_error(
                             g,
                             format!(
@@ -520,7 +689,7 @@ fn orient(
         if *flipped == Some(true) {
             reverse(face);
             reoriented += 1;
-            first_reoriented.get_or_insert(f);
+            first_reoriented.get_or_insert(source(f));
         }
     }
     if let Some(first) = first_reoriented {
@@ -563,7 +732,7 @@ fn orient(
              that their faces point outwards"
         )));
     }
-    Ok(faces)
+    Ok(Oriented { faces: Faces { faces, sources }, reoriented, turned_parts })
 }
 
 /// A connected part of the mesh (faces connected through manifold edges).

@@ -1,0 +1,842 @@
+//! The repair step of `load` (`[[model]] repair = "auto"`, the default): what modellers export
+//! and a paper model can still be made of, changed so that it can, each change counted
+//! ([`Repairs`], in `report.json`) and reported as one warning per kind naming the first faces
+//! and their lines.
+//!
+//! Steps, on the welded faces in file order (so the lowest face wins every tie):
+//!
+//! 1. **Faces, one at a time** ([`clean_faces`]): fewer than three distinct corners, or all on
+//!    a line (zero area): dropped. Out of plane beyond the tolerance, concave, or running out
+//!    to a hole and back along a bridge edge: split into triangles by ear clipping
+//!    (`triangulate.rs`); a polygon that overlaps itself stays an error.
+//! 2. **Duplicates**: a face with the same corners in the same cyclic order (either way round)
+//!    as an earlier face is dropped.
+//! 3. **Edges shared by three or more faces** and **bow-tie vertices** ([`split_fans`]): the
+//!    fans around each vertex are the faces joined through its edges of exactly two faces. At
+//!    an edge of three or more faces, two that lie in the same fan at both of its ends are
+//!    joined around it through the rest of the surface anyway, and stay joined (a fin standing
+//!    on a surface is cut off the surface; Suzanne's chin has one); where no such pair exists,
+//!    the pair that meets most naturally (running the edge in opposite directions, then the
+//!    flattest angle, then the lowest faces) stays joined. Every other face is cut loose there.
+//!    Then every vertex whose faces form separate fans gets one copy per fan, the fan with the
+//!    lowest face keeping the original: that is what cuts the loose faces off, and splits a
+//!    bow-tie vertex (two cones of faces touching at a point). Copies are coincident vertices:
+//!    the mesh is then manifold, but no longer free of coincident vertices (see
+//!    `docs/architecture.md`, "Invariants"). Three faces in one fan at both ends cannot be cut
+//!    apart and stay an error.
+//! 4. **Small parts** ([`drop_small_parts`]): parts (faces joined through edges) with fewer
+//!    than `min_part_faces` faces are dropped (stray triangles). Orientation is then made
+//!    consistent per part by `validate::orient`, as for strict loading.
+//!
+//! Determinism: only `Vec`s in file order or sorted are iterated; no hash map is used.
+
+use glam::DVec3;
+
+use super::triangulate::triangulate;
+use super::validate::RawMesh;
+use crate::diagnostic::Diagnostic;
+use crate::mesh::newell_normal;
+
+/// How many faces (or edges, vertices, parts) a repair warning names before "and N more".
+const NAMED: usize = 3;
+
+/// What the repair step changed, by kind; all zero for a mesh loaded as it was (and always
+/// under `repair = "strict"`, which refuses instead).
+#[derive(Clone, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Repairs {
+    /// Faces out of their plane beyond the tolerance, split into triangles.
+    pub non_planar_faces_split: usize,
+    /// Faces flat on the mesh but not in a layer after thickness compensation, split.
+    pub offset_faces_split: usize,
+    /// Concave faces split into triangles.
+    pub concave_faces_split: usize,
+    /// Faces whose outline runs to a hole and back along a bridge edge, split into triangles.
+    pub bridged_faces_split: usize,
+    /// Triangles the split faces became.
+    pub triangles_from_splits: usize,
+    /// Faces with fewer than three distinct corners, dropped.
+    pub collapsed_faces_dropped: usize,
+    /// Faces of zero area (their corners on a line), dropped.
+    pub zero_area_faces_dropped: usize,
+    /// Faces repeating an earlier face, dropped.
+    pub duplicate_faces_dropped: usize,
+    /// Edges shared by three or more faces, cut apart.
+    pub non_manifold_edges_cut: usize,
+    /// Faces cut loose at those edges (all but the pair kept joined at each).
+    pub faces_cut_loose: usize,
+    /// Bow-tie vertices (separate fans of faces meeting at one point) split, not counting the
+    /// ends of cut edges.
+    pub bow_tie_vertices_split: usize,
+    /// Vertex copies made by cutting edges and splitting bow-ties.
+    pub vertices_added: usize,
+    /// Loose parts smaller than `min_part_faces`, dropped.
+    pub small_parts_dropped: usize,
+    /// The faces of those parts.
+    pub small_part_faces_dropped: usize,
+    /// Faces re-oriented to match their neighbours (strict loading does this too).
+    pub faces_reoriented: usize,
+    /// Closed parts turned inside out so that their faces point outwards (strict too).
+    pub parts_turned_outwards: usize,
+}
+
+/// Faces after a repair step: welded vertex ids, and the file's face each came from.
+#[derive(Clone, Debug, Default)]
+pub(super) struct Faces {
+    /// Corner lists.
+    pub faces: Vec<Vec<u32>>,
+    /// Per face, its face in the file (numbered as the reader numbers them).
+    pub sources: Vec<usize>,
+}
+
+impl Faces {
+    fn push(&mut self, face: Vec<u32>, source: usize) {
+        self.faces.push(face);
+        self.sources.push(source);
+    }
+}
+
+/// One kind of repair: how often, and the first few places for the warning.
+#[derive(Default)]
+struct Tally {
+    count: usize,
+    /// Text naming each of the first places, and the file face it concerns.
+    first: Vec<(String, usize)>,
+}
+
+impl Tally {
+    fn add(&mut self, raw: &RawMesh, face: usize) {
+        self.add_named(raw.face_label(face), face);
+    }
+
+    fn add_named(&mut self, text: String, face: usize) {
+        self.count += 1;
+        if self.first.len() < NAMED {
+            self.first.push((text, face));
+        }
+    }
+
+    /// The warning `"{what} {count} {items}: A, B, C and N more"`, at the first named face's
+    /// line.
+    fn warning(&self, raw: &RawMesh, message: String) -> Option<Diagnostic> {
+        if self.count == 0 {
+            return None;
+        }
+        let names: Vec<&str> = self.first.iter().map(|(text, _)| text.as_str()).collect();
+        let mut list = names.join(", ");
+        if self.count > names.len() {
+            list.push_str(&format!(" and {} more", self.count - names.len()));
+        }
+        let faces: Vec<usize> = self.first.iter().map(|&(_, f)| f).collect();
+        Some(raw.faces_warning(&faces, format!("{message}: {list}")))
+    }
+}
+
+/// The geometric tolerances of one mesh, from its welded size.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Tolerances {
+    /// Below this area (mm²) a face is degenerate.
+    pub min_area: f64,
+}
+
+/// Step 1: every face on its own. Drops degenerate faces, splits the ones later stages cannot
+/// unfold whole; errors on a face that overlaps itself. Also returns the warnings.
+pub(super) fn clean_faces(
+    raw: &RawMesh,
+    welded_of_raw: &[u32],
+    positions: &[DVec3],
+    tolerances: Tolerances,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Faces, Diagnostic> {
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let [mut non_planar, mut concave, mut bridged, mut collapsed, mut zero_area] =
+        std::array::from_fn(|_| Tally::default());
+    let mut triangles_made = [0usize; 3];
+    let mut out = Faces::default();
+    for (f, raw_face) in raw.faces.iter().enumerate() {
+        let mut face = super::validate::welded_face(raw_face, welded_of_raw);
+        remove_spikes(&mut face);
+        let mut distinct = face.clone();
+        distinct.sort_unstable();
+        distinct.dedup();
+        if distinct.len() < 3 {
+            collapsed.add(raw, f);
+            continue;
+        }
+        let points: Vec<DVec3> = face.iter().map(|&v| at(v)).collect();
+        let normal = newell_normal(points.iter().copied());
+        if normal.length() / 2.0 < tolerances.min_area || normal.length() == 0.0 {
+            if spread_area(&points) < tolerances.min_area {
+                zero_area.add(raw, f);
+                continue;
+            }
+            return Err(winds_round(raw, f));
+        }
+        let unit = normal / normal.length();
+        let reason = if distinct.len() < face.len() {
+            Some(2)
+        } else if face.len() > 3 && !super::validate::is_planar(&points, unit) {
+            Some(0)
+        } else if face.len() > 3 && !super::validate::is_convex(&points, unit) {
+            Some(1)
+        } else {
+            None
+        };
+        let Some(reason) = reason else {
+            out.push(face, f);
+            continue;
+        };
+        let Some(triangles) = triangulate(&points, &face, normal) else {
+            return Err(winds_round(raw, f));
+        };
+        let mut made = Vec::with_capacity(triangles.len());
+        for [a, b, c] in triangles {
+            let triangle = vec![face[a], face[b], face[c]];
+            let corners = [at(face[a]), at(face[b]), at(face[c])];
+            if newell_normal(corners.into_iter()).length() / 2.0 < tolerances.min_area {
+                return Err(winds_round(raw, f));
+            }
+            made.push(triangle);
+        }
+        triangles_made[reason] += made.len();
+        [&mut non_planar, &mut concave, &mut bridged][reason].add(raw, f);
+        for triangle in made {
+            out.push(triangle, f);
+        }
+    }
+    repairs.non_planar_faces_split = non_planar.count;
+    repairs.concave_faces_split = concave.count;
+    repairs.bridged_faces_split = bridged.count;
+    repairs.triangles_from_splits = triangles_made.iter().sum();
+    repairs.collapsed_faces_dropped = collapsed.count;
+    repairs.zero_area_faces_dropped = zero_area.count;
+    let fold_note = "(the new edges fold; those flatter than the cutter's `flat_fold` are not \
+                     scored)";
+    warnings.extend(
+        [
+            non_planar.warning(
+                raw,
+                format!(
+                    "split {} faces that were not planar into {} triangles {fold_note}",
+                    non_planar.count, triangles_made[0]
+                ),
+            ),
+            concave.warning(
+                raw,
+                format!(
+                    "split {} concave faces into {} triangles {fold_note}",
+                    concave.count, triangles_made[1]
+                ),
+            ),
+            bridged.warning(
+                raw,
+                format!(
+                    "split {} faces whose outline runs round a hole (along a bridge edge) into \
+                     {} triangles {fold_note}",
+                    bridged.count, triangles_made[2]
+                ),
+            ),
+            collapsed.warning(
+                raw,
+                format!("dropped {} faces with fewer than three distinct corners", collapsed.count),
+            ),
+            zero_area.warning(
+                raw,
+                format!("dropped {} faces of zero area (their corners on a line)", zero_area.count),
+            ),
+        ]
+        .into_iter()
+        .flatten(),
+    );
+    Ok(out)
+}
+
+/// The error for a face that crosses or touches itself, which no split can mend.
+fn winds_round(raw: &RawMesh, f: usize) -> Diagnostic {
+    raw.face_error(
+        f,
+        format!("face {f} overlaps itself (its outline crosses or touches itself)"),
+        Some("redraw it as one or more simple polygons in your modeller"),
+    )
+}
+
+/// Removes zero-width spikes: a corner whose neighbours are the same vertex (`… a b a …`),
+/// which a face walking out along an edge and straight back has.
+fn remove_spikes(face: &mut Vec<u32>) {
+    let mut i = 0;
+    while face.len() >= 3 && i < face.len() {
+        let n = face.len();
+        let (prev, next) = (face[(i + n - 1) % n], face[(i + 1) % n]);
+        if prev == next {
+            // Drop the tip and one of the two copies of its base.
+            let (first, second) = (i, (i + 1) % n);
+            let (high, low) = (first.max(second), first.min(second));
+            face.remove(high);
+            face.remove(low);
+            i = i.saturating_sub(2);
+        } else {
+            i += 1;
+        }
+    }
+}
+
+/// The area spanned by the points: largest triangle from the first point to the farthest one.
+fn spread_area(points: &[DVec3]) -> f64 {
+    let Some(&origin) = points.first() else { return 0.0 };
+    let far = points.iter().copied().fold(origin, |best, p| {
+        if p.distance_squared(origin) > best.distance_squared(origin) { p } else { best }
+    });
+    let axis = far - origin;
+    points.iter().map(|&p| axis.cross(p - origin).length() / 2.0).fold(0.0, f64::max)
+}
+
+/// A face's corners in a canonical cyclic order: started at the smallest vertex, and walked in
+/// the direction whose second corner is smaller, so that a face and its reverse compare equal.
+fn cyclic_key(face: &[u32]) -> Vec<u32> {
+    let n = face.len();
+    let start = (0..n).min_by_key(|&i| face[i]).unwrap_or(0);
+    let forward: Vec<u32> = (0..n).map(|k| face[(start + k) % n]).collect();
+    let backward: Vec<u32> = (0..n).map(|k| face[(start + n - k) % n]).collect();
+    forward.min(backward)
+}
+
+/// Step 2: drops every face that repeats an earlier one (the same corners in the same cyclic
+/// order, either way round).
+pub(super) fn drop_duplicates(
+    raw: &RawMesh,
+    faces: Faces,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Faces {
+    let mut keys: Vec<(Vec<u32>, usize)> =
+        faces.faces.iter().enumerate().map(|(i, f)| (cyclic_key(f), i)).collect();
+    keys.sort_unstable();
+    let mut duplicate_of: Vec<Option<usize>> = vec![None; faces.faces.len()];
+    for group in keys.chunk_by(|x, y| x.0 == y.0) {
+        let first = group[0].1;
+        for &(_, i) in &group[1..] {
+            duplicate_of[i] = Some(first);
+        }
+    }
+    let mut tally = Tally::default();
+    let mut out = Faces::default();
+    let sources = faces.sources.clone();
+    for (i, (face, source)) in faces.faces.into_iter().zip(faces.sources).enumerate() {
+        match duplicate_of[i] {
+            Some(first) => {
+                let original = sources[first];
+                let text =
+                    format!("{} repeats {}", raw.face_label(source), raw.face_label(original));
+                tally.add_named(text, source);
+            }
+            None => out.push(face, source),
+        }
+    }
+    repairs.duplicate_faces_dropped = tally.count;
+    warnings.extend(tally.warning(raw, format!("dropped {} duplicate faces", tally.count)));
+    out
+}
+
+/// One face's use of an undirected edge `a < b`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct Half {
+    a: u32,
+    b: u32,
+    face: u32,
+    /// Where the edge starts in the face.
+    at: u32,
+    /// Whether the face runs from `a` to `b`.
+    forward: bool,
+}
+
+/// Every edge use, sorted by edge then face.
+fn halves(faces: &[Vec<u32>]) -> Vec<Half> {
+    let mut halves = Vec::with_capacity(faces.iter().map(Vec::len).sum());
+    for (f, face) in faces.iter().enumerate() {
+        for (i, &from) in face.iter().enumerate() {
+            let to = face[(i + 1) % face.len()];
+            halves.push(Half {
+                a: from.min(to),
+                b: from.max(to),
+                face: f as u32,
+                at: i as u32,
+                forward: from < to,
+            });
+        }
+    }
+    halves.sort_unstable();
+    halves
+}
+
+/// A union-find over indices, with path halving; unions keep the smaller root.
+struct UnionFind(Vec<u32>);
+
+impl UnionFind {
+    fn new(n: usize) -> Self {
+        UnionFind((0..n as u32).collect())
+    }
+
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.0[x as usize] != x {
+            let parent = self.0[x as usize];
+            self.0[x as usize] = self.0[parent as usize];
+            x = parent;
+        }
+        x
+    }
+
+    fn union(&mut self, x: u32, y: u32) {
+        let (x, y) = (self.find(x), self.find(y));
+        let (low, high) = (x.min(y), x.max(y));
+        self.0[high as usize] = low;
+    }
+}
+
+/// Step 3: cuts edges shared by three or more faces apart and splits bow-tie vertices, by
+/// giving each fan of faces around a vertex its own copy of it. `positions` grows by the
+/// copies.
+pub(super) fn split_fans(
+    raw: &RawMesh,
+    faces: Faces,
+    positions: &mut Vec<DVec3>,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Faces, Diagnostic> {
+    let Faces { faces: mut lists, sources } = faces;
+    let at =
+        |positions: &[DVec3], v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let unit_normal = |positions: &[DVec3], face: &[u32]| {
+        newell_normal(face.iter().map(|&v| at(positions, v))).normalize_or_zero()
+    };
+    let mut start = Vec::with_capacity(lists.len() + 1);
+    start.push(0u32);
+    for face in &lists {
+        start.push(start.last().copied().unwrap_or(0) + face.len() as u32);
+    }
+    let corner = |half: &Half, vertex: u32, lists: &[Vec<u32>]| -> u32 {
+        let face = &lists[half.face as usize];
+        let here = half.at as usize;
+        let i = if face[here] == vertex { here } else { (here + 1) % face.len() };
+        start[half.face as usize] + i as u32
+    };
+    let corners = start.last().copied().unwrap_or(0) as usize;
+    let mut fans = UnionFind::new(corners);
+    let all = halves(&lists);
+    // Faces joined through edges of exactly two faces form the fans around each vertex.
+    for group in all.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
+        if let [x, y] = group {
+            for vertex in [x.a, x.b] {
+                fans.union(corner(x, vertex, &lists), corner(y, vertex, &lists));
+            }
+        }
+    }
+    let mut cut_edge_ends: Vec<u32> = Vec::new();
+    let mut edges = Tally::default();
+    let mut cut_loose: Vec<u32> = Vec::new();
+    for group in all.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)).filter(|g| g.len() > 2) {
+        // Each face's fans at the two ends. Faces in the same fan at both ends are joined
+        // around the edge through the rest of the surface: they keep sharing it whatever is
+        // cut (a fin on a surface is cut off the surface, never the surface off the fin).
+        let fan_of = |fans: &mut UnionFind, h: &Half| {
+            (fans.find(corner(h, h.a, &lists)), fans.find(corner(h, h.b, &lists)))
+        };
+        let mut classes: Vec<((u32, u32), usize)> =
+            group.iter().enumerate().map(|(k, h)| (fan_of(&mut fans, h), k)).collect();
+        classes.sort_unstable();
+        let labels: Vec<String> =
+            group.iter().map(|h| raw.face_label(sources[h.face as usize])).collect();
+        let sharing: Vec<usize> = group.iter().map(|h| sources[h.face as usize]).collect();
+        // Triangles split from one face of the file name it once.
+        let mut named = labels.clone();
+        named.dedup();
+        let mut kept: Vec<(usize, usize)> = Vec::new();
+        for class in classes.chunk_by(|x, y| x.0 == y.0) {
+            match class {
+                [_] => {}
+                [x, y] => kept.push((x.1.min(y.1), x.1.max(y.1))),
+                _ => return Err(inseparable(raw, positions, group, &sharing, &labels)),
+            }
+        }
+        if kept.is_empty() {
+            // The pair meeting most naturally: opposite directions first, then the flattest
+            // angle (normals closest, one of them turned if they run the same way), then the
+            // lowest faces (the group is sorted by face); joining it must not bring a third
+            // face into the fans of both.
+            let normals: Vec<DVec3> =
+                group.iter().map(|h| unit_normal(positions, &lists[h.face as usize])).collect();
+            let fans_at: Vec<(u32, u32)> = group.iter().map(|h| fan_of(&mut fans, h)).collect();
+            let mut best: Option<(bool, f64, usize, usize)> = None;
+            for i in 0..group.len() {
+                for j in i + 1..group.len() {
+                    let (fi, fj) = (fans_at[i], fans_at[j]);
+                    let third = (0..group.len()).any(|k| {
+                        k != i
+                            && k != j
+                            && (fans_at[k].0 == fi.0 || fans_at[k].0 == fj.0)
+                            && (fans_at[k].1 == fi.1 || fans_at[k].1 == fj.1)
+                    });
+                    if third {
+                        continue;
+                    }
+                    let opposite = group[i].forward != group[j].forward;
+                    let cos = normals[i].dot(normals[j]);
+                    let flatness = if opposite { cos } else { -cos };
+                    if best.is_none_or(|(o, c, ..)| (opposite, flatness) > (o, c)) {
+                        best = Some((opposite, flatness, i, j));
+                    }
+                }
+            }
+            if let Some((_, _, i, j)) = best {
+                let (x, y) = (group[i], group[j]);
+                for vertex in [x.a, x.b] {
+                    fans.union(corner(&x, vertex, &lists), corner(&y, vertex, &lists));
+                }
+                kept.push((i, j));
+            }
+        }
+        let kept_faces: Vec<usize> = kept.iter().flat_map(|&(i, j)| [i, j]).collect();
+        let kept_text: Vec<String> =
+            kept.iter().map(|&(i, j)| format!("{} and {}", labels[i], labels[j])).collect();
+        edges.add_named(
+            format!(
+                "the edge {}–{} of {} (kept: {})",
+                point(at(positions, group[0].a)),
+                point(at(positions, group[0].b)),
+                named.join(", "),
+                if kept_text.is_empty() { "none".to_owned() } else { kept_text.join("; ") }
+            ),
+            sharing[0],
+        );
+        cut_edge_ends.extend([group[0].a, group[0].b]);
+        cut_loose
+            .extend((0..group.len()).filter(|k| !kept_faces.contains(k)).map(|k| group[k].face));
+    }
+    cut_edge_ends.sort_unstable();
+    cut_edge_ends.dedup();
+    cut_loose.sort_unstable();
+    cut_loose.dedup();
+
+    // Each vertex's corners, by vertex then corner: the fan of the lowest corner (the lowest
+    // face) keeps the vertex, every other fan gets a copy, in order of its lowest corner.
+    let mut by_vertex: Vec<(u32, u32)> = Vec::with_capacity(corners);
+    for (f, face) in lists.iter().enumerate() {
+        for (i, &v) in face.iter().enumerate() {
+            by_vertex.push((v, start[f] + i as u32));
+        }
+    }
+    by_vertex.sort_unstable();
+    let mut new_vertex = vec![0u32; corners];
+    let mut bow_ties = Tally::default();
+    let mut added = 0usize;
+    for group in by_vertex.chunk_by(|x, y| x.0 == y.0) {
+        let v = group[0].0;
+        let mut roots: Vec<(u32, u32)> = Vec::new();
+        for &(_, c) in group {
+            let root = fans.find(c);
+            let id = match roots.iter().find(|(r, _)| *r == root) {
+                Some(&(_, id)) => id,
+                None => {
+                    let id = if roots.is_empty() {
+                        v
+                    } else {
+                        let id = u32::try_from(positions.len()).map_err(|_| {
+                            Diagnostic::error(
+                                "the mesh has more than 4294967295 vertices, too many",
+                            )
+                        })?;
+                        positions.push(at(positions, v));
+                        added += 1;
+                        id
+                    };
+                    roots.push((root, id));
+                    id
+                }
+            };
+            new_vertex[c as usize] = id;
+        }
+        if roots.len() > 1 && cut_edge_ends.binary_search(&v).is_err() {
+            // The face of the corner group[0] is the lowest face at the vertex.
+            let face = face_of_corner(&start, group[0].1);
+            bow_ties.add_named(
+                format!("the vertex at {} ({} fans)", point(at(positions, v)), roots.len()),
+                sources[face],
+            );
+        }
+    }
+    for (f, face) in lists.iter_mut().enumerate() {
+        for (i, v) in face.iter_mut().enumerate() {
+            *v = new_vertex[start[f] as usize + i];
+        }
+    }
+    // Cutting faces loose fails only where a third face is joined to a pair around both ends
+    // through other edges (checked above per edge; a later join can still bring one in).
+    let after = halves(&lists);
+    if let Some(group) = after.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)).find(|g| g.len() > 2) {
+        let sharing: Vec<usize> = group.iter().map(|h| sources[h.face as usize]).collect();
+        let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
+        return Err(inseparable(raw, positions, group, &sharing, &labels));
+    }
+    repairs.non_manifold_edges_cut = edges.count;
+    repairs.faces_cut_loose = cut_loose.len();
+    repairs.bow_tie_vertices_split = bow_ties.count;
+    repairs.vertices_added = added;
+    warnings.extend(edges.warning(
+        raw,
+        format!(
+            "cut {} edges shared by three or more faces (non-manifold): at each, the two faces \
+             that meet most naturally stay joined and the other {} faces are cut loose",
+            edges.count,
+            cut_loose.len()
+        ),
+    ));
+    warnings.extend(bow_ties.warning(
+        raw,
+        format!(
+            "split {} bow-tie vertices (separate fans of faces meeting at one point), one copy \
+             per fan",
+            bow_ties.count
+        ),
+    ));
+    Ok(Faces { faces: lists, sources })
+}
+
+/// The error for an edge of three or more faces that splitting vertices cannot cut apart.
+fn inseparable(
+    raw: &RawMesh,
+    positions: &[DVec3],
+    group: &[Half],
+    sharing: &[usize],
+    labels: &[String],
+) -> Diagnostic {
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    raw.faces_error(
+        sharing,
+        format!(
+            "edge between vertices {} and {} is shared by {} faces (non-manifold), and they \
+             cannot be cut apart there (three of them are joined around it by other edges): {}",
+            point(at(group[0].a)),
+            point(at(group[0].b)),
+            group.len(),
+            labels.join(", ")
+        ),
+        Some(
+            "an edge can join at most two faces of a paper model; separate the parts or delete \
+             the extra faces",
+        ),
+    )
+}
+
+/// The face a corner index (from `start`) belongs to.
+fn face_of_corner(start: &[u32], corner: u32) -> usize {
+    start.partition_point(|&s| s <= corner).saturating_sub(1)
+}
+
+/// A position for messages.
+fn point(p: DVec3) -> String {
+    format!("({:.3}, {:.3}, {:.3})", p.x, p.y, p.z)
+}
+
+/// Step 4: drops the parts (faces joined through edges) with fewer than `min_part_faces`
+/// faces. Errors when nothing would be left.
+pub(super) fn drop_small_parts(
+    raw: &RawMesh,
+    faces: Faces,
+    min_part_faces: usize,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Faces, Diagnostic> {
+    let count = faces.faces.len();
+    let mut parts = UnionFind::new(count);
+    for group in halves(&faces.faces).chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
+        if let [x, y] = group {
+            parts.union(x.face, y.face);
+        }
+    }
+    let root: Vec<u32> = (0..count as u32).map(|f| parts.find(f)).collect();
+    let mut size = vec![0usize; count];
+    for &r in &root {
+        size[r as usize] += 1;
+    }
+    let mut tally = Tally::default();
+    let mut dropped_faces = 0usize;
+    let mut out = Faces::default();
+    for (f, (face, source)) in faces.faces.into_iter().zip(faces.sources).enumerate() {
+        let part = root[f] as usize;
+        if size[part] >= min_part_faces {
+            out.push(face, source);
+            continue;
+        }
+        dropped_faces += 1;
+        // A part's root is its lowest face, so it is named once, by that face.
+        if part == f {
+            tally.add_named(
+                format!("the part of {} ({} faces)", raw.face_label(source), size[part]),
+                source,
+            );
+        }
+    }
+    if out.faces.is_empty() && count > 0 {
+        return Err(Diagnostic::error(format!(
+            "every part of the mesh has fewer than `min_part_faces` = {min_part_faces} faces, so \
+             none is left"
+        ))
+        .with_help("set `min_part_faces` lower in this [[model]] (1 keeps every face)"));
+    }
+    repairs.small_parts_dropped = tally.count;
+    repairs.small_part_faces_dropped = dropped_faces;
+    warnings.extend(tally.warning(
+        raw,
+        format!(
+            "dropped {} loose parts with fewer than `min_part_faces` = {min_part_faces} faces \
+             ({dropped_faces} faces in all)",
+            tally.count
+        ),
+    ));
+    Ok(out)
+}
+
+/// Step 6, on the oriented mesh: a face flat on the mesh need not be flat in the two layers'
+/// meshes, which `offset` moves by ±`compensation`/2 along the vertex normals, and a face that
+/// is not flat there does not unfold isometrically (`verify` would refuse the layout). Faces of
+/// four or more corners that leave their plane in either layer beyond the tolerance are split
+/// into triangles (`Auto`) or refused (`Strict`). The vertex normals are computed as `offset`
+/// computes them, on the faces as they are, so splitting (which changes them a little) repeats
+/// until every face passes.
+pub(super) fn split_for_offsets(
+    raw: &RawMesh,
+    positions: &[DVec3],
+    faces: Faces,
+    compensation: f64,
+    strict: bool,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Faces, Diagnostic> {
+    let half = compensation / 2.0;
+    let mut faces = faces;
+    let mut tally = Tally::default();
+    let mut triangles_made = 0usize;
+    if half == 0.0 {
+        return Ok(faces);
+    }
+    loop {
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        // As `stage::offset::offset`: area-weighted face normals summed per vertex.
+        let mut normals = vec![DVec3::ZERO; positions.len()];
+        for face in &faces.faces {
+            let n = newell_normal(face.iter().map(|&v| at(v)));
+            for &v in face {
+                normals[v as usize] += n;
+            }
+        }
+        let normals: Vec<DVec3> =
+            normals.into_iter().map(|n| n.try_normalize().unwrap_or(DVec3::ZERO)).collect();
+        let bent = |face: &[u32]| -> Option<char> {
+            if face.len() <= 3 {
+                return None;
+            }
+            [(1.0, 'A'), (-1.0, 'B')].into_iter().find_map(|(sign, layer)| {
+                let moved: Vec<DVec3> =
+                    face.iter().map(|&v| at(v) + normals[v as usize] * (sign * half)).collect();
+                (!unfolds_isometrically(&moved)).then_some(layer)
+            })
+        };
+        let mut changed = false;
+        let mut out = Faces::default();
+        for (face, source) in faces.faces.into_iter().zip(faces.sources) {
+            let Some(layer) = bent(&face) else {
+                out.push(face, source);
+                continue;
+            };
+            if strict {
+                return Err(raw.face_error(
+                    source,
+                    format!(
+                        "face {source} is not planar in layer {layer}: thickness compensation \
+                         moves its corners along their normals, out of one plane"
+                    ),
+                    Some("triangulate it in your modeller, or lower `compensation`"),
+                ));
+            }
+            let points: Vec<DVec3> = face.iter().map(|&v| at(v)).collect();
+            let normal = newell_normal(points.iter().copied());
+            let Some(triangles) = triangulate(&points, &face, normal) else {
+                return Err(winds_round(raw, source));
+            };
+            triangles_made += triangles.len();
+            if !tally.first.iter().any(|&(_, f)| f == source) {
+                tally.add(raw, source);
+            }
+            for [a, b, c] in triangles {
+                out.push(vec![face[a], face[b], face[c]], source);
+            }
+            changed = true;
+        }
+        faces = out;
+        if !changed {
+            break;
+        }
+    }
+    repairs.offset_faces_split = tally.count;
+    repairs.triangles_from_splits += triangles_made;
+    warnings.extend(tally.warning(
+        raw,
+        format!(
+            "split {} faces that would not be planar after thickness compensation (the two \
+             layers move each corner along its own normal) into {triangles_made} triangles",
+            tally.count
+        ),
+    ));
+    Ok(faces)
+}
+
+/// Whether a polygon lays flat isometrically from any of its edges, as `flat` lays faces
+/// (origin at the edge's start, x along it, y = normal × x): every distance between two
+/// corners kept within a quarter of `verify`'s tolerance (1e-4 mm + 1e-6 of the length).
+fn unfolds_isometrically(points: &[DVec3]) -> bool {
+    let normal = newell_normal(points.iter().copied()).normalize_or_zero();
+    let n = points.len();
+    (0..n).all(|k| {
+        let (a, b) = (points[k], points[(k + 1) % n]);
+        let x = (b - a).normalize_or_zero();
+        let y = normal.cross(x);
+        let flat: Vec<(f64, f64)> =
+            points.iter().map(|&p| ((p - a).dot(x), (p - a).dot(y))).collect();
+        (0..n).all(|i| {
+            (i + 1..n).all(|j| {
+                let d3 = points[i].distance(points[j]);
+                let (dx, dy) = (flat[i].0 - flat[j].0, flat[i].1 - flat[j].1);
+                let d2 = (dx * dx + dy * dy).sqrt();
+                (d3 - d2).abs() <= 2.5e-5 + 2.5e-7 * d3
+            })
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spikes_are_removed_and_a_face_and_its_reverse_share_a_key() {
+        let mut face = vec![1, 2, 7, 2, 3];
+        remove_spikes(&mut face);
+        assert_eq!(face, vec![1, 2, 3]);
+        let mut wrapped = vec![7, 1, 2, 3, 1];
+        remove_spikes(&mut wrapped);
+        assert_eq!(wrapped, vec![2, 3, 1]);
+        let mut flat = vec![1, 2, 1];
+        remove_spikes(&mut flat);
+        assert!(flat.len() < 3);
+        assert_eq!(cyclic_key(&[3, 1, 2]), cyclic_key(&[2, 1, 3]));
+        assert_ne!(cyclic_key(&[1, 2, 3, 4]), cyclic_key(&[1, 3, 2, 4]));
+    }
+
+    #[test]
+    fn corners_map_back_to_their_faces() {
+        let start = [0, 3, 7, 10];
+        assert_eq!(face_of_corner(&start, 0), 0);
+        assert_eq!(face_of_corner(&start, 2), 0);
+        assert_eq!(face_of_corner(&start, 3), 1);
+        assert_eq!(face_of_corner(&start, 9), 2);
+    }
+}
