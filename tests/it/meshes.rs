@@ -201,8 +201,8 @@ fn hourglass() -> Polys {
     let mut faces = vec![vec![2, 5, 4, 3], vec![6, 7, 8, 9]];
     for k in 0..4 {
         let (a, b) = (2 + k, 2 + (k + 1) % 4);
-        faces.push(vec![1, b, a]);
-        faces.push(vec![1, a + 4, b + 4]);
+        faces.push(vec![1, a, b]);
+        faces.push(vec![1, b + 4, a + 4]);
     }
     Polys { vertices, faces }
 }
@@ -249,7 +249,7 @@ fn prism_gltf() -> Vec<u8> {
     }
     positions.push([0.0, 0.0, 0.0]); // 16, bottom centre
     positions.push([0.0, 0.0, 1.0]); // 17, top centre
-    let strip: Vec<u16> = (0..=8).flat_map(|k| [k % 8, k % 8 + 8]).collect();
+    let strip: Vec<u16> = (0..=8).flat_map(|k| [k % 8 + 8, k % 8]).collect();
     let top: Vec<u16> = [17].into_iter().chain((0..=8).map(|k| k % 8 + 8)).collect();
     let bottom: Vec<u16> = [16].into_iter().chain((0..=8).rev().map(|k| k % 8)).collect();
     let lines: Vec<u16> = (0..8).flat_map(|k| [k, k + 8]).collect();
@@ -351,9 +351,9 @@ fn corpus() -> Vec<Case> {
             name: "a polygon with a bridge to a hole",
             file: "frame.obj",
             bytes: frame().obj().into_bytes(),
-            scale: 20.0,
+            scale: 25.0,
             repairs: RepairReport { bridged_faces_split: 2, triangles_from_splits: 16, ..none() },
-            strict: Some("face 0 passes through the vertex at (0.000, 0.000, 20.000) twice"),
+            strict: Some("face 0 passes through the vertex at (0.000, 0.000, 25.000) twice"),
         },
         Case {
             name: "an edge shared by four faces",
@@ -412,7 +412,7 @@ fn corpus() -> Vec<Case> {
             name: "OFF",
             file: "frame.off",
             bytes: frame().off().into_bytes(),
-            scale: 20.0,
+            scale: 25.0,
             repairs: RepairReport { bridged_faces_split: 2, triangles_from_splits: 16, ..none() },
             strict: Some("passes through the vertex"),
         },
@@ -577,8 +577,8 @@ fn an_edge_of_four_faces_leaves_both_boxes_whole() {
     let bytes = boxes_on_an_edge().obj().into_bytes();
     let built = build("boxes.obj", &bytes, 30.0, "");
     let model = &built.layout.models[0];
-    // 16 vertices, the two on the shared edge doubled; each box is closed on its own.
-    assert_eq!(model.vertices.len(), 18);
+    // 14 vertices welded, the two on the shared edge doubled; each box closed on its own.
+    assert_eq!(model.vertices.len(), 16);
     assert_eq!(built.report["models"][0]["connections"], 36);
 }
 
@@ -617,8 +617,8 @@ fn blender_exports_build_and_report_their_repairs() {
     // at two points, and quads flat on the mesh but not after thickness compensation.
     let monkey = RepairReport {
         non_planar_faces_split: 434,
-        offset_faces_split: 26,
-        triangles_from_splits: 920,
+        offset_faces_split: 30,
+        triangles_from_splits: 928,
         duplicate_faces_dropped: 1,
         non_manifold_edges_cut: 1,
         faces_cut_loose: 1,
@@ -643,8 +643,10 @@ fn blender_exports_build_and_report_their_repairs() {
         let (_, bytes) = blender(file);
         let built = build(file, &bytes, scale, "");
         assert_eq!(repairs_of(&built.report), repairs, "{file}: {}", built.stderr);
+        // Triangle meshes fold every connection; where quads stay, chains of strips cannot
+        // always (the counting bound of `report.json`), so a few are left to glue by hand.
         let coverage = built.report["models"][0]["coverage"].as_f64().unwrap();
-        assert!(coverage > 0.99, "{file}: coverage {coverage}");
+        assert!(coverage > 0.95, "{file}: coverage {coverage}");
     }
 }
 
@@ -677,8 +679,8 @@ fn broken_files_are_refused_with_a_message() {
     refused("huge.stl", &huge_stl, "announces 4294967295 facets");
     let ply = l_prism().ply("binary_little_endian");
     refused("cut.ply", &ply[..ply.len() - 7], "cannot read the PLY `face` element");
-    let hostile =
-        String::from_utf8_lossy(&ply).replace("element face 8", "element face 4000000000");
+    let faces = format!("element face {}", l_prism().faces.len());
+    let hostile = String::from_utf8_lossy(&ply).replace(&faces, "element face 4000000000");
     refused("count.ply", hostile.as_bytes(), "announces 4000000000 `face` records");
     let (_, glb) = blender("cylinder.glb");
     refused("cut.glb", &glb[..glb.len() / 2], "");

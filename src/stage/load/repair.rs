@@ -791,7 +791,8 @@ pub(super) fn split_for_offsets(
 
 /// Whether a polygon lays flat isometrically from any of its edges, as `flat` lays faces
 /// (origin at the edge's start, x along it, y = normal × x): every distance between two
-/// corners kept within a quarter of `verify`'s tolerance (1e-4 mm + 1e-6 of the length).
+/// corners kept within 0.9 × 1e-6 × (1 + length) mm, under the tolerance `unfold` checks its
+/// nets against (`net_is_isometric`, 1e-6 × (1 + length)), which is far under `verify`'s.
 fn unfolds_isometrically(points: &[DVec3]) -> bool {
     let normal = newell_normal(points.iter().copied()).normalize_or_zero();
     let n = points.len();
@@ -806,7 +807,7 @@ fn unfolds_isometrically(points: &[DVec3]) -> bool {
                 let d3 = points[i].distance(points[j]);
                 let (dx, dy) = (flat[i].0 - flat[j].0, flat[i].1 - flat[j].1);
                 let d2 = (dx * dx + dy * dy).sqrt();
-                (d3 - d2).abs() <= 2.5e-5 + 2.5e-7 * d3
+                (d3 - d2).abs() <= 0.9e-6 * (1.0 + d3)
             })
         })
     })
