@@ -1501,9 +1501,38 @@ mesh = "m.obj"
 
     #[test]
     fn unknown_mesh_extension() {
-        let d = error(&MINIMAL.replace("m.obj", "m.ply"));
+        let d = error(&MINIMAL.replace("m.obj", "m.3ds"));
         assert_eq!(line(&d), 7);
         assert!(help(&d).contains("format"), "{d:#?}");
+        assert!(help(&d).contains(".ply and .off"), "{d:#?}");
+    }
+
+    #[test]
+    fn ply_and_off_by_extension_or_name() {
+        assert_eq!(ok(&MINIMAL.replace("m.obj", "m.PLY")).models[0].format, MeshFormat::Ply);
+        assert_eq!(ok(&MINIMAL.replace("m.obj", "m.off")).models[0].format, MeshFormat::Off);
+        let named = MINIMAL.replace("mesh = \"m.obj\"", "mesh = \"m.txt\"\nformat = \"off\"");
+        assert_eq!(ok(&named).models[0].format, MeshFormat::Off);
+        let d = error(&MINIMAL.replace("mesh = \"m.obj\"", "mesh = \"m.obj\"\nformat = \"plyy\""));
+        assert!(help(&d).contains("did you mean `ply`?"), "{d:#?}");
+    }
+
+    #[test]
+    fn repair_defaults_and_choices() {
+        assert_eq!(ok(MINIMAL).models[0].repair, RepairOptions::default());
+        assert_eq!(RepairOptions::default().min_part_faces, 3);
+        let text = MINIMAL.replace(
+            "mesh = \"m.obj\"",
+            "mesh = \"m.obj\"\nrepair = \"strict\"\nmin_part_faces = 1",
+        );
+        let repair = ok(&text).models[0].repair;
+        assert_eq!((repair.mode, repair.min_part_faces), (RepairMode::Strict, 1));
+        let d =
+            error(&MINIMAL.replace("mesh = \"m.obj\"", "mesh = \"m.obj\"\nrepair = \"strikt\""));
+        assert!(d.message.contains("unknown repair mode `strikt`"), "{d:#?}");
+        assert!(help(&d).contains("did you mean `strict`?"), "{d:#?}");
+        let d = error(&MINIMAL.replace("mesh = \"m.obj\"", "mesh = \"m.obj\"\nmin_part_faces = 0"));
+        assert!(d.message.contains("min_part_faces must be from 1 to 1000000"), "{d:#?}");
     }
 
     #[test]

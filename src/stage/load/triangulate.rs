@@ -30,7 +30,7 @@ pub(super) const MAX_CORNERS: usize = 10_000;
 /// overlaps itself, is too large, or cannot be split into triangles of positive area.
 pub(super) fn triangulate(points: &[DVec3], ids: &[u32], normal: DVec3) -> Option<Vec<[usize; 3]>> {
     let n = points.len();
-    if n < 3 || n > MAX_CORNERS || ids.len() != n {
+    if !(3..=MAX_CORNERS).contains(&n) || ids.len() != n {
         return None;
     }
     let flat = project(points, normal);
