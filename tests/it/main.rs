@@ -12,6 +12,7 @@
 //! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
 //!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `mesh_mutations`: every mesh reader on fixture bytes mutated by proptest never panics.
 //! - `meshes`: issue 12, real meshes in: a corpus of faulty mesh files and Blender's exports
 //!   repaired, reported, refused when strict, checked by `verify` and `verify_layout.py`;
 //!   broken files refused with a message under a memory limit.
@@ -34,6 +35,7 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod mesh_mutations;
 mod meshes;
 mod openings;
 mod shapes_build;
