@@ -162,6 +162,16 @@ mod tests {
     }
 
     #[test]
+    fn obj_points_and_lines_written_as_faces_are_read_past_with_a_warning() {
+        let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\nf 3\nf 1 2 3\nf 9 2\n";
+        let loaded = load_as(MeshFormat::Obj, obj).unwrap();
+        assert_eq!(loaded.mesh.face_count(), 1);
+        assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+        assert!(loaded.warnings[0].message.contains("ignored 3 `f` statements"));
+        assert_eq!(loaded.warnings[0].location.map(|l| l.line), Some(4));
+    }
+
+    #[test]
     fn obj_line_continuation_and_scale() {
         let obj = b"v 0 0 0\nv 1 0 \\\n 0\nv 0 1 0\nf 1 \\\n2 3\n";
         let options = options(MeshFormat::Obj, 10.0);
@@ -190,7 +200,7 @@ mod tests {
         );
         check_error(obj, b"v 0 0 0\nv 1 0 0\nf 1 2 -3\n", "vertex -3", Some(3));
         check_error(obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "index 0", Some(4));
-        check_error(obj, b"v 0 0 0\nv 1 0 0\nf 1 2\n", "at least 3 vertices", Some(3));
+        check_error(obj, b"v 0 0 0\nv 1 0 0\nf 1 2\n", "the mesh has no faces", None);
         check_error(obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/a 2 3\n", "malformed index", Some(4));
         check_error(obj, b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", "malformed face", Some(4));
     }
