@@ -144,7 +144,7 @@ pub fn build_cached(
         progress(&format!("loading {}", spec.name));
         let mut runner = Runner::new(cache, Some(&spec.name));
         let (loaded, mesh_hash) = load_stage(project, spec, files, &mut runner)?;
-        let spec = &seed_in_mesh(project, spec, &loaded.source_faces)?;
+        let spec = &seed_in_mesh(project, spec, &loaded.source_faces, loaded.file_faces)?;
         warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
         let (mut model, model_warnings) =
             model_stages_with(project, spec, loaded.mesh, mesh_hash, runner, progress)?;
@@ -162,15 +162,15 @@ fn seed_in_mesh(
     project: &Project,
     spec: &ModelSpec,
     source_faces: &[u32],
+    file_faces: u32,
 ) -> Result<ModelSpec, BuildError> {
     let mut spec = spec.clone();
     if let Some(choice) = spec.seed_face.as_mut() {
         // Sources rise with the mesh's faces (repairs keep the file's order).
         let first = source_faces.partition_point(|&s| s < choice.face);
-        let beyond = source_faces.last().is_none_or(|&last| choice.face > last);
         match source_faces.get(first) {
             Some(&s) if s == choice.face => choice.face = first as u32,
-            _ if beyond => {}
+            _ if choice.face >= file_faces => {}
             _ => {
                 return Err(Diagnostic::error(format!(
                     "seed_face {} of model `{}` was dropped when its mesh was repaired",

@@ -84,6 +84,14 @@ fn a_non_manifold_mesh_names_the_edge_and_its_faces() {
         obj.lines().filter(|l| l.starts_with("v ")).count() + 1
     );
     std::fs::write(project.path().join("hypar.obj"), obj + &extra).unwrap();
+    // Repaired by default (issue 12): the fin is cut off, then dropped as a stray triangle.
+    let run = twofold(project.path(), &["build", "twofold.toml"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.contains("cut 1 edges shared by three or more faces"), "{}", run.stderr);
+    assert!(run.stderr.contains("dropped 1 loose parts"), "{}", run.stderr);
+    let manifest = project.path().join("twofold.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap() + "repair = \"strict\"\n";
+    std::fs::write(&manifest, text).unwrap();
     let run = build_in(project.path());
     assert_eq!(run.code, Some(1), "{}", run.stderr);
     assert!(run.stderr.contains("hypar.obj"), "{}", run.stderr);
@@ -353,10 +361,10 @@ fn init_with_a_missing_or_unreadable_mesh_names_it_and_writes_nothing() {
     assert!(run.stderr.contains("nope.obj"), "{}", run.stderr);
     assert!(!dir.path().join("proj").exists(), "nothing created");
 
-    std::fs::write(dir.path().join("model.ply"), "ply\n").unwrap();
-    let run = twofold(dir.path(), &["init", "proj", "--mesh", "model.ply"]);
+    std::fs::write(dir.path().join("model.3ds"), "3ds\n").unwrap();
+    let run = twofold(dir.path(), &["init", "proj", "--mesh", "model.3ds"]);
     assert_eq!(run.code, Some(1), "{}", run.stderr);
-    assert!(run.stderr.contains("model.ply") && run.stderr.contains("format"), "{}", run.stderr);
+    assert!(run.stderr.contains("model.3ds") && run.stderr.contains("format"), "{}", run.stderr);
     assert!(!dir.path().join("proj").exists(), "nothing created");
 }
 

@@ -78,13 +78,16 @@ fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
     edit(dir, "spacing = 2.0", "spacing = 3.0");
     assert_eq!(built(&build(dir, &[])), ["nest", "layout", "sheets", "assembly sheet"], "spacing");
 
-    // Thickness is read by the offsets; load, dual graph and strips stay.
+    // Thickness is read by loading (a face must stay flat in both layers, issue 12) and by the
+    // offsets; the meshes load the same, so the dual graph and the strips stay.
     edit(dir, "thickness = 0.38", "thickness = 0.3");
     assert_eq!(
         built(&build(dir, &[])),
         [
+            "hypar/load",
             "hypar/offset",
             "hypar/unfold",
+            "sphere/load",
             "sphere/offset",
             "sphere/unfold",
             "nest",

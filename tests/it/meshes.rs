@@ -700,3 +700,25 @@ fn broken_files_are_refused_with_a_message() {
         .replace("KHR_materials_emissive_strength", "KHR_draco_mesh_compression");
     refused("draco.gltf", draco.as_bytes(), "compressed with Draco");
 }
+
+#[test]
+fn seed_face_counts_the_files_faces_through_the_repairs() {
+    let bytes = octahedron_with_junk().obj().into_bytes();
+    // Face 3 of the file is face 3 of the mesh too; face 11 (the reversed repeat, dropped)
+    // and face 8 (zero area) are gone; face 12 is past the file's faces.
+    build("octahedron.obj", &bytes, 40.0, "seed_face = 3");
+    for (seed, message) in
+        [(8, "was dropped when its mesh was repaired"), (11, "was dropped"), (12, "does not exist")]
+    {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("octahedron.obj"), &bytes).unwrap();
+        let text = manifest("octahedron.obj", 40.0, &format!("seed_face = {seed}"));
+        std::fs::write(dir.path().join("twofold.toml"), text).unwrap();
+        let run = twofold(dir.path(), &["build", "twofold.toml"]);
+        assert_eq!(run.code, Some(1), "seed {seed}: {}", run.stderr);
+        assert!(run.stderr.contains(message), "seed {seed}: {}", run.stderr);
+        assert!(run.stderr.contains("twofold.toml"), "{}", run.stderr);
+    }
+    // A split face stands for its first triangle.
+    build("saddle.obj", saddle().obj().as_bytes(), 20.0, "seed_face = 8");
+}

@@ -64,6 +64,8 @@ pub struct Loaded {
     /// Per face of the mesh, the face of the file it came from (numbered from 0 in file
     /// order): a face split into triangles gives several, dropped faces none.
     pub source_faces: Vec<u32>,
+    /// How many faces the file has (as the reader numbers them).
+    pub file_faces: u32,
 }
 
 /// Reads a resource a mesh file refers to (a glTF's external `.bin` buffer), by the relative
@@ -90,6 +92,7 @@ pub fn load(
         warnings: validated.warnings,
         repairs: validated.repairs,
         source_faces: validated.source_faces,
+        file_faces: validated.file_faces,
     })
 }
 

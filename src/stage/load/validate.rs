@@ -175,6 +175,8 @@ pub(super) struct Validated {
     pub repairs: Repairs,
     /// Per face of the mesh, the face of the file (as the reader numbers them) it came from.
     pub source_faces: Vec<u32>,
+    /// The file's face count.
+    pub file_faces: u32,
 }
 
 /// Validates `raw` (in file units, scaled by `scale` to mm) and builds the [`Mesh`], with the
@@ -252,7 +254,15 @@ pub(super) fn validate(
     debug_assert!(interior_edges_run_both_ways(&faces));
     let (positions, faces) = compact(&positions, faces);
     let source_faces = sources.into_iter().map(|s| s as u32).collect();
-    Ok(Validated { mesh: Mesh::new_validated(positions, &faces), warnings, repairs, source_faces })
+    // Fits: the face count was checked against MAX_FACES.
+    let file_faces = raw.faces.len() as u32;
+    Ok(Validated {
+        mesh: Mesh::new_validated(positions, &faces),
+        warnings,
+        repairs,
+        source_faces,
+        file_faces,
+    })
 }
 
 /// Drops unreferenced vertices (of dropped faces), numbering the rest in order of first use
