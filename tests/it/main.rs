@@ -12,6 +12,10 @@
 //! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
 //!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `mesh_mutations`: every mesh reader on fixture bytes mutated by proptest never panics.
+//! - `meshes`: issue 12, real meshes in: a corpus of faulty mesh files and Blender's exports
+//!   repaired, reported, refused when strict, checked by `verify` and `verify_layout.py`;
+//!   broken files refused with a message under a memory limit.
 //! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
 //!   `verify`, the assembly sheet's ids.
 //! - `material`: material figures (issue 11): the report's sheets, area bounds, densities,
@@ -36,6 +40,8 @@ mod examples;
 mod incremental;
 mod lettering;
 mod material;
+mod mesh_mutations;
+mod meshes;
 mod openings;
 mod shapes_build;
 mod strip_ids;
