@@ -253,6 +253,18 @@ fn summary(
         );
     }
     let b = &report.build;
+    let m = &b.material_use;
+    eprintln!(
+        "sheets against the area bound (at 60 % density): A {} / {} ({}), B {} / {} ({}); \
+         strip fill median {:.2}",
+        m.a.sheets,
+        m.a.area_bound,
+        m.a.area_bound_60,
+        m.b.sheets,
+        m.b.area_bound,
+        m.b.area_bound_60,
+        m.total.fill_median.0
+    );
     let stages = &report.stages;
     let cached = stages.iter().filter(|s| s.status == crate::output::StageStatus::Cached).count();
     let how = if cached == stages.len() && stages.iter().all(|s| s.ms.0 == 0.0) {
@@ -300,29 +312,70 @@ pub(super) fn explanation(stages: &[crate::output::StageRun]) -> String {
     text
 }
 
-/// The `--compare-algorithms` table; `*` marks the algorithm the build used.
+/// The `--compare-algorithms` tables; `*` marks the algorithm the build used. The first gives
+/// each algorithm's strips, the second the sheets they take, each model nested alone.
 fn comparison_table(project: &Project, build: &Build) -> String {
+    let comparisons = pipeline::compare_algorithms(project, &build.models);
+    let name = |comparison: &pipeline::Comparison, algorithm: crate::manifest::StripAlgorithm| {
+        let used = if algorithm == comparison.used { "*" } else { " " };
+        format!("{}{used}", algorithm.name())
+    };
     let mut text = String::from(
         "model            algorithm  strips A/B  coverage  unconnected  chains  longest A/B\n",
     );
-    for comparison in pipeline::compare_algorithms(project, &build.models) {
-        for (algorithm, figures) in &comparison.figures {
-            let used = if *algorithm == comparison.used { "*" } else { " " };
-            let name = format!("{}{used}", algorithm.name());
-            let row = match figures {
-                Some(f) => format!(
-                    "{:>5} / {:<4} {:>7.1} % {:>12} {:>5.0} % {:>6} / {}",
-                    f.strips[0],
-                    f.strips[1],
-                    f.coverage * 100.0,
-                    f.unconnected,
-                    f.chains * 100.0,
-                    f.longest[0],
-                    f.longest[1]
-                ),
+    for comparison in &comparisons {
+        for (algorithm, compared) in &comparison.figures {
+            let row = match compared {
+                Some(c) => {
+                    let f = &c.strips;
+                    format!(
+                        "{:>5} / {:<4} {:>7.1} % {:>12} {:>5.0} % {:>6} / {}",
+                        f.strips[0],
+                        f.strips[1],
+                        f.coverage * 100.0,
+                        f.unconnected,
+                        f.chains * 100.0,
+                        f.longest[0],
+                        f.longest[1]
+                    )
+                }
                 None => "    -   (not a grid)".to_string(),
             };
-            text.push_str(&format!("{:<16} {:<10} {row}\n", comparison.model, name));
+            let name = name(comparison, *algorithm);
+            text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));
+        }
+    }
+    let alone = if comparisons.len() > 1 { ", each model nested alone" } else { "" };
+    text.push_str(&format!(
+        "\nsheets per layer: used (area bound, at 60 % density); density: face area over the \
+         sheets' printable area{alone}\n\
+         model            algorithm  sheets A    sheets B    density A/B  fill median\n"
+    ));
+    for comparison in &comparisons {
+        for (algorithm, compared) in &comparison.figures {
+            let row = match compared.as_ref().map(|c| c.material.as_ref()) {
+                Some(Some(m)) => {
+                    let layer = |l: &crate::stage::material::LayerUse| {
+                        format!("{} ({}, {})", l.sheets, l.area_bound, l.area_bound_60)
+                    };
+                    let [a, b] = &m.layers;
+                    let density = format!(
+                        "{:.0} / {:.0} %",
+                        a.printable_density() * 100.0,
+                        b.printable_density() * 100.0
+                    );
+                    format!(
+                        "{:<11} {:<11} {density:<12} {:>11.2}",
+                        layer(a),
+                        layer(b),
+                        m.fill_median
+                    )
+                }
+                Some(None) => "-   (a strip fits no sheet)".to_string(),
+                None => "-   (not a grid)".to_string(),
+            };
+            let name = name(comparison, *algorithm);
+            text.push_str(&format!("{:<16} {name:<10} {row}\n", comparison.model));
         }
     }
     text

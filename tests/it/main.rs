@@ -12,8 +12,16 @@
 //! - `openings`: face openings inside their faces in both layers, aligned in 3D, checked by
 //!   `verify`.
 //! - `incremental`: the stage cache, and outputs independent of cache, directory and threads.
+//! - `mesh_mutations`: every mesh reader on fixture bytes mutated by proptest never panics.
+//! - `meshes`: issue 12, real meshes in: a corpus of faulty mesh files and Blender's exports
+//!   repaired, reported, refused when strict, checked by `verify` and `verify_layout.py`;
+//!   broken files refused with a message under a memory limit.
 //! - `lettering`: which side of the paper faces the cutter, mating marks, text boxes checked by
 //!   `verify`, the assembly sheet's ids.
+//! - `material`: material figures (issue 11): the report's sheets, area bounds, densities,
+//!   fills and turnings recomputed from the layout on random meshes and against
+//!   `../shared/tools/sheet_bound.py`; the smallest rectangle against a sweep; centrelines of
+//!   straight and bent bands.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
@@ -31,6 +39,9 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod material;
+mod mesh_mutations;
+mod meshes;
 mod openings;
 mod shapes_build;
 mod strip_ids;
