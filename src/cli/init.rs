@@ -255,9 +255,18 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
     );
 
     t.push_str("\n[strips]\n");
-    line(&mut t, "algorithm = \"auto\"", "\"auto\", \"regular\" (grids), \"cover\" or \"paper\"");
+    line(
+        &mut t,
+        "algorithm = \"auto\"",
+        "\"auto\", \"regular\" (grids), \"cover\", \"straight\" or \"paper\"",
+    );
     line(&mut t, "shape = \"chain\"", "\"chain\" (no branches) or \"tree\" (fewer strips)");
     line(&mut t, "direction = \"u\"", "grids: \"u\" gives layer A fewer strips, \"v\" swaps");
+    line(
+        &mut t,
+        "economy = \"balanced\"",
+        "\"balanced\" cuts where it saves a sheet; \"sheets\" or \"strips\" favour one",
+    );
 
     t.push_str("\n[nesting]\n");
     line(

@@ -264,14 +264,16 @@ fn compare_algorithms_prints_both_and_marks_the_one_used() {
     assert_eq!(run.code, Some(0), "{}", run.stderr);
     let (strips, sheets) = run.stdout.split_once("\n\n").expect("two tables");
     let rows: Vec<&str> = strips.lines().filter(|l| l.starts_with("hypar")).collect();
-    assert_eq!(rows.len(), 3, "{}", run.stdout);
+    assert_eq!(rows.len(), 4, "{}", run.stdout);
     assert!(rows[0].contains("paper*"), "{}", run.stdout);
     assert!(rows[1].contains("regular ") && rows[1].contains("100 %"), "{}", run.stdout);
-    assert!(
-        rows[2].contains("cover ") && rows[2].contains("100 %"),
-        "cover makes chains only: {}",
-        run.stdout
-    );
+    for (row, algorithm) in rows[2..].iter().zip(["cover ", "straight "]) {
+        assert!(
+            row.contains(algorithm) && row.contains("100 %"),
+            "{algorithm}makes chains only: {}",
+            run.stdout
+        );
+    }
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(project.path().join("out/report.json")).unwrap())
             .unwrap();
@@ -280,7 +282,7 @@ fn compare_algorithms_prints_both_and_marks_the_one_used() {
     // Issue 11: each algorithm's strips nested; the build's own algorithm on its own sheets
     // (one model: the same nest as the build's), with its area bounds, density and fill.
     let rows: Vec<&str> = sheets.lines().filter(|l| l.starts_with("hypar")).collect();
-    assert_eq!(rows.len(), 3, "{}", run.stdout);
+    assert_eq!(rows.len(), 4, "{}", run.stdout);
     let m = &report["build"]["material_use"];
     let layer = |l: &str| {
         let f = &m[l];

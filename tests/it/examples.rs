@@ -181,22 +181,26 @@ fn every_example_builds_in_chains_with_the_cover_algorithm() {
 }
 
 #[test]
-fn by_default_grids_get_regular_rows_and_the_rest_a_cover() {
-    // (example, algorithm per model, most strips per layer): the Table 1 hypars on A3 in at
-    // most n strips per layer, the sine wave on its 812 x 508 bed in at most 30.
-    let expected: [(&str, &[&str], usize); 6] = [
-        ("hypar-110", &["regular"], 10),
-        ("hypar-342", &["regular"], 18),
-        ("hypar-930", &["regular"], 30),
-        ("sine-wave", &["regular"], 30),
-        ("icosphere", &["cover"], usize::MAX),
-        ("two-models", &["regular", "cover"], usize::MAX),
+fn by_default_grids_get_regular_rows_and_every_example_nests_near_its_area_bound() {
+    // (example, algorithms allowed per model, most strips per layer, most sheets in all): the
+    // Table 1 hypars on A3 in at most n rows per layer and one sheet each; issue 11: the sine
+    // wave on its 812 x 508 bed and the icosphere on A3 in at most 4 sheets (8 + 2 and 4 + 4
+    // before), every layer within one sheet of its area bound at 60 % density.
+    let curved: &[&str] = &["regular", "cover", "straight"];
+    let expected: [(&str, &[&[&str]], usize, usize); 6] = [
+        ("hypar-110", &[&["regular"]], 10, 2),
+        ("hypar-342", &[&["regular"]], 18, 2),
+        ("hypar-930", &[&["regular"]], 30, 2),
+        ("sine-wave", &[curved], 64, 4),
+        ("icosphere", &[curved], 45, 4),
+        ("two-models", &[&["regular"], curved], usize::MAX, 4),
     ];
-    for (name, algorithms, most) in expected {
+    for (name, algorithms, most, sheets) in expected {
         let report = build_in_chains(name, "");
-        for (m, algorithm) in algorithms.iter().enumerate() {
+        for (m, allowed) in algorithms.iter().enumerate() {
             let model = &report["models"][m];
-            assert_eq!(model["algorithm"], *algorithm, "{name}");
+            let algorithm = model["algorithm"].as_str().unwrap();
+            assert!(allowed.contains(&algorithm), "{name}: {algorithm}");
             for layer in ["A", "B"] {
                 let strips = model["strips"][layer].as_u64().unwrap() as usize;
                 assert!(strips <= most, "{name} layer {layer}: {strips} strips");
@@ -205,6 +209,13 @@ fn by_default_grids_get_regular_rows_and_the_rest_a_cover() {
             assert!(tried.iter().any(|t| t["algorithm"] == *algorithm), "{name}: {tried:?}");
             assert_eq!(model["unconnected_optimum"], 0, "{name}");
             assert_eq!(model["unconnected_optimum_proven"], true, "{name}");
+        }
+        let material = &report["build"]["material_use"];
+        assert!(material["total"]["sheets"].as_u64().unwrap() as usize <= sheets, "{name}");
+        for layer in ["A", "B"] {
+            let used = material[layer]["sheets"].as_u64().unwrap();
+            let bound = material[layer]["area_bound_60"].as_u64().unwrap();
+            assert!(used <= bound + 1, "{name} layer {layer}: {used} sheets, bound60 {bound}");
         }
     }
 }

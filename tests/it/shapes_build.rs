@@ -26,12 +26,16 @@ fn hypar_110_builds_on_a3_in_ten_rows_per_layer() {
 }
 
 #[test]
-fn sine_wave_builds_on_its_bed_in_at_most_30_strips_per_layer() {
+fn issue_11_the_sine_wave_builds_on_its_bed_in_two_sheets_per_layer() {
+    // Its columns (855-907 mm) fit the 812 x 508 bed only across its diagonal: cut for the
+    // sheet, each is a piece as long as the bed and a rest (8 + 2 sheets before).
     let build = build_shapes(project(812.0, 508.0), &[("wave", shapes::sine_wave())]);
     let m = &build.report.models[0];
     assert_eq!(m.faces, 1380);
     assert_chains_and_full_coverage(m);
-    assert!(m.strips.a <= 30 && m.strips.b <= 30, "{:?}", m.strips);
+    let sheets = &build.report.build.sheets_per_layer;
+    assert!(sheets.a <= 2 && sheets.b <= 2, "{sheets:?}");
+    assert!(m.strips.a + m.strips.b <= 100, "{:?}", m.strips);
 }
 
 #[test]

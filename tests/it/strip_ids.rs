@@ -218,7 +218,7 @@ fn strips_by_faces(model: &LayoutModel) -> [BTreeMap<Vec<FaceKey>, String>; 2] {
 }
 
 /// What an edit kept: strips before it, strips whose faces it left as they were, and (of
-/// those) strips with another id after it, listed.
+/// those, in layers of as many strips as before) strips with another id after it, listed.
 struct Kept {
     strips: usize,
     unchanged: usize,
@@ -230,10 +230,13 @@ fn compare(before: &LayoutModel, after: &LayoutModel) -> Kept {
     let mut kept = Kept { strips: 0, unchanged: 0, renamed: Vec::new() };
     for (old, new) in before.iter().zip(&after) {
         kept.strips += old.len();
+        // A layer that gained or lost a strip renumbers every strip after it (ids are dense,
+        // docs/architecture.md "Strip ids"): only layers of as many strips keep every id.
+        let same_count = old.len() == new.len();
         for (faces, id) in old {
             if let Some(new_id) = new.get(faces) {
                 kept.unchanged += 1;
-                if new_id != id {
+                if new_id != id && same_count {
                     kept.renamed.push((id.clone(), new_id.clone()));
                 }
             }
