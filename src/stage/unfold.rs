@@ -67,7 +67,7 @@ use crate::stage::offset::OffsetMeshes;
 use crate::stage::strips::{Strip, StripSets};
 
 /// Bump when nets change for the same inputs.
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -80,7 +80,8 @@ pub struct Nets {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Unfolded {
     /// The strips, as selected, except where a net overlapped itself: that strip was cut where
-    /// it overlaps, its first part keeping its index and the others appended to its layer.
+    /// the other layer folds, the part holding its smallest face keeping its index and the
+    /// others appended to its layer by their smallest face.
     pub strips: StripSets,
     /// One net per strip.
     pub nets: Nets,
@@ -91,9 +92,11 @@ pub struct Unfolded {
 /// Unfolds every strip from its layer's offset mesh and checks each net for self-overlap.
 ///
 /// Strip selection keeps a clearance so that the thickness offset cannot make a strip overlap
-/// itself, but a strongly irregular mesh can beat it; such a strip is cut at the faces where
-/// its net overlaps (the cut connections stay folded by the other layer where it folds them),
-/// so the nets are always valid.
+/// itself, but a strongly irregular mesh can beat it. Such a strip is cut where the other layer
+/// folds, so every connection stays folded in one layer (`split`); layer A is unfolded
+/// first, so layer B's cuts avoid the connections A had to cut. Only where the overlapping
+/// faces are joined by folds of this layer alone is a connection lost: it is reported as
+/// unconnected, with a warning. The nets are always valid.
 pub fn unfold(
     mesh: &Mesh,
     dual: &DualGraph,
@@ -105,6 +108,13 @@ pub fn unfold(
     let mut warnings = Vec::new();
     for layer in Layer::BOTH {
         let points = &offsets.layers[layer.index()];
+        // Layer A is unfolded first, so B's cuts see A's folds as they end up.
+        let mut other_folds = vec![false; dual.connections.len()];
+        for strip in &final_strips[1 - layer.index()] {
+            for &c in &strip.folds {
+                other_folds[c.index()] = true;
+            }
+        }
         let strips = &mut final_strips[layer.index()];
         let mut fold_neighbours: Vec<Vec<ConnectionId>> = vec![Vec::new(); mesh.face_count()];
         for strip in strips.iter() {
@@ -119,14 +129,16 @@ pub fn unfold(
         while k < strips.len() {
             let (net, parents) =
                 unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours, layer);
-            if first_overlap(mesh, &net).is_none() {
+            let pairs = overlaps(mesh, &net);
+            if pairs.is_empty() {
                 debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
                 nets.push(net);
                 k += 1;
                 continue;
             }
-            // Cut the strip where it overlaps and unfold its first part again.
-            let (parts, cut) = split(mesh, &net, &parents);
+            // Cut the strip where the other layer folds, so that no connection is lost, and
+            // unfold its root's part again: every part is checked again like any strip.
+            let Split { parts, cut } = split(&net, &parents, &pairs, &other_folds);
             for c in &cut {
                 let [f, g] = dual.connection(*c).faces;
                 fold_neighbours[f.index()].retain(|x| x != c);
@@ -180,60 +192,134 @@ pub fn unfold(
     Unfolded { strips, nets: Nets { layers }, warnings }
 }
 
-/// Cuts a strip whose net overlaps into parts that do not: faces in unfolding order join their
-/// parent's part unless they overlap a face already in it. Returns the parts (the root's first)
-/// and the connections cut.
+/// A strip whose net overlaps itself, cut.
+struct Split {
+    /// The parts: the one holding the root (the strip's smallest face) first, so it keeps the
+    /// strip's id, then the others by their smallest face.
+    parts: Vec<Strip>,
+    /// The connections cut, sorted.
+    cut: Vec<ConnectionId>,
+}
+
+/// Cuts a strip whose net overlaps itself (`pairs`: the overlapping faces, as net slots) into
+/// parts that do not, losing no connection where the other layer folds one that separates them
+/// (`other_folds`, by connection).
+///
+/// Faces are taken in unfolding order (parents first), each joining its parent's part. A net
+/// is fixed by its tree, so a face `s` that overlaps faces `o` already in that part is
+/// separated from each only by a cut on the tree path between them. Of the connections on
+/// those paths that the other layer folds, the one on the most paths is cut, ties going to the
+/// one on the way from `s` back to the root, nearest `s` (cut as late as possible: along a
+/// chain, the greedy rule that stabs intervals with the fewest cuts), then to the one nearest
+/// `o`; again until `s` overlaps nothing in its part. A cut moves the faces placed so far below
+/// it into a new part, so every part is a piece of a part that did not overlap, less the faces
+/// `s` overlaps: none overlaps. Only where no connection on the path to an overlapping face is
+/// folded by the other layer is `s` cut off at its own fold, which loses that connection (the
+/// caller reports it).
 fn split(
-    mesh: &Mesh,
     net: &Net,
     parents: &[Option<(usize, ConnectionId)>],
-) -> (Vec<Strip>, Vec<ConnectionId>) {
-    let boxes: Vec<Bounds> =
-        net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
-    let mut part_of = vec![0usize; net.faces.len()];
-    let mut parts: Vec<Vec<usize>> = vec![vec![0]];
-    let mut cut = Vec::new();
-    for slot in 1..net.faces.len() {
-        let Some((parent, c)) = parents[slot] else { continue };
-        let candidate = part_of[parent];
-        let overlaps = parts[candidate].iter().any(|&other| {
-            boxes_touch(&boxes[slot], &boxes[other])
-                && net_faces_overlap(
-                    &net.faces[slot].points,
-                    &net.faces[other].points,
-                    shares_vertex(mesh, net.faces[slot].face, net.faces[other].face),
-                )
-        });
-        if overlaps {
-            part_of[slot] = parts.len();
-            parts.push(vec![slot]);
-            cut.push(c);
-        } else {
-            part_of[slot] = candidate;
-            parts[candidate].push(slot);
+    pairs: &[(usize, usize)],
+    other_folds: &[bool],
+) -> Split {
+    let n = net.faces.len();
+    // Parents come before their children in unfolding order.
+    let parent = |s: usize| parents[s].map_or(0, |(p, _)| p);
+    let connection = |s: usize| parents[s].map(|(_, c)| c);
+    let mut depth = vec![0usize; n];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for s in 1..n {
+        depth[s] = depth[parent(s)] + 1;
+        children[parent(s)].push(s);
+    }
+    // The faces each face overlaps that come before it.
+    let mut earlier: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for &(a, b) in pairs {
+        earlier[a.max(b)].push(a.min(b));
+    }
+    earlier.iter_mut().for_each(|o| o.sort_unstable());
+
+    // A tree edge is named by its child's slot; `part_of` is set for the faces placed so far.
+    let mut part_of = vec![usize::MAX; n];
+    part_of[0] = 0;
+    let mut parts = 1;
+    let mut cut_at = vec![false; n];
+    for s in 1..n {
+        part_of[s] = part_of[parent(s)];
+        loop {
+            let clashing: Vec<usize> =
+                earlier[s].iter().copied().filter(|&o| part_of[o] == part_of[s]).collect();
+            if clashing.is_empty() {
+                break;
+            }
+            // Each candidate: the paths it lies on and whether it is on `s`'s way to the root;
+            // ranked by those, then by depth (nearest `s`, or `o`), then by slot.
+            let mut candidates: std::collections::BTreeMap<usize, (usize, bool)> =
+                std::collections::BTreeMap::new();
+            for &o in &clashing {
+                let (mut a, mut b) = (s, o);
+                while a != b {
+                    let (edge, from_s) = if depth[a] >= depth[b] {
+                        let edge = a;
+                        a = parent(a);
+                        (edge, true)
+                    } else {
+                        let edge = b;
+                        b = parent(b);
+                        (edge, false)
+                    };
+                    if connection(edge).is_some_and(|c| other_folds[c.index()]) {
+                        candidates.entry(edge).or_insert((0, from_s)).0 += 1;
+                    }
+                }
+            }
+            let best = candidates
+                .iter()
+                .max_by_key(|&(&edge, &(paths, from_s))| (paths, from_s, depth[edge], edge))
+                .map(|(&edge, _)| edge);
+            // No connection the other layer folds separates them: `s` leaves at its own fold.
+            let edge = best.unwrap_or(s);
+            cut_at[edge] = true;
+            // The faces placed so far that hang from `edge` inside the part leave with it.
+            let (old, new) = (part_of[edge], parts);
+            parts += 1;
+            let mut stack = vec![edge];
+            while let Some(x) = stack.pop() {
+                part_of[x] = new;
+                stack.extend(
+                    children[x]
+                        .iter()
+                        .copied()
+                        .filter(|&y| y <= s && !cut_at[y] && part_of[y] == old),
+                );
+            }
         }
     }
-    let strips = parts
+
+    let mut members: Vec<Vec<usize>> = vec![Vec::new(); parts];
+    for s in 0..n {
+        members[part_of[s]].push(s);
+    }
+    let mut strips: Vec<Strip> = members
         .iter()
+        .filter(|slots| !slots.is_empty())
         .map(|slots| {
             let mut faces: Vec<FaceId> = slots.iter().map(|&s| net.faces[s].face).collect();
             faces.sort_unstable();
             let mut folds: Vec<ConnectionId> = slots
                 .iter()
-                .filter_map(|&s| {
-                    parents[s].filter(|(p, _)| part_of[*p] == part_of[s]).map(|(_, c)| c)
-                })
+                .filter(|&&s| s != 0 && !cut_at[s])
+                .filter_map(|&s| connection(s))
                 .collect();
             folds.sort_unstable();
             Strip { faces, folds }
         })
         .collect();
+    // Part 0 holds the root (no cut is above it) and keeps the strip's id; then by smallest face.
+    strips[1..].sort_by_key(|strip| strip.faces[0]);
+    let mut cut: Vec<ConnectionId> = (1..n).filter(|&s| cut_at[s]).filter_map(connection).collect();
     cut.sort_unstable();
-    (strips, cut)
-}
-
-fn boxes_touch(a: &Bounds, b: &Bounds) -> bool {
-    a.min.x <= b.max.x && b.min.x <= a.max.x && a.min.y <= b.max.y && b.min.y <= a.max.y
+    Split { parts: strips, cut }
 }
 
 fn shares_vertex(mesh: &Mesh, f: FaceId, g: FaceId) -> bool {
@@ -356,14 +442,16 @@ fn tag_anchor(faces: &[NetFace]) -> TagAnchor {
     best
 }
 
-/// The first pair of faces of a net whose interiors overlap (exact predicates).
-fn first_overlap(mesh: &Mesh, net: &Net) -> Option<(FaceId, FaceId)> {
+/// Every pair of faces of a net whose interiors overlap (exact predicates), as net slots, each
+/// pair once, in sweep order.
+fn overlaps(mesh: &Mesh, net: &Net) -> Vec<(usize, usize)> {
     let boxes: Vec<Bounds> =
         net.faces.iter().map(|f| Bounds::of(f.points.iter().copied())).collect();
     // Sweep over x: sort by min x, compare with the faces whose x-range is still open.
     let mut order: Vec<usize> = (0..net.faces.len()).collect();
     order.sort_by(|&i, &j| boxes[i].min.x.total_cmp(&boxes[j].min.x).then(i.cmp(&j)));
     let mut open: Vec<usize> = Vec::new();
+    let mut pairs = Vec::new();
     for &i in &order {
         open.retain(|&j| boxes[j].max.x > boxes[i].min.x);
         for &j in &open {
@@ -371,15 +459,12 @@ fn first_overlap(mesh: &Mesh, net: &Net) -> Option<(FaceId, FaceId)> {
             let (fi, fj) = (net.faces[i].face, net.faces[j].face);
             let share = shares_vertex(mesh, fi, fj);
             if overlap_y && net_faces_overlap(&net.faces[i].points, &net.faces[j].points, share) {
-                return Some((
-                    net.faces[i].face.min(net.faces[j].face),
-                    net.faces[i].face.max(net.faces[j].face),
-                ));
+                pairs.push((i, j));
             }
         }
         open.push(i);
     }
-    None
+    pairs
 }
 
 /// The nets' invariants as named predicates.
@@ -402,6 +487,9 @@ pub mod invariants {
 
     /// No two faces of the net overlap.
     pub fn net_has_no_overlap(mesh: &Mesh, net: &Net) -> bool {
-        first_overlap(mesh, net).is_none()
+        overlaps(mesh, net).is_empty()
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -18,6 +18,9 @@
 //!   fills and turnings recomputed from the layout on random meshes and against
 //!   `../shared/tools/sheet_bound.py`; the smallest rectangle against a sweep; centrelines of
 //!   straight and bent bands.
+//! - `coverage`: coverage survives thickness compensation (issue 11): random triangle meshes,
+//!   sheets and cards, strips selected by `auto` and `cover`, unfolded from the offset meshes
+//!   with no connection lost, nets valid, ids kept; the sine wave on A3.
 //! - `strip_ids`: small edits of an example's mesh keep the ids of the strips they do not touch.
 //! - `cli`: the command line: exit codes, messages for broken inputs, untouched outputs, schema,
 //!   reproducible bytes.
@@ -30,6 +33,7 @@
 mod assembly_order;
 mod cli;
 mod common;
+mod coverage;
 mod cutter;
 mod dxf;
 mod examples;
