@@ -18,7 +18,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 
 use twofold::geom::DVec3;
-use twofold::manifest::MeshFormat;
+use twofold::manifest::{MeshFormat, RepairMode, RepairOptions};
 use twofold::mesh::Mesh;
 use twofold::shapes;
 use twofold::stage::dual::{DualGraph, dual_graph};
@@ -127,7 +127,12 @@ impl Generator {
         let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
             Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
         };
-        let options = LoadOptions { format: MeshFormat::Obj, scale: 1.0 };
+        let options = LoadOptions {
+            format: MeshFormat::Obj,
+            scale: 1.0,
+            repair: RepairOptions { mode: RepairMode::Strict, min_part_faces: 1 },
+            compensation: 0.7,
+        };
         load::load(text.as_bytes(), &no_resources, &options)
             .map(|loaded| loaded.mesh)
             .map_err(|d| TestCaseError::fail(format!("the generated mesh does not load: {d}")))
