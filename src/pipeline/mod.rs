@@ -444,6 +444,7 @@ fn strip_options(
         algorithm: choice.algorithm,
         shape: choice.shape,
         direction: choice.direction,
+        economy: choice.economy,
     }
 }
 

@@ -26,11 +26,15 @@
 
 mod canonical;
 mod cover;
+mod cut;
+mod field;
 mod forests;
 mod layer;
+mod matching;
 mod number;
 mod patch;
 mod regular;
+mod straight;
 
 use canonical::Canonical;
 use cover::select_cover;
@@ -71,6 +75,8 @@ pub struct StripOptions {
     pub shape: Shape,
     /// The grid direction layer A follows ([`Algorithm::Regular`]).
     pub direction: Direction,
+    /// What the strips economise on: sheets, strips, or a balance.
+    pub economy: Economy,
 }
 
 impl StripOptions {
@@ -84,6 +90,46 @@ impl StripOptions {
             algorithm,
             shape: Shape::Chain,
             direction: Direction::U,
+            economy: Economy::Balanced,
+        }
+    }
+
+    /// The piece costs chains are cut with, mm² of sheet area per piece (`None`: as few pieces
+    /// as fit); each layer keeps the one whose pieces are predicted to take the fewest sheets,
+    /// then the fewest pieces (`cut.rs`).
+    pub fn piece_costs(&self) -> Vec<Option<f64>> {
+        let area = self.printable_width * self.printable_height;
+        match self.economy {
+            Economy::Sheets => vec![Some(0.002 * area)],
+            Economy::Balanced => vec![None, Some(0.08 * area), Some(0.03 * area)],
+            Economy::Strips => vec![None],
+        }
+    }
+}
+
+/// What strip selection economises on (`[strips] economy`): card and cutting time (sheets),
+/// assembly time (strips), or a balance of both.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Economy {
+    /// Fewest sheets: strips are cut wherever that saves sheet area.
+    Sheets,
+    /// Strips are cut where that saves sheets (as predicted from the pieces' rectangles), no
+    /// more.
+    Balanced,
+    /// Fewest strips: cut only to fit the sheet.
+    Strips,
+}
+
+impl Economy {
+    /// Every setting, in the order the manifest documents them.
+    pub const ALL: [Economy; 3] = [Economy::Sheets, Economy::Balanced, Economy::Strips];
+
+    /// The manifest's name for it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Economy::Sheets => "sheets",
+            Economy::Balanced => "balanced",
+            Economy::Strips => "strips",
         }
     }
 }
@@ -102,15 +148,24 @@ pub enum Algorithm {
     Regular,
     /// Two layers of chains covering every connection where possible (`cover.rs`).
     Cover,
+    /// Two layers of chains along a smooth direction field, cut for the sheet
+    /// (`straight.rs`).
+    Straight,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order the manifest documents them.
-    pub const ALL: [Algorithm; 4] =
-        [Algorithm::Auto, Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+    pub const ALL: [Algorithm; 5] = [
+        Algorithm::Auto,
+        Algorithm::Paper,
+        Algorithm::Regular,
+        Algorithm::Cover,
+        Algorithm::Straight,
+    ];
 
     /// The algorithms that select strips themselves (all but `auto`).
-    pub const CONCRETE: [Algorithm; 3] = [Algorithm::Paper, Algorithm::Regular, Algorithm::Cover];
+    pub const CONCRETE: [Algorithm; 4] =
+        [Algorithm::Paper, Algorithm::Regular, Algorithm::Cover, Algorithm::Straight];
 
     /// The manifest's name for it.
     pub fn name(self) -> &'static str {
@@ -119,6 +174,7 @@ impl Algorithm {
             Algorithm::Paper => "paper",
             Algorithm::Regular => "regular",
             Algorithm::Cover => "cover",
+            Algorithm::Straight => "straight",
         }
     }
 }
@@ -191,6 +247,11 @@ pub struct StripSets {
     /// Every algorithm tried for this selection and its figures, the chosen one included, in
     /// the order tried (one entry unless `auto` chose).
     pub trials: Vec<Trial>,
+    /// What each layer's strips take on the sheets: the sum over its strips of the smallest
+    /// bounding rectangle that fits the sheet, its length along the sheet's long side counting
+    /// part of the row it leaves unfilled (`cut.rs`), mm².
+    #[serde(default)]
+    pub footprint: [f64; 2],
 }
 
 /// One algorithm tried by a selection.
@@ -226,10 +287,11 @@ pub fn select(
 ) -> Result<StripSets, Diagnostic> {
     let copy = Canonical::new(mesh);
     let candidates: &[Algorithm] = match options.algorithm {
-        Algorithm::Auto => &[Algorithm::Regular, Algorithm::Cover],
+        Algorithm::Auto => &[Algorithm::Regular, Algorithm::Cover, Algorithm::Straight],
         Algorithm::Paper => &[Algorithm::Paper],
         Algorithm::Regular => &[Algorithm::Regular],
         Algorithm::Cover => &[Algorithm::Cover],
+        Algorithm::Straight => &[Algorithm::Straight],
     };
     // One candidate: its strip sets, or `None` where `regular` finds no grid under `auto`;
     // with a note when `regular` was asked for by name and had to fall back.
@@ -261,8 +323,7 @@ pub fn select(
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         kept.push(sets);
     }
-    let mut best =
-        first_best(dual, options.shape, kept).expect("cover always runs or is the fallback");
+    let mut best = first_best(dual, options, kept).expect("cover always runs or is the fallback");
     best.warnings.extend(notes);
     best.trials = trials;
     number::number(mesh, &mut best.layers);
@@ -289,27 +350,58 @@ fn attempt(
     let results = match algorithm {
         Algorithm::Paper => vec![select_paper(mesh, copy_dual, &inner).map_err(too_large)?],
         Algorithm::Cover => select_cover(mesh, copy_dual, &inner).map_err(too_large)?,
+        Algorithm::Straight => {
+            straight::select_straight(mesh, copy_dual, &inner).map_err(too_large)?
+        }
         _ => match regular::select_regular(mesh, copy_dual, &inner).map_err(too_large)? {
             Ok(sets) => vec![sets],
             Err(why) => return Ok(Err(why.describe(|f| copy.original(f)))),
         },
     };
+    let rules = patch_rules(mesh, options);
+    let for_sheet =
+        |sets, costs: &[Option<f64>]| cut::for_sheet(mesh, copy_dual, sets, rules, costs);
+    // Trees grow from the chains as they would be cut for the sheet, so they never do worse
+    // than those chains; asked for to have fewer strips, they are then only measured.
     let results: Vec<StripSets> = match options.shape {
         Shape::Tree if algorithm != Algorithm::Paper => results
             .into_par_iter()
-            .map(|sets| grow_trees(mesh, copy_dual, &inner, sets))
+            .map(|sets| {
+                grow_trees(mesh, copy_dual, &inner, for_sheet(sets, &options.piece_costs())?)
+            })
             .collect::<Result<_, _>>()
             .map_err(too_large)?,
         _ => results,
     };
-    let best = first_best(copy_dual, options.shape, results).expect("a result");
+    // Cover's peelings differ in where their rings run, not in how they cut: the one with
+    // the fewest strips is the one worth cutting for the sheet.
+    let results = match algorithm {
+        Algorithm::Cover => vec![fewest_strips(copy_dual, options.shape, results)],
+        _ => results,
+    };
+    // Chains cut for the sheet, every result measured.
+    let results: Vec<StripSets> = results
+        .into_par_iter()
+        .map(|sets| for_sheet(sets, &economy_costs(options)))
+        .collect::<Result<_, _>>()
+        .map_err(too_large)?;
+    let best = first_best(copy_dual, options, results).expect("a result");
     Ok(Ok(copy.restore(dual, best)))
 }
 
-/// The first best of several selections (on the mesh of `dual`): fewer unconnected
-/// connections, then fewer strips that branch when chains were asked for, then fewer strips.
-fn first_best(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Option<StripSets> {
-    let score = |s: &StripSets| {
+/// The piece costs selection cuts chains with: the economy's, but only to fit for trees
+/// (asked for to have fewer strips).
+fn economy_costs(options: &StripOptions) -> Vec<Option<f64>> {
+    match options.shape {
+        Shape::Chain => options.piece_costs(),
+        Shape::Tree => vec![None],
+    }
+}
+
+/// The result with the fewest unconnected connections, then strips that branch (when chains
+/// were asked for), then strips; ties to the first.
+fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> StripSets {
+    let key = |s: &StripSets| {
         let branching = match shape {
             Shape::Chain => {
                 s.layers.iter().flatten().filter(|t| !invariants::is_chain(dual, t)).count()
@@ -318,8 +410,48 @@ fn first_best(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Option
         };
         (s.unconnected.len(), branching, s.layers[0].len() + s.layers[1].len())
     };
+    let mut best: Option<StripSets> = None;
+    for sets in results {
+        if best.as_ref().is_none_or(|b| key(&sets) < key(b)) {
+            best = Some(sets);
+        }
+    }
+    best.expect("an algorithm gives at least one result")
+}
+
+/// The first best of several selections (on the mesh of `dual`): fewer unconnected
+/// connections, then fewer strips that branch when chains were asked for, then what the
+/// economy asks for: the fewest sheets their pieces are predicted to take and then the fewest
+/// strips (`balanced`), the fewest sheets (`sheets`), or the fewest strips (`strips`, and
+/// trees); last, the least footprint.
+fn first_best(
+    dual: &DualGraph,
+    options: &StripOptions,
+    results: Vec<StripSets>,
+) -> Option<StripSets> {
+    let (width, height) = fit_size(options);
+    let sheet = width * height;
+    let score = |s: &StripSets| {
+        let branching = match options.shape {
+            Shape::Chain => {
+                s.layers.iter().flatten().filter(|t| !invariants::is_chain(dual, t)).count()
+            }
+            Shape::Tree => 0,
+        };
+        let strips = s.layers[0].len() + s.layers[1].len();
+        let sheets: usize = s.footprint.iter().map(|&a| cut::predicted_sheets(a, sheet)).sum();
+        let (first, second) = match (options.shape, options.economy) {
+            (Shape::Tree, _) | (_, Economy::Strips) => (strips, 0),
+            (_, Economy::Balanced) => (sheets, strips),
+            (_, Economy::Sheets) => (sheets, 0),
+        };
+        let footprint = s.footprint[0] + s.footprint[1];
+        (s.unconnected.len(), branching, first, second, footprint)
+    };
     results.into_iter().fold(None, |best, sets| match best {
-        Some(b) if score(&b) <= score(&sets) => Some(b),
+        Some(b) if score(&b).partial_cmp(&score(&sets)) != Some(std::cmp::Ordering::Greater) => {
+            Some(b)
+        }
         _ => Some(sets),
     })
 }
@@ -506,14 +638,20 @@ fn outward(dual: &DualGraph, strip: &Strip) -> Vec<ConnectionId> {
 
 /// The patch rules for a mesh and sheet: the printable area less the fit slack.
 fn patch_rules(mesh: &Mesh, options: &StripOptions) -> PatchRules {
-    let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
+    let (width, height) = fit_size(options);
     PatchRules {
-        width: shrink(options.printable_width),
-        height: shrink(options.printable_height),
+        width,
+        height,
         // Tiny meshes (wrong units, say) keep a clearance in proportion to their faces.
         clearance: CLEARANCE_MM.min(0.05 * mesh.average_edge_length()),
         cell: collision_cell(mesh),
     }
+}
+
+/// What a strip must fit: the printable area less the fit slack, mm.
+fn fit_size(options: &StripOptions) -> (f64, f64) {
+    let shrink = |d: f64| d * (1.0 - FIT_SLACK) - FIT_SLACK_MM;
+    (shrink(options.printable_width), shrink(options.printable_height))
 }
 
 /// A face too large for the sheet on its own: the one way selection fails.
@@ -638,7 +776,14 @@ fn assemble(
             .with_help("the assembly sheet marks them; a larger sheet can help"),
         );
     }
-    let sets = StripSets { layers, unconnected, warnings, algorithm, trials: Vec::new() };
+    let sets = StripSets {
+        layers,
+        unconnected,
+        warnings,
+        algorithm,
+        trials: Vec::new(),
+        footprint: [0.0; 2],
+    };
     debug_assert!(invariants::hold(mesh, dual, &sets), "strip set invariants");
     sets
 }
@@ -675,6 +820,34 @@ fn strips_of(patches: &Patches<'_>, dual: &DualGraph, folded: &[bool]) -> Vec<St
     for (id, connection) in dual.connections.iter().enumerate() {
         if folded[id] {
             let k = index_of_owner[&patches.owner(connection.faces[0])];
+            strips[k].folds.push(ConnectionId(id as u32));
+        }
+    }
+    strips
+}
+
+/// The strips a set of folds makes: its connected components, ordered by their smallest face.
+fn strips_of_folds(mesh: &Mesh, dual: &DualGraph, folded: &[bool]) -> Vec<Strip> {
+    let faces = mesh.face_count();
+    let mut dsu = Dsu::new(faces);
+    for (id, c) in dual.connections.iter().enumerate() {
+        if folded[id] {
+            dsu.union(c.faces[0].index(), c.faces[1].index());
+        }
+    }
+    let mut index_of_root = vec![usize::MAX; faces];
+    let mut strips: Vec<Strip> = Vec::new();
+    for f in 0..faces {
+        let root = dsu.find(f);
+        if index_of_root[root] == usize::MAX {
+            index_of_root[root] = strips.len();
+            strips.push(Strip { faces: Vec::new(), folds: Vec::new() });
+        }
+        strips[index_of_root[root]].faces.push(FaceId(f as u32));
+    }
+    for (id, c) in dual.connections.iter().enumerate() {
+        if folded[id] {
+            let k = index_of_root[dsu.find(c.faces[0].index())];
             strips[k].folds.push(ConnectionId(id as u32));
         }
     }
@@ -808,6 +981,9 @@ pub struct Figures {
     pub chains: f64,
     /// Faces in the longest strip per layer.
     pub longest: [usize; 2],
+    /// What each layer's strips take on the sheets ([`StripSets::footprint`]), mm².
+    #[serde(default)]
+    pub footprint: [f64; 2],
 }
 
 impl StripSets {
@@ -827,6 +1003,7 @@ impl StripSets {
             strips: [self.layers[0].len(), self.layers[1].len()],
             chains: if all.is_empty() { 1.0 } else { chains as f64 / all.len() as f64 },
             longest: [longest(0), longest(1)],
+            footprint: self.footprint,
         }
     }
 }
@@ -910,10 +1087,20 @@ mod tests {
     use crate::stage::dual::dual_graph;
 
     fn run(shape: &shapes::Shape, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
+        run_for(shape, algorithm, shape_of_strips, Economy::Balanced)
+    }
+
+    fn run_for(
+        shape: &shapes::Shape,
+        algorithm: Algorithm,
+        shape_of_strips: Shape,
+        economy: Economy,
+    ) -> StripSets {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
         let mut options = StripOptions::new(410.0, 287.0, algorithm);
         options.shape = shape_of_strips;
+        options.economy = economy;
         let sets = select(&mesh, &dual, &options).expect("selects");
         assert!(invariants::hold(&mesh, &dual, &sets));
         sets
@@ -932,7 +1119,8 @@ mod tests {
         ] {
             let paper = run(&shape, Algorithm::Paper, Shape::Chain);
             let trees = run(&shape, Algorithm::Auto, Shape::Tree);
-            let chains = run(&shape, Algorithm::Auto, Shape::Chain);
+            // Chains cut only to fit the sheet, as the trees are grown from.
+            let chains = run_for(&shape, Algorithm::Auto, Shape::Chain, Economy::Strips);
             assert!(trees.unconnected.is_empty(), "{name}");
             assert!(
                 total(&trees) < total(&paper),
@@ -976,16 +1164,23 @@ mod tests {
     fn auto_reports_every_candidate_and_keeps_the_best() {
         let sets = run(&shapes::hypar_triangular(10), Algorithm::Auto, Shape::Chain);
         let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
-        assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover]);
+        assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover, Algorithm::Straight]);
         let chosen = sets.trials.iter().find(|t| t.algorithm == sets.algorithm).expect("chosen");
+        let options = StripOptions::new(410.0, 287.0, Algorithm::Auto);
+        let (width, height) = fit_size(&options);
+        let sheet = width * height;
         for t in &sets.trials {
-            let key = |f: &Figures| (f.unconnected, f.strips[0] + f.strips[1]);
+            let key = |f: &Figures| {
+                let sheets: usize =
+                    f.footprint.iter().map(|&a| cut::predicted_sheets(a, sheet)).sum();
+                (f.unconnected, sheets, f.strips[0] + f.strips[1])
+            };
             assert!(key(&chosen.figures) <= key(&t.figures), "{:?}", sets.trials);
         }
-        // Not a grid: only cover is tried.
+        // Not a grid: regular is not among them.
         let sets = run(&shapes::icosphere(2, 60.0), Algorithm::Auto, Shape::Chain);
-        assert_eq!(sets.trials.len(), 1);
-        assert_eq!(sets.algorithm, Algorithm::Cover);
+        let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
+        assert_eq!(tried, [Algorithm::Cover, Algorithm::Straight]);
     }
 
     #[test]
