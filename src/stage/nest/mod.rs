@@ -7,6 +7,7 @@
 //! it uses no more sheets than the shelves.
 
 mod outline;
+mod raster;
 mod shelf;
 mod true_shape;
 
@@ -102,7 +103,7 @@ pub struct Nesting {
 }
 
 /// Bump when placements change for the same inputs.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// Which packer lays the strips out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

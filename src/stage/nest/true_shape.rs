@@ -21,7 +21,7 @@
 //!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
 //!   their results picked by index, so the outcome is the same on every machine and thread count.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use jagua_rs::collision_detection::hazards::filter::NoFilter;
 use jagua_rs::collision_detection::hazards::{Hazard, HazardEntity};
@@ -34,6 +34,7 @@ use jagua_rs::geometry::primitives::{Point, Rect, SPolygon};
 use rayon::prelude::*;
 
 use super::invariants::{PlacedFace, faces_apart, inside};
+use super::raster::{Cells, FreeSpace, Grid};
 use super::{NestItem, NestOptions, Placement, SheetPlan, outline, shelf};
 use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area};
 
@@ -44,19 +45,28 @@ const CLEARANCE: f64 = 0.05;
 /// Directions scanned for a net that fits the sheet in none of its regular orientations.
 const SCAN_STEPS: u32 = 720;
 
-/// Random candidate positions per part, orientation and sheet.
-const SAMPLES: usize = 24;
+/// Side of the raster's cells, mm: fine enough to find the gaps a spacing leaves between
+/// grown outlines.
+const CELL: f64 = 0.5;
 
 /// A slide stops when it knows the free distance to this, mm.
 const SLIDE_PRECISION: f32 = 0.02;
 
+/// Furthest one slide of a compaction goes, mm: the raster's position is already close to the
+/// pieces below and left of it.
+const SLIDE_REACH: f32 = 4.0;
+
 /// Most down-and-left rounds of one candidate's compaction.
 const COMPACTION_ROUNDS: usize = 8;
+
+/// Searches the emptying of sheets may spend per part, in each attempt.
+const RELOCATIONS: usize = 2;
 
 /// Parts the look-ahead fill of a new sheet tries, after the part that opens it.
 const LOOKAHEAD: usize = 8;
 
-/// What a hazard on a sheet is: the outside of the container, or a piece placed on it.
+/// What a hazard on a sheet is: the outside of the container, or a piece placed on it (by a
+/// number unique on its sheet).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 enum SheetHazard {
     Outside,
@@ -72,15 +82,42 @@ impl HazardEntity for SheetHazard {
     }
 }
 
-/// A net in one orientation, as a jagua shape.
+/// A net in one orientation.
 struct Orientation {
     /// Net coordinates to the turned frame.
     rotation: Rotation,
     /// The grown outline in the turned frame, moved by `shift` to be centred on the origin
     /// (where f32 is finest).
-    shape: Arc<SPolygon>,
-    /// Turned frame to the shape's: a point q of the turned net is at q + shift.
+    outline: Vec<Point>,
+    /// Its bounds.
+    bounds: Rect,
+    /// Turned frame to the outline's: a point q of the turned net is at q + shift.
     shift: DVec2,
+    /// The cells the outline touches on a grid whose origin is its bottom-left corner.
+    cells: Cells,
+    /// The outline as a jagua shape (or its hull, if jagua rejects it), made when first asked
+    /// for: most orientations are only ever tried on the raster.
+    shape: OnceLock<Option<Arc<SPolygon>>>,
+}
+
+impl Orientation {
+    fn shape(&self) -> Option<&Arc<SPolygon>> {
+        self.shape
+            .get_or_init(|| {
+                let hull = || {
+                    let points: Vec<DVec2> = self.outline.iter().map(|p| point(*p)).collect();
+                    let hull = convex_hull(&points);
+                    SPolygon::new(hull.iter().map(|p| Point(p.x as f32, p.y as f32)).collect())
+                };
+                SPolygon::new(self.outline.clone()).or_else(|_| hull()).ok().map(Arc::new)
+            })
+            .as_ref()
+    }
+}
+
+/// A jagua point in f64 (exactly).
+fn point(p: Point) -> DVec2 {
+    DVec2::new(p.0.into(), p.1.into())
 }
 
 /// A net ready to nest.
@@ -91,17 +128,49 @@ struct Part {
     orientations: Vec<Orientation>,
 }
 
+/// What a placed piece occupies, shared between copies of its sheet.
+struct Footprint {
+    /// Its faces in sheet coordinates, for the exact check.
+    faces: Vec<PlacedFace>,
+    /// Their bounds.
+    bounds: Bounds,
+    /// Its shape where jagua sees it.
+    shape: Arc<SPolygon>,
+    /// The cells the shape touches on the sheet's grid.
+    cells: Cells,
+}
+
+/// A piece on a sheet being filled.
+#[derive(Clone)]
+struct Placed {
+    part: usize,
+    placement: Placement,
+    /// Its hazard's number.
+    hazard: usize,
+    footprint: Arc<Footprint>,
+}
+
 /// One sheet being filled.
 #[derive(Clone)]
 struct SheetState {
     engine: CDEngine<SheetHazard>,
-    plan: SheetPlan,
-    /// Faces of every piece placed, in sheet coordinates, for the exact check.
-    faces: Vec<PlacedFace>,
-    /// Bounds of the shapes placed, for candidate positions.
-    boxes: Vec<Rect>,
+    pieces: Vec<Placed>,
     /// Face area placed, mm².
     area: f64,
+    /// The cells left free.
+    free: FreeSpace,
+    /// The next hazard's number.
+    hazards: usize,
+}
+
+impl SheetState {
+    fn plan(&self) -> SheetPlan {
+        self.pieces.iter().map(|p| (p.part, p.placement)).collect()
+    }
+
+    fn holds(&self, part: usize) -> bool {
+        self.pieces.iter().any(|p| p.part == part)
+    }
 }
 
 /// A position found for a part.
@@ -109,7 +178,6 @@ struct SheetState {
 struct Candidate {
     orientation: usize,
     translation: (f32, f32),
-    score: f32,
 }
 
 /// One whole nest's choices.
@@ -140,6 +208,10 @@ struct Nester<'a> {
     /// The container: the printable area grown by half the spacing, origin at its bottom-left
     /// corner's inner side (printable coordinates, y up).
     room: Rect,
+    /// The raster over the container that proposes positions.
+    grid: Grid,
+    /// The area bound: no nest of these parts takes fewer sheets.
+    bound: usize,
     options: &'a NestOptions,
 }
 
@@ -166,9 +238,14 @@ pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec
         vec![Hazard::new(SheetHazard::Outside, container)],
         config,
     );
+    let corner = |x: f32, y: f32| DVec2::new(x.into(), y.into());
+    let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), CELL);
     let parts: Option<Vec<Part>> =
         items.par_iter().map(|item| prepare(item, options, room)).collect();
-    let nester = Nester { items, parts: parts?, empty, room, options };
+    let parts = parts?;
+    let area: f64 = parts.iter().map(|p| p.area).sum();
+    let bound = (area / (printable.x * printable.y)).ceil() as usize;
+    let nester = Nester { items, parts, empty, room, grid, bound, options };
 
     let effort = options.strategy.effort.max(1);
     let nests: Vec<Option<Vec<SheetState>>> =
@@ -180,7 +257,7 @@ pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec
         .flatten()
         .map(|sheets| (sheets.len(), used_area(&sheets), sheets))
         .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))?;
-    Some(best.2.into_iter().map(|s| s.plan).collect())
+    Some(best.2.iter().map(SheetState::plan).collect())
 }
 
 /// Sum over sheets of the area of the bounding box of the shapes on it.
@@ -188,7 +265,8 @@ fn used_area(sheets: &[SheetState]) -> f64 {
     sheets
         .iter()
         .map(|s| {
-            let b = Bounds::of(s.boxes.iter().flat_map(|r| {
+            let b = Bounds::of(s.pieces.iter().flat_map(|p| {
+                let r = p.footprint.shape.bbox();
                 [
                     DVec2::new(r.x_min.into(), r.y_min.into()),
                     DVec2::new(r.x_max.into(), r.y_max.into()),
@@ -200,35 +278,42 @@ fn used_area(sheets: &[SheetState]) -> f64 {
 }
 
 /// A net's orientations as jagua shapes, those whose grown outline fits the container; `None`
-/// when none does.
+/// when none does. The outline is grown once, in the net's frame, and turned: the octagon it
+/// is grown by contains the disk of the clearance in every orientation.
 fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect) -> Option<Part> {
-    let faces: Vec<&[DVec2]> = item.net.faces.iter().map(|f| f.points.as_slice()).collect();
+    let faces: Vec<Vec<DVec2>> = item.net.faces.iter().map(|f| f.points.clone()).collect();
     let area = faces.iter().map(|f| signed_area(f).abs()).sum();
-    let grow = options.spacing / 2.0 + CLEARANCE;
+    let outline = outline::grown_outline(&faces, options.spacing / 2.0 + CLEARANCE);
     let mut result = Vec::new();
     for rotation in orientations(item, options)? {
-        let turned: Vec<Vec<DVec2>> =
-            faces.iter().map(|f| f.iter().map(|&p| rotation.apply(p)).collect()).collect();
-        let outline = outline::grown_outline(&turned, grow);
-        let bounds = Bounds::of(outline.iter().copied());
+        let turned: Vec<DVec2> = outline.iter().map(|&p| rotation.apply(p)).collect();
+        let bounds = Bounds::of(turned.iter().copied());
         let shift = -(bounds.min + bounds.max) / 2.0;
-        let polygon = |points: &[DVec2]| {
-            let points = points.iter().map(|&p| p + shift).map(|p| Point(p.x as f32, p.y as f32));
-            SPolygon::new(points.collect())
-        };
-        // An outline jagua rejects (it checks simplicity in f32) is replaced by its hull.
-        let Ok(shape) = polygon(&outline).or_else(|_| polygon(&convex_hull(&outline))) else {
-            continue;
-        };
-        let b = shape.bbox();
-        if b.x_max - b.x_min > room.x_max - room.x_min
-            || b.y_max - b.y_min > room.y_max - room.y_min
+        let points: Vec<Point> =
+            turned.iter().map(|&p| p + shift).map(|p| Point(p.x as f32, p.y as f32)).collect();
+        let bounds = SPolygon::generate_bounding_box(&points);
+        if bounds.x_max - bounds.x_min > room.x_max - room.x_min
+            || bounds.y_max - bounds.y_min > room.y_max - room.y_min
         {
             continue;
         }
-        result.push(Orientation { rotation, shape: Arc::new(shape), shift });
+        let local = Grid::at(point(Point(bounds.x_min, bounds.y_min)), CELL);
+        let cells = local.cells(&points.iter().map(|&p| point(p)).collect::<Vec<_>>());
+        result.push(Orientation {
+            rotation,
+            outline: points,
+            bounds,
+            shift,
+            cells,
+            shape: OnceLock::new(),
+        });
     }
     (!result.is_empty()).then_some(Part { area, orientations: result })
+}
+
+/// A jagua shape's vertices in f64 (exactly).
+fn vertices(shape: &SPolygon) -> Vec<DVec2> {
+    shape.vertices().iter().map(|&p| point(p)).collect()
 }
 
 /// The rotations a net is tried in: k × 360° / `rotations` from its smallest bounding rectangle
@@ -332,7 +417,7 @@ impl Random {
 
 impl Nester<'_> {
     /// The order parts are placed in: by decreasing area, perturbed by the seed after the
-    /// first attempt.
+    /// first attempts.
     fn order(&self, attempt: &Attempt) -> Vec<usize> {
         let mut random = Random::new(&[self.options.strategy.seed, u64::from(attempt.number)]);
         let mut keys: Vec<(f64, usize)> = self
@@ -349,30 +434,29 @@ impl Nester<'_> {
         keys.into_iter().map(|(_, k)| k).collect()
     }
 
-    /// A whole nest in this order, or `None` when a part fits no empty sheet.
     /// A whole nest in this attempt's order, or `None` when a part fits no empty sheet.
     fn nest(&self, attempt: &Attempt) -> Option<Vec<SheetState>> {
         let mut left = self.order(attempt);
         let mut sheets = Vec::new();
         while !left.is_empty() {
-            let salt = [u64::from(attempt.number), sheets.len() as u64];
-            let sheet = self.open(&left, attempt, salt)?;
-            left.retain(|k| !sheet.plan.iter().any(|(placed, _)| placed == k));
+            let sheet = self.open(&left, attempt)?;
+            left.retain(|&k| !sheet.holds(k));
             sheets.push(sheet);
         }
-        self.tighten(&mut sheets, attempt);
+        let mut budget = RELOCATIONS * self.parts.len();
+        self.tighten(&mut sheets, attempt, &mut budget);
         Some(sheets)
     }
 
     /// A new sheet filled from `queue` (in order): its first part opens it in the orientation
     /// that lets a short look-ahead fill most, then every part that fits goes on. `None` when
     /// the first part fits no empty sheet.
-    fn open(&self, queue: &[usize], attempt: &Attempt, salt: [u64; 2]) -> Option<SheetState> {
+    fn open(&self, queue: &[usize], attempt: &Attempt) -> Option<SheetState> {
         let (&opener, rest) = queue.split_first()?;
         let empty = self.empty_sheet();
         let mut openings: Vec<SheetState> = (0..self.parts[opener].orientations.len())
             .filter_map(|o| {
-                let candidate = self.search(&empty, opener, o, attempt, salt)?;
+                let candidate = self.search(&empty, opener, o, attempt)?;
                 let mut sheet = empty.clone();
                 self.commit(&mut sheet, opener, candidate).then_some(sheet)
             })
@@ -383,7 +467,7 @@ impl Nester<'_> {
                 .par_iter()
                 .map(|sheet| {
                     let mut trial = sheet.clone();
-                    self.fill(&mut trial, &ahead, attempt, salt);
+                    self.fill(&mut trial, &ahead, attempt);
                     trial.area
                 })
                 .collect();
@@ -396,47 +480,105 @@ impl Nester<'_> {
             return None;
         }
         let mut sheet = openings.swap_remove(best);
-        self.fill(&mut sheet, rest, attempt, salt);
+        self.fill(&mut sheet, rest, attempt);
         Some(sheet)
     }
 
     /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto
-    /// the other sheets, then by nesting them afresh together with another sheet's on one.
-    fn tighten(&self, sheets: &mut Vec<SheetState>, attempt: &Attempt) {
-        for round in 0.. {
-            if sheets.len() < 2 {
+    /// the other sheets, each directly or into the room a smaller piece leaves when it moves on
+    /// (see [`Nester::relocate`]), then by nesting what is left of it afresh together with
+    /// another sheet's pieces on one. Stops at the area bound, or when `budget` searches are
+    /// spent.
+    fn tighten(&self, sheets: &mut Vec<SheetState>, attempt: &Attempt, budget: &mut usize) {
+        loop {
+            if sheets.len() <= self.bound {
                 return;
             }
-            let salt = |j: usize| [u64::from(attempt.number), (1 + round) << 32 | j as u64];
             // The least filled sheet; ties to the later one.
             let emptiest = (0..sheets.len())
                 .fold(0, |e, k| if sheets[k].area <= sheets[e].area { k } else { e });
-            let pieces = self.by_area(sheets[emptiest].plan.iter().map(|(k, _)| *k));
-            let mut others: Vec<SheetState> = sheets.clone();
-            others.remove(emptiest);
-            let moved = pieces.iter().all(|&part| {
-                others.iter_mut().enumerate().any(|(j, sheet)| {
-                    let before = sheet.plan.len();
-                    self.fill(sheet, &[part], attempt, salt(j));
-                    sheet.plan.len() > before
-                })
-            });
-            if moved {
-                *sheets = others;
+            for part in self.by_area(sheets[emptiest].pieces.iter().map(|p| p.part)) {
+                self.relocate(sheets, emptiest, part, attempt, budget);
+            }
+            if sheets[emptiest].pieces.is_empty() {
+                sheets.remove(emptiest);
                 continue;
             }
+            let pieces = self.by_area(sheets[emptiest].pieces.iter().map(|p| p.part));
             let mut partners: Vec<usize> = (0..sheets.len()).filter(|&j| j != emptiest).collect();
             partners.sort_by(|&a, &b| sheets[a].area.total_cmp(&sheets[b].area).then(a.cmp(&b)));
             let merged = partners.into_iter().find_map(|j| {
                 let queue = self
-                    .by_area(pieces.iter().copied().chain(sheets[j].plan.iter().map(|(k, _)| *k)));
-                let sheet = self.open(&queue, attempt, salt(sheets.len() + j))?;
-                (sheet.plan.len() == queue.len()).then_some((j, sheet))
+                    .by_area(pieces.iter().copied().chain(sheets[j].pieces.iter().map(|p| p.part)));
+                let sheet = self.open(&queue, attempt)?;
+                (sheet.pieces.len() == queue.len()).then_some((j, sheet))
             });
             let Some((j, sheet)) = merged else { return };
             sheets[j] = sheet;
             sheets.remove(emptiest);
         }
+    }
+
+    /// Moves `part` off sheet `from` onto another sheet: where it fits as the sheets are, or
+    /// where one smaller piece of that sheet leaves room when it moves on, to any sheet but
+    /// `from` or, failing that, onto `from` itself. Either way `from` loses face area. Each
+    /// search costs a unit of `budget`; says whether the part moved.
+    fn relocate(
+        &self,
+        sheets: &mut [SheetState],
+        from: usize,
+        part: usize,
+        attempt: &Attempt,
+        budget: &mut usize,
+    ) -> bool {
+        let others: Vec<usize> = (0..sheets.len()).filter(|&j| j != from).collect();
+        for &j in &others {
+            if *budget == 0 {
+                return false;
+            }
+            *budget -= 1;
+            if self.place(&mut sheets[j], part, attempt) {
+                self.take(&mut sheets[from], part);
+                return true;
+            }
+        }
+        let area = self.parts[part].area;
+        for &j in &others {
+            let smaller = self.by_area(
+                sheets[j].pieces.iter().map(|p| p.part).filter(|&q| self.parts[q].area < area),
+            );
+            for q in smaller {
+                if *budget == 0 {
+                    return false;
+                }
+                *budget -= 1;
+                let ejected = self.take(&mut sheets[j], q);
+                if !self.place(&mut sheets[j], part, attempt) {
+                    self.restore(&mut sheets[j], ejected);
+                    continue;
+                }
+                let moved = self.take(&mut sheets[from], part);
+                let homes = others.iter().copied().chain([from]);
+                let mut settled = false;
+                for home in homes {
+                    if *budget == 0 {
+                        break;
+                    }
+                    *budget -= 1;
+                    if self.place(&mut sheets[home], q, attempt) {
+                        settled = true;
+                        break;
+                    }
+                }
+                if settled {
+                    return true;
+                }
+                self.take(&mut sheets[j], part);
+                self.restore(&mut sheets[j], ejected);
+                self.restore(&mut sheets[from], moved);
+            }
+        }
+        false
     }
 
     /// Parts by decreasing area, ties by index.
@@ -449,26 +591,31 @@ impl Nester<'_> {
     fn empty_sheet(&self) -> SheetState {
         SheetState {
             engine: self.empty.clone(),
-            plan: Vec::new(),
-            faces: Vec::new(),
-            boxes: Vec::new(),
+            pieces: Vec::new(),
             area: 0.0,
+            free: FreeSpace::new(&self.grid),
+            hazards: 0,
         }
     }
 
-    /// Places each part of `queue` that fits, in order, at its best position.
-    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, salt: [u64; 2]) {
+    /// Places each part of `queue` that fits, in order, at its best position: the orientations
+    /// ranked by their lowest free positions on the raster, the first that settles and passes
+    /// the exact check kept.
+    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt) {
         for &part in queue {
-            let found: Vec<Candidate> = (0..self.parts[part].orientations.len())
+            let orientations = &self.parts[part].orientations;
+            let mut found: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
                 .into_par_iter()
-                .filter_map(|o| self.search(sheet, part, o, attempt, salt))
+                .filter_map(|o| {
+                    let lean = f64::from(attempt.lean);
+                    let (shift, score) = sheet.free.lowest(&orientations[o].cells, lean)?;
+                    Some((score, o, shift))
+                })
                 .collect();
-            let mut found = found;
-            found.sort_by(|a, b| {
-                a.score.total_cmp(&b.score).then(a.orientation.cmp(&b.orientation))
-            });
-            for candidate in found {
-                if self.commit(sheet, part, candidate) {
+            found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for (_, o, shift) in found {
+                let settled = self.settle(sheet, part, o, shift);
+                if settled.is_some_and(|candidate| self.commit(sheet, part, candidate)) {
                     break;
                 }
             }
@@ -504,36 +651,92 @@ impl Nester<'_> {
         let options = self.options;
         let lo = DVec2::splat(options.margin);
         let hi = DVec2::new(options.width - options.margin, options.height - options.margin);
-        let apart =
-            faces.iter().all(|f| sheet.faces.iter().all(|g| faces_apart(f, g, options.spacing)));
-        if !inside(&faces, lo, hi) || !apart {
+        if !inside(&faces, lo, hi) {
+            return false;
+        }
+        let bounds = Bounds::of(faces.iter().flat_map(|f| [f.bounds.min, f.bounds.max]));
+        let reach = DVec2::splat(options.spacing);
+        let near = |b: &Bounds| {
+            b.min.cmplt(bounds.max + reach).all() && bounds.min.cmplt(b.max + reach).all()
+        };
+        let apart = sheet.pieces.iter().filter(|p| near(&p.footprint.bounds)).all(|p| {
+            faces
+                .iter()
+                .all(|f| p.footprint.faces.iter().all(|g| faces_apart(f, g, options.spacing)))
+        });
+        if !apart {
             return false;
         }
         let orientation = &self.parts[part].orientations[candidate.orientation];
-        let moved = orientation
-            .shape
-            .transform_clone(&Transformation::from_translation(candidate.translation));
-        sheet.boxes.push(moved.bbox());
-        sheet
-            .engine
-            .register_hazard(Hazard::new(SheetHazard::Piece(sheet.plan.len()), Arc::new(moved)));
-        sheet.faces.extend(faces);
-        sheet.plan.push((part, placement));
+        let Some(shape) = orientation.shape() else { return false };
+        let shape = Arc::new(
+            shape.transform_clone(&Transformation::from_translation(candidate.translation)),
+        );
+        let cells = self.grid.cells(&vertices(&shape));
+        sheet.free.occupy(&cells);
+        let hazard = sheet.hazards;
+        sheet.hazards += 1;
+        sheet.engine.register_hazard(Hazard::new(SheetHazard::Piece(hazard), shape.clone()));
+        let footprint = Arc::new(Footprint { faces, bounds, shape, cells });
+        sheet.pieces.push(Placed { part, placement, hazard, footprint });
         sheet.area += self.parts[part].area;
         true
     }
 
-    /// The best position of orientation `o` of a part on a sheet, if it fits anywhere.
+    /// Places `part` on a sheet at its best position, if it fits; says whether it did.
+    fn place(&self, sheet: &mut SheetState, part: usize, attempt: &Attempt) -> bool {
+        let before = sheet.pieces.len();
+        self.fill(sheet, &[part], attempt);
+        sheet.pieces.len() > before
+    }
+
+    /// Takes `part` off a sheet that holds it.
+    fn take(&self, sheet: &mut SheetState, part: usize) -> Placed {
+        let k = sheet.pieces.iter().position(|p| p.part == part).unwrap_or(0);
+        let piece = sheet.pieces.remove(k);
+        sheet.engine.deregister_hazard_by_entity(SheetHazard::Piece(piece.hazard));
+        sheet.area -= self.parts[piece.part].area;
+        let cells = &piece.footprint.cells;
+        let rows = cells.bottom..cells.bottom + cells.rows.len() as i32;
+        sheet.free.rebuild(rows, sheet.pieces.iter().map(|p| &p.footprint.cells));
+        piece
+    }
+
+    /// Puts a piece taken off a sheet back where it was (nothing has moved into its place).
+    fn restore(&self, sheet: &mut SheetState, piece: Placed) {
+        let footprint = &piece.footprint;
+        sheet.free.occupy(&footprint.cells);
+        let hazard = Hazard::new(SheetHazard::Piece(piece.hazard), footprint.shape.clone());
+        sheet.engine.register_hazard(hazard);
+        sheet.area += self.parts[piece.part].area;
+        sheet.pieces.push(piece);
+    }
+
+    /// The best position of orientation `o` of a part on a sheet, if it fits anywhere: the
+    /// raster's lowest free position, settled.
     fn search(
         &self,
         sheet: &SheetState,
         part: usize,
         o: usize,
         attempt: &Attempt,
-        salt: [u64; 2],
+    ) -> Option<Candidate> {
+        let cells = &self.parts[part].orientations[o].cells;
+        let (shift, _) = sheet.free.lowest(cells, f64::from(attempt.lean))?;
+        self.settle(sheet, part, o, shift)
+    }
+
+    /// Orientation `o` of a part at the raster position `shift`, checked by jagua and pushed
+    /// down and left as far as it goes.
+    fn settle(
+        &self,
+        sheet: &SheetState,
+        part: usize,
+        o: usize,
+        (dx, dy): (i32, i32),
     ) -> Option<Candidate> {
         let orientation = &self.parts[part].orientations[o];
-        let b = orientation.shape.bbox();
+        let b = orientation.bounds;
         let room = self.room;
         // Translations that keep the shape's bounds in the container.
         let (x0, x1) = (room.x_min - b.x_min, room.x_max - b.x_max);
@@ -541,36 +744,16 @@ impl Nester<'_> {
         if x0 > x1 || y0 > y1 {
             return None;
         }
-        let clamp = |(x, y): (f32, f32)| (x.clamp(x0, x1), y.clamp(y0, y1));
-        let mut starts = vec![(x0, y0), (x1, y0), (x0, y1), (x1, y1)];
-        for r in &sheet.boxes {
-            starts.push(clamp((r.x_max - b.x_min, r.y_min - b.y_min)));
-            starts.push(clamp((r.x_min - b.x_min, r.y_max - b.y_min)));
+        let grid = &self.grid;
+        let start = grid.origin - point(Point(b.x_min, b.y_min))
+            + DVec2::new(f64::from(dx), f64::from(dy)) * grid.cell;
+        let start = ((start.x as f32).clamp(x0, x1), (start.y as f32).clamp(y0, y1));
+        let mut probe = Probe::new(&sheet.engine, orientation.shape()?);
+        if !probe.free(start) {
+            return None;
         }
-        let mut random = Random::new(&[
-            self.options.strategy.seed,
-            salt[0],
-            salt[1],
-            part as u64,
-            o as u64,
-            sheet.plan.len() as u64,
-        ]);
-        for _ in 0..SAMPLES {
-            starts.push((x0 + (x1 - x0) * random.unit(), y0 + (y1 - y0) * random.unit()));
-        }
-        let mut probe = Probe::new(&sheet.engine, &orientation.shape);
-        let mut best: Option<Candidate> = None;
-        for start in starts {
-            if !probe.free(start) {
-                continue;
-            }
-            let t = probe.compact(start, (x0, y0));
-            let score = (b.y_max + t.1) + attempt.lean * (b.x_max + t.0);
-            if best.is_none_or(|c| score < c.score) {
-                best = Some(Candidate { orientation: o, translation: t, score });
-            }
-        }
-        best
+        let translation = probe.compact(start, (x0, y0));
+        Some(Candidate { orientation: o, translation })
     }
 }
 
@@ -596,8 +779,8 @@ impl<'a> Probe<'a> {
     /// is the lowest translation in x and y that keeps the shape in the container.
     fn compact(&mut self, mut t: (f32, f32), min: (f32, f32)) -> (f32, f32) {
         for _ in 0..COMPACTION_ROUNDS {
-            let down = self.slide(t, (0.0, -1.0), t.1 - min.1);
-            let left = self.slide(down, (-1.0, 0.0), down.0 - min.0);
+            let down = self.slide(t, (0.0, -1.0), (t.1 - min.1).min(SLIDE_REACH));
+            let left = self.slide(down, (-1.0, 0.0), (down.0 - min.0).min(SLIDE_REACH));
             let moved = (t.0 - left.0).abs() + (t.1 - left.1).abs();
             t = left;
             if moved < SLIDE_PRECISION {

@@ -1,0 +1,469 @@
+//! Free space on a sheet as a raster, for the true-shape nester's candidate positions: every
+//! shape is covered by the cells of a square grid it touches (conservatively: a cell any point of
+//! the shape lies in or on), stored per row as runs of columns, and the sheet keeps per row its
+//! runs of free cells. A shape whose cells all lie in free cells overlaps nothing placed, so
+//! [`FreeSpace::lowest`] finds the lowest free position of a shape (then the leftmost) over the
+//! whole sheet, holes between pieces included, in integer arithmetic: its cost grows with the
+//! sheet's rows times the shape's, and with the free runs in them, not with the pieces placed.
+//!
+//! The raster only proposes: positions are checked by the collision engine and the exact
+//! predicates before they are used (see `true_shape.rs`).
+
+use crate::geom::DVec2;
+
+/// Extra reach of every shape's cells, mm: a shape moved in f32 may shift by rounding.
+const SLACK: f64 = 1e-2;
+
+/// A square grid over the container: cell (i, j) is
+/// `[origin.x + i·cell, origin.x + (i+1)·cell] × [origin.y + j·cell, …]`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Grid {
+    pub origin: DVec2,
+    pub cell: f64,
+    /// Whole cells inside the container, in x and y.
+    pub columns: i32,
+    pub rows: i32,
+}
+
+impl Grid {
+    /// The grid of whole cells of side `cell` in the rectangle from `min` to `max`.
+    pub fn new(min: DVec2, max: DVec2, cell: f64) -> Grid {
+        let size = (max - min) / cell;
+        Grid { origin: min, cell, columns: size.x.floor() as i32, rows: size.y.floor() as i32 }
+    }
+
+    /// A grid at `origin` without bounds, for a shape's own cells.
+    pub fn at(origin: DVec2, cell: f64) -> Grid {
+        Grid { origin, cell, columns: 0, rows: 0 }
+    }
+
+    /// The cells `polygon` (simple, either orientation) touches, in this grid.
+    pub fn cells(&self, polygon: &[DVec2]) -> Cells {
+        cells(polygon, self.origin, self.cell)
+    }
+}
+
+/// The cells a shape touches: row `bottom + k` holds the runs `rows[k]`, each `[start, end)`
+/// in columns, sorted and disjoint; `widest[k]` is the longest of them.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Cells {
+    pub bottom: i32,
+    pub rows: Vec<Vec<(i32, i32)>>,
+    widest: Vec<i32>,
+}
+
+impl Cells {
+    fn new(bottom: i32, rows: Vec<Vec<(i32, i32)>>) -> Cells {
+        let widest =
+            rows.iter().map(|r| r.iter().map(|&(a, b)| b - a).max().unwrap_or(0)).collect();
+        Cells { bottom, rows, widest }
+    }
+
+    /// Leftmost covered column.
+    pub fn left(&self) -> i32 {
+        self.rows.iter().filter_map(|r| r.first()).map(|r| r.0).min().unwrap_or(0)
+    }
+
+    /// One past the rightmost covered column.
+    pub fn right(&self) -> i32 {
+        self.rows.iter().filter_map(|r| r.last()).map(|r| r.1).max().unwrap_or(0)
+    }
+
+    fn height(&self) -> i32 {
+        self.rows.len() as i32
+    }
+}
+
+/// The cells of `polygon` on the grid at `origin` with side `cell`.
+///
+/// A point of the polygon in row band j either lies on a vertical segment that reaches the
+/// band's middle line inside the polygon, or that segment leaves the polygon through an edge
+/// within the band at the same x: so the band's covered x are the polygon's spans on the
+/// middle line together with the x ranges of its edges clipped to the band.
+fn cells(polygon: &[DVec2], origin: DVec2, cell: f64) -> Cells {
+    let n = polygon.len();
+    let local: Vec<DVec2> = polygon.iter().map(|&p| (p - origin) / cell).collect();
+    let slack = SLACK / cell;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for p in &local {
+        lo = lo.min(p.y);
+        hi = hi.max(p.y);
+    }
+    if n < 3 || !(lo <= hi) {
+        return Cells::new(0, Vec::new());
+    }
+    let bottom = (lo - slack).floor() as i32;
+    let top = (hi + slack).floor() as i32;
+    let height = (top - bottom + 1) as usize;
+    // Per row: the covered columns of each clipped edge, and the middle line's crossings, in
+    // one buffer each, row after row (counted first).
+    let column = |x: f64| (x - slack).floor() as i32;
+    let past = |x: f64| (x + slack).floor() as i32 + 1;
+    let edges = || {
+        (0..n).map(|i| {
+            let (a, b) = (local[i], local[(i + 1) % n]);
+            let (low, high) = if a.y <= b.y { (a, b) } else { (b, a) };
+            let first = (low.y - slack).floor() as i32;
+            let last = (high.y + slack).floor() as i32;
+            (low, high, first, last)
+        })
+    };
+    let middle_crosses = |low: DVec2, high: DVec2, j: i32| {
+        let middle = f64::from(j) + 0.5;
+        low.y <= middle && middle < high.y
+    };
+    let mut span_start = vec![0usize; height + 1];
+    let mut cross_start = vec![0usize; height + 1];
+    for (low, high, first, last) in edges() {
+        for j in first..=last {
+            span_start[(j - bottom) as usize + 1] += 1;
+            if middle_crosses(low, high, j) {
+                cross_start[(j - bottom) as usize + 1] += 1;
+            }
+        }
+    }
+    for k in 0..height {
+        span_start[k + 1] += span_start[k];
+        cross_start[k + 1] += cross_start[k];
+    }
+    let mut spans = vec![(0i32, 0i32); span_start[height]];
+    let mut crossings = vec![0f64; cross_start[height]];
+    let (mut span_fill, mut cross_fill) = (span_start.clone(), cross_start.clone());
+    for (low, high, first, last) in edges() {
+        let x_at = |y: f64| {
+            let t = ((y - low.y) / (high.y - low.y)).clamp(0.0, 1.0);
+            low.x + (high.x - low.x) * t
+        };
+        for j in first..=last {
+            let k = (j - bottom) as usize;
+            let (y0, y1) = (f64::from(j) - slack, f64::from(j + 1) + slack);
+            let (xa, xb) = if high.y == low.y {
+                (low.x, high.x)
+            } else {
+                (x_at(y0.max(low.y)), x_at(y1.min(high.y)))
+            };
+            spans[span_fill[k]] = (column(xa.min(xb)), past(xa.max(xb)));
+            span_fill[k] += 1;
+            // Crossing of the band's middle line, half-open in y so a vertex counts once.
+            if middle_crosses(low, high, j) {
+                crossings[cross_fill[k]] = x_at(f64::from(j) + 0.5);
+                cross_fill[k] += 1;
+            }
+        }
+    }
+    let mut row_spans: Vec<(i32, i32)> = Vec::new();
+    let rows = (0..height)
+        .map(|k| {
+            row_spans.clear();
+            row_spans.extend_from_slice(&spans[span_start[k]..span_start[k + 1]]);
+            let crossings = &mut crossings[cross_start[k]..cross_start[k + 1]];
+            crossings.sort_unstable_by(f64::total_cmp);
+            row_spans.extend(crossings.chunks_exact(2).map(|c| (column(c[0]), past(c[1]))));
+            merge(&mut row_spans);
+            row_spans.clone()
+        })
+        .collect();
+    Cells::new(bottom, rows)
+}
+
+/// Sorts runs and merges those that overlap or touch.
+fn merge(runs: &mut Vec<(i32, i32)>) {
+    runs.sort_unstable();
+    let mut kept = 0;
+    for i in 0..runs.len() {
+        let (a, b) = runs[i];
+        if kept > 0 && a <= runs[kept - 1].1 {
+            runs[kept - 1].1 = runs[kept - 1].1.max(b);
+        } else {
+            runs[kept] = (a, b);
+            kept += 1;
+        }
+    }
+    runs.truncate(kept);
+}
+
+/// The free cells of a sheet's grid: per row, runs `[start, end)` of free columns, and the
+/// longest of them.
+#[derive(Clone, Debug)]
+pub(super) struct FreeSpace {
+    columns: i32,
+    free: Vec<Vec<(i32, i32)>>,
+    widest: Vec<i32>,
+}
+
+impl FreeSpace {
+    /// An empty sheet.
+    pub fn new(grid: &Grid) -> FreeSpace {
+        let row = if grid.columns > 0 { vec![(0, grid.columns)] } else { Vec::new() };
+        let rows = grid.rows.max(0) as usize;
+        FreeSpace {
+            columns: grid.columns,
+            free: vec![row; rows],
+            widest: vec![grid.columns.max(0); rows],
+        }
+    }
+
+    /// Marks the cells `shape` covers as used.
+    pub fn occupy(&mut self, shape: &Cells) {
+        for (k, runs) in shape.rows.iter().enumerate() {
+            let row = shape.bottom + k as i32;
+            let Some(r) = usize::try_from(row).ok().filter(|&r| r < self.free.len()) else {
+                continue;
+            };
+            for &(a, b) in runs {
+                subtract(&mut self.free[r], a, b);
+            }
+            self.widest[r] = self.free[r].iter().map(|&(a, b)| b - a).max().unwrap_or(0);
+        }
+    }
+
+    /// The free rows `rows` recomputed from the shapes still placed (after a piece was taken
+    /// off).
+    pub fn rebuild<'a>(
+        &mut self,
+        rows: std::ops::Range<i32>,
+        placed: impl Iterator<Item = &'a Cells> + Clone,
+    ) {
+        for row in rows.start.max(0)..rows.end.min(self.free.len() as i32) {
+            let mut used: Vec<(i32, i32)> = placed
+                .clone()
+                .filter_map(|c| c.rows.get(usize::try_from(row - c.bottom).ok()?))
+                .flatten()
+                .copied()
+                .collect();
+            merge(&mut used);
+            let mut free = Vec::with_capacity(used.len() + 1);
+            let mut x = 0;
+            for (a, b) in used {
+                if a > x {
+                    free.push((x, a.min(self.columns)));
+                }
+                x = x.max(b);
+            }
+            if x < self.columns {
+                free.push((x, self.columns));
+            }
+            free.retain(|&(a, b)| a < b);
+            self.widest[row as usize] = free.iter().map(|&(a, b)| b - a).max().unwrap_or(0);
+            self.free[row as usize] = free;
+        }
+    }
+
+    /// The free position of `shape` with the least `top + lean · right` (in cells), ties to the
+    /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
+    pub fn lowest(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
+        let height = shape.height();
+        let (left, right) = (shape.left(), shape.right());
+        let rows = self.free.len() as i32;
+        if height == 0 || right - left > self.columns || height > rows {
+            return None;
+        }
+        let mut best: Option<(f64, (i32, i32))> = None;
+        let mut allowed: Vec<(i32, i32)> = Vec::new();
+        let mut next: Vec<(i32, i32)> = Vec::new();
+        let order = spread(shape.rows.len());
+        let mut dy = -shape.bottom;
+        'rows: while dy <= rows - height - shape.bottom {
+            let base = shape.bottom + dy;
+            let top = f64::from(base + height);
+            // Shifts in x that keep every run free, as inclusive ranges; only those that would
+            // beat the best so far.
+            let mut most = self.columns - right;
+            if let Some((score, _)) = best {
+                if top + lean * f64::from(right - left) >= score {
+                    break;
+                }
+                let bound = (score - top) / lean - f64::from(right);
+                most = most.min(bound.ceil() as i32 - 1);
+            }
+            allowed.clear();
+            allowed.push((-left, most));
+            for &k in &order {
+                let row = (base + k as i32) as usize;
+                // A row too narrow for the shape's row over it rules out every shift that puts
+                // a row at least as wide there: skip past them.
+                let room = self.widest[row];
+                if room < shape.widest[k] {
+                    let mut first = k;
+                    while first > 0 && shape.widest[first - 1] > room {
+                        first -= 1;
+                    }
+                    dy += (k - first) as i32 + 1;
+                    continue 'rows;
+                }
+                let free = &self.free[row];
+                for &(a, b) in &shape.rows[k] {
+                    next.clear();
+                    // Free runs that can hold [a, b) at a shift of at least the first allowed.
+                    let first = allowed[0].0;
+                    let start = free.partition_point(|&(_, f1)| f1 - b < first);
+                    let mut i = 0;
+                    for &(f0, f1) in &free[start..] {
+                        let (lo, hi) = (f0 - a, f1 - b);
+                        if lo > allowed[allowed.len() - 1].1 {
+                            break;
+                        }
+                        if hi < lo {
+                            continue;
+                        }
+                        while i < allowed.len() && allowed[i].1 < lo {
+                            i += 1;
+                        }
+                        let mut j = i;
+                        while j < allowed.len() && allowed[j].0 <= hi {
+                            let (s, e) = (allowed[j].0.max(lo), allowed[j].1.min(hi));
+                            if s <= e {
+                                next.push((s, e));
+                            }
+                            j += 1;
+                        }
+                    }
+                    std::mem::swap(&mut allowed, &mut next);
+                    if allowed.is_empty() {
+                        break;
+                    }
+                }
+                if allowed.is_empty() {
+                    break;
+                }
+            }
+            if let Some(&(dx, _)) = allowed.first() {
+                let score = top + lean * f64::from(right + dx);
+                if best.is_none_or(|(s, _)| score < s) {
+                    best = Some((score, (dx, dy)));
+                }
+            }
+            dy += 1;
+        }
+        best.map(|(score, shift)| (shift, score))
+    }
+}
+
+/// The indices `0..n` in an order that spreads them: the ends and the middle first, then the
+/// quarters, and so on, so the rows of a shape that fail a position are met early.
+fn spread(n: usize) -> Vec<usize> {
+    let mut order = Vec::with_capacity(n);
+    let mut seen = vec![false; n];
+    let mut step = n.next_power_of_two();
+    while step > 0 {
+        let mut k = 0;
+        while k < n {
+            if !seen[k] {
+                seen[k] = true;
+                order.push(k);
+            }
+            k += step;
+        }
+        if n > 0 && !seen[n - 1] {
+            seen[n - 1] = true;
+            order.push(n - 1);
+        }
+        step /= 2;
+    }
+    order
+}
+
+/// Removes the columns `[a, b)` from sorted disjoint free runs.
+fn subtract(free: &mut Vec<(i32, i32)>, a: i32, b: i32) {
+    if a >= b {
+        return;
+    }
+    let mut result = Vec::with_capacity(free.len() + 1);
+    for &(f0, f1) in free.iter() {
+        if f1 <= a || f0 >= b {
+            result.push((f0, f1));
+            continue;
+        }
+        if f0 < a {
+            result.push((f0, a));
+        }
+        if f1 > b {
+            result.push((b, f1));
+        }
+    }
+    *free = result;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
+        vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
+    }
+
+    #[test]
+    fn cells_cover_the_shape_and_little_more() {
+        let square = cells(&square(0.5, 0.5, 2.0), DVec2::ZERO, 1.0);
+        assert_eq!(square.bottom, 0);
+        assert_eq!(square.rows, vec![vec![(0, 3)]; 3]);
+        // A diamond: its middle row is widest, its tips touch one column.
+        let diamond = vec![
+            DVec2::new(5.5, 0.5),
+            DVec2::new(10.5, 5.5),
+            DVec2::new(5.5, 10.5),
+            DVec2::new(0.5, 5.5),
+        ];
+        let cells = cells(&diamond, DVec2::ZERO, 1.0);
+        assert_eq!(cells.rows.len(), 11);
+        // The slack reaches a hair into the next columns.
+        assert_eq!(cells.rows[0], vec![(4, 7)]);
+        assert_eq!(cells.rows[5], vec![(0, 11)]);
+        // Every point of the diamond lies in a covered cell.
+        for i in 0..=200 {
+            for j in 0..=200 {
+                let p = DVec2::new(f64::from(i) * 0.055, f64::from(j) * 0.055);
+                if (p.x - 5.5).abs() + (p.y - 5.5).abs() > 5.0 {
+                    continue;
+                }
+                let (cx, cy) = (p.x.floor() as i32, p.y.floor() as i32);
+                let row = &cells.rows[(cy - cells.bottom) as usize];
+                assert!(row.iter().any(|&(a, b)| a <= cx && cx < b), "{p}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_u_shape_has_two_runs_in_its_arms() {
+        let u = vec![
+            DVec2::new(0.2, 0.2),
+            DVec2::new(9.8, 0.2),
+            DVec2::new(9.8, 9.8),
+            DVec2::new(7.2, 9.8),
+            DVec2::new(7.2, 3.2),
+            DVec2::new(2.8, 3.2),
+            DVec2::new(2.8, 9.8),
+            DVec2::new(0.2, 9.8),
+        ];
+        let cells = cells(&u, DVec2::ZERO, 1.0);
+        assert_eq!(cells.rows[6], vec![(0, 3), (7, 10)]);
+        assert_eq!(cells.rows[1], vec![(0, 10)]);
+    }
+
+    #[test]
+    fn the_lowest_position_finds_the_hole() {
+        let grid = Grid::new(DVec2::ZERO, DVec2::new(20.0, 20.0), 1.0);
+        let mut space = FreeSpace::new(&grid);
+        // A floor with a hole 4 wide at x 8..12, 5 deep.
+        space.occupy(&grid.cells(&[
+            DVec2::new(0.0, 0.0),
+            DVec2::new(7.9, 0.0),
+            DVec2::new(7.9, 4.9),
+            DVec2::new(0.0, 4.9),
+        ]));
+        space.occupy(&grid.cells(&[
+            DVec2::new(12.1, 0.0),
+            DVec2::new(20.0, 0.0),
+            DVec2::new(20.0, 4.9),
+            DVec2::new(12.1, 4.9),
+        ]));
+        let block = grid.cells(&square(0.1, 0.1, 2.8));
+        assert_eq!(block.rows.len(), 3);
+        assert_eq!(space.lowest(&block, 1e-3).map(|l| l.0), Some((8, 0)));
+        let wide = grid.cells(&square(0.1, 0.1, 4.8));
+        assert_eq!(space.lowest(&wide, 1e-3).map(|l| l.0), Some((0, 5)));
+        // Taken off again, the floor frees its rows.
+        space.rebuild(0..20, std::iter::empty::<&Cells>());
+        assert_eq!(space.lowest(&wide, 1e-3).map(|l| l.0), Some((0, 0)));
+    }
+}
