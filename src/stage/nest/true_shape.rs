@@ -45,9 +45,13 @@ const CLEARANCE: f64 = 0.05;
 /// Directions scanned for a net that fits the sheet in none of its regular orientations.
 const SCAN_STEPS: u32 = 720;
 
-/// Side of the raster's cells, mm: fine enough to find the gaps a spacing leaves between
-/// grown outlines.
+/// Smallest side of the raster's cells, mm: fine enough to find the gaps a spacing leaves
+/// between grown outlines.
 const CELL: f64 = 0.5;
+
+/// Most cells along the container's longer side: larger sheets get larger cells, so a
+/// search costs about the same on any sheet.
+const CELLS_ALONG: f64 = 820.0;
 
 /// A slide stops when it knows the free distance to this, mm.
 const SLIDE_PRECISION: f32 = 0.02;
@@ -58,6 +62,10 @@ const SLIDE_REACH: f32 = 4.0;
 
 /// Most down-and-left rounds of one candidate's compaction.
 const COMPACTION_ROUNDS: usize = 8;
+
+/// Attempts made at once (in parallel) before the search checks for the area bound: a
+/// constant, so the outcome does not depend on the number of threads.
+const ATTEMPTS_AT_ONCE: usize = 2;
 
 /// Searches the emptying of sheets may spend per part, in each attempt.
 const RELOCATIONS: usize = 2;
@@ -181,6 +189,7 @@ struct Candidate {
 }
 
 /// One whole nest's choices.
+#[derive(Clone, Copy)]
 struct Attempt {
     number: u32,
     /// How much a position's right edge counts against it, per mm of its top edge.
@@ -239,25 +248,36 @@ pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec
         config,
     );
     let corner = |x: f32, y: f32| DVec2::new(x.into(), y.into());
-    let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), CELL);
+    let longest = (room.x_max - room.x_min).max(room.y_max - room.y_min);
+    let cell = (f64::from(longest) / CELLS_ALONG).max(CELL);
+    let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), cell);
     let parts: Option<Vec<Part>> =
-        items.par_iter().map(|item| prepare(item, options, room)).collect();
+        items.par_iter().map(|item| prepare(item, options, room, cell)).collect();
     let parts = parts?;
     let area: f64 = parts.iter().map(|p| p.area).sum();
     let bound = (area / (printable.x * printable.y)).ceil() as usize;
     let nester = Nester { items, parts, empty, room, grid, bound, options };
 
+    // Attempts run a few at a time, in parallel; a nest at the area bound ends the search, as
+    // no later one can take fewer sheets. Fewest sheets, then the smallest total of the sheets'
+    // used bounding boxes win; ties go to the earlier attempt.
     let effort = options.strategy.effort.max(1);
-    let nests: Vec<Option<Vec<SheetState>>> =
-        (0..effort).into_par_iter().map(|number| nester.nest(&Attempt::new(number))).collect();
-    // Fewest sheets, then the smallest total of the sheets' used bounding boxes; ties to the
-    // earlier attempt.
-    let best = nests
-        .into_iter()
-        .flatten()
-        .map(|sheets| (sheets.len(), used_area(&sheets), sheets))
-        .min_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)))?;
-    Some(best.2.iter().map(SheetState::plan).collect())
+    let mut best: Option<(usize, f64, Vec<SheetState>)> = None;
+    for first in (0..effort).step_by(ATTEMPTS_AT_ONCE) {
+        let numbers = first..(first + ATTEMPTS_AT_ONCE as u32).min(effort);
+        let nests: Vec<Option<Vec<SheetState>>> =
+            numbers.into_par_iter().map(|number| nester.nest(&Attempt::new(number))).collect();
+        for sheets in nests.into_iter().flatten() {
+            let (count, used) = (sheets.len(), used_area(&sheets));
+            if best.as_ref().is_none_or(|b| count < b.0 || (count == b.0 && used < b.1)) {
+                best = Some((count, used, sheets));
+            }
+        }
+        if best.as_ref().is_some_and(|b| b.0 <= nester.bound) {
+            break;
+        }
+    }
+    Some(best?.2.iter().map(SheetState::plan).collect())
 }
 
 /// Sum over sheets of the area of the bounding box of the shapes on it.
@@ -280,7 +300,7 @@ fn used_area(sheets: &[SheetState]) -> f64 {
 /// A net's orientations as jagua shapes, those whose grown outline fits the container; `None`
 /// when none does. The outline is grown once, in the net's frame, and turned: the octagon it
 /// is grown by contains the disk of the clearance in every orientation.
-fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect) -> Option<Part> {
+fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect, cell: f64) -> Option<Part> {
     let faces: Vec<Vec<DVec2>> = item.net.faces.iter().map(|f| f.points.clone()).collect();
     let area = faces.iter().map(|f| signed_area(f).abs()).sum();
     let outline = outline::grown_outline(&faces, options.spacing / 2.0 + CLEARANCE);
@@ -297,7 +317,7 @@ fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect) -> Option<Par
         {
             continue;
         }
-        let local = Grid::at(point(Point(bounds.x_min, bounds.y_min)), CELL);
+        let local = Grid::at(point(Point(bounds.x_min, bounds.y_min)), cell);
         let cells = local.cells(&points.iter().map(|&p| point(p)).collect::<Vec<_>>());
         result.push(Orientation {
             rotation,
@@ -318,8 +338,9 @@ fn vertices(shape: &SPolygon) -> Vec<DVec2> {
 
 /// The rotations a net is tried in: k × 360° / `rotations` from its smallest bounding rectangle
 /// (long side along x), those that fit the printable area. A net that fits in none is turned
-/// to the middle of each window of directions (over a scan of 720) where it fits: a long strip
-/// fits a sheet's diagonals, both of them, either way round.
+/// to the ends and the middle of each window of directions (over a scan of 720) where it fits:
+/// a long strip fits around a sheet's diagonals, both of them, either way round, and at a
+/// window's end nearest the sheet's long side it lies flattest, leaving most room beside it.
 fn orientations(item: &NestItem<'_>, options: &NestOptions) -> Option<Vec<Rotation>> {
     let printable = options.printable() - 2.0 * CLEARANCE;
     let points: Vec<DVec2> = item.net.faces.iter().flat_map(|f| f.points.iter().copied()).collect();
@@ -363,28 +384,31 @@ fn orientations(item: &NestItem<'_>, options: &NestOptions) -> Option<Vec<Rotati
     Some(windows.into_iter().map(|j| base.then(Rotation::turn(j, SCAN_STEPS))).collect())
 }
 
-/// The middle step of every run of `true` in a cyclic scan.
+/// The first, middle and last step of every run of `true` in a cyclic scan.
 fn windows(scan: &[bool]) -> Vec<u32> {
     let n = scan.len();
     let Some(start) = scan.iter().position(|&f| !f) else {
         return vec![0];
     };
-    let mut middles = Vec::new();
+    let mut steps = Vec::new();
     let mut run: Option<usize> = None;
     for step in 1..=n {
         let j = (start + step) % n;
         match (scan[j], run) {
             (true, None) => run = Some(step),
             (false, Some(first)) => {
-                let middle = (start + (first + step - 1) / 2) % n;
-                middles.push(middle as u32);
+                let last = step - 1;
+                for k in [first, (first + last) / 2, last] {
+                    steps.push(((start + k) % n) as u32);
+                }
                 run = None;
             }
             _ => {}
         }
     }
-    middles.sort_unstable();
-    middles
+    steps.sort_unstable();
+    steps.dedup();
+    steps
 }
 
 /// A small, fast, seedable generator (SplitMix64), so nests do not depend on a library's
@@ -817,11 +841,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn windows_are_the_middles_of_runs() {
+    fn windows_are_the_ends_and_middles_of_runs() {
         let scan = |s: &str| s.chars().map(|c| c == '1').collect::<Vec<bool>>();
-        assert_eq!(windows(&scan("0011100000")), vec![3]);
-        assert_eq!(windows(&scan("1100000011")), vec![9]);
-        assert_eq!(windows(&scan("0110001110")), vec![1, 7]);
+        assert_eq!(windows(&scan("0011100000")), vec![2, 3, 4]);
+        assert_eq!(windows(&scan("1100000011")), vec![0, 1, 8, 9]);
+        assert_eq!(windows(&scan("0110001110")), vec![1, 2, 6, 7, 8]);
         assert_eq!(windows(&scan("0000000000")), Vec::<u32>::new());
         assert_eq!(windows(&scan("1111")), vec![0]);
     }
