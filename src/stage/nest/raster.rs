@@ -50,23 +50,34 @@ pub(super) struct Cells {
     pub bottom: i32,
     pub rows: Vec<Vec<(i32, i32)>>,
     widest: Vec<i32>,
+    /// Leftmost covered column, and one past the rightmost.
+    columns: (i32, i32),
 }
 
 impl Cells {
     fn new(bottom: i32, rows: Vec<Vec<(i32, i32)>>) -> Cells {
         let widest =
             rows.iter().map(|r| r.iter().map(|&(a, b)| b - a).max().unwrap_or(0)).collect();
-        Cells { bottom, rows, widest }
+        let left = rows.iter().filter_map(|r| r.first()).map(|r| r.0).min().unwrap_or(0);
+        let right = rows.iter().filter_map(|r| r.last()).map(|r| r.1).max().unwrap_or(0);
+        Cells { bottom, rows, widest, columns: (left, right) }
+    }
+
+    /// The same cells moved by `(dx, dy)`.
+    #[cfg(test)]
+    fn shifted(&self, (dx, dy): (i32, i32)) -> Cells {
+        let rows = self.rows.iter().map(|r| r.iter().map(|&(a, b)| (a + dx, b + dx)).collect());
+        Cells::new(self.bottom + dy, rows.collect())
     }
 
     /// Leftmost covered column.
     pub fn left(&self) -> i32 {
-        self.rows.iter().filter_map(|r| r.first()).map(|r| r.0).min().unwrap_or(0)
+        self.columns.0
     }
 
     /// One past the rightmost covered column.
     pub fn right(&self) -> i32 {
-        self.rows.iter().filter_map(|r| r.last()).map(|r| r.1).max().unwrap_or(0)
+        self.columns.1
     }
 
     fn height(&self) -> i32 {
@@ -465,5 +476,94 @@ mod tests {
         // Taken off again, the floor frees its rows.
         space.rebuild(0..20, std::iter::empty::<&Cells>());
         assert_eq!(space.lowest(&wide, 1e-3).map(|l| l.0), Some((0, 0)));
+    }
+
+    /// An x-monotone polygon (simple, often concave) from `n` columns of a lower and an upper
+    /// chain, and a way to name points inside it: `(column, t)` with t in [0, 1] across.
+    fn monotone(xs: &[f64], low: &[f64], high: &[f64]) -> Vec<DVec2> {
+        let mut polygon: Vec<DVec2> = xs.iter().zip(low).map(|(&x, &y)| DVec2::new(x, y)).collect();
+        polygon.extend(xs.iter().zip(high).rev().map(|(&x, &y)| DVec2::new(x, y)));
+        polygon
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            cases: 64,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed_ce11),
+            failure_persistence: None,
+            ..proptest::test_runner::Config::default()
+        })]
+
+        /// Every point of a shape lies in one of its cells, whatever the cell size and where
+        /// the grid starts; and the lowest free position a sheet offers overlaps nothing
+        /// placed.
+        #[test]
+        fn cells_are_conservative_and_free_positions_free(
+            steps in proptest::collection::vec((0.3f64..9.0, -6.0f64..6.0, 0.2f64..12.0), 2..12),
+            cell in 0.25f64..3.0,
+            origin in (-5.0f64..5.0, -5.0f64..5.0),
+        ) {
+            let mut x = 0.0;
+            let (mut xs, mut low, mut high) = (Vec::new(), Vec::new(), Vec::new());
+            let mut y = 0.0;
+            for &(dx, dy, thickness) in &steps {
+                xs.push(x);
+                low.push(y);
+                high.push(y + thickness);
+                x += dx;
+                y += dy;
+            }
+            let polygon = monotone(&xs, &low, &high);
+            let origin = DVec2::new(origin.0, origin.1);
+            let shape = cells(&polygon, origin, cell);
+            let covered = |p: DVec2| {
+                let q = (p - origin) / cell;
+                let (cx, cy) = (q.x.floor() as i32, q.y.floor() as i32);
+                usize::try_from(cy - shape.bottom).ok().and_then(|r| shape.rows.get(r)).is_some_and(
+                    |row| row.iter().any(|&(a, b)| a <= cx && cx < b),
+                )
+            };
+            for i in 0..xs.len() - 1 {
+                for k in 0..=8 {
+                    let s = f64::from(k) / 8.0;
+                    let (x, a, b) = (
+                        xs[i] + (xs[i + 1] - xs[i]) * s,
+                        low[i] + (low[i + 1] - low[i]) * s,
+                        high[i] + (high[i + 1] - high[i]) * s,
+                    );
+                    for j in 0..=8 {
+                        let p = DVec2::new(x, a + (b - a) * f64::from(j) / 8.0);
+                        proptest::prop_assert!(covered(p), "{p} not covered");
+                    }
+                }
+            }
+            // The shape placed on a sheet with another copy of it: the second copy's lowest
+            // position shares no cell with the first.
+            let grid = Grid::new(DVec2::ZERO, DVec2::new(60.0, 60.0), cell);
+            let mut space = FreeSpace::new(&grid);
+            let local = Grid::at(polygon.iter().fold(DVec2::INFINITY, |m, &p| m.min(p)), cell);
+            let piece = local.cells(&polygon);
+            if let Some((shift, _)) = space.lowest(&piece, 1e-3) {
+                let first = piece.shifted(shift);
+                space.occupy(&first);
+                if let Some((again, _)) = space.lowest(&piece, 0.1) {
+                    let second = piece.shifted(again);
+                    for (k, row) in second.rows.iter().enumerate() {
+                        let r = second.bottom + k as i32 - first.bottom;
+                        let Some(other) = usize::try_from(r).ok().and_then(|r| first.rows.get(r))
+                        else {
+                            continue;
+                        };
+                        for &(a, b) in row {
+                            proptest::prop_assert!(
+                                other.iter().all(|&(c, d)| b <= c || d <= a),
+                                "row {k}: ({a}, {b}) meets {other:?}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 }

@@ -226,3 +226,183 @@ fn no_nets_no_sheets() {
     assert!(nesting.sheets.is_empty());
     assert_eq!(nesting.shelf_sheets, [0, 0]);
 }
+
+/// A strip of `segments` quads of `step` × `width` along a centreline that turns by `turn` at
+/// every joint: straight for the identity, a gentle arc or a hook for small turns.
+fn chain(segments: usize, step: f64, width: f64, turn: Rotation) -> Net {
+    let mut direction = DVec2::X;
+    let mut node = DVec2::ZERO;
+    let mut previous: Option<(DVec2, DVec2)> = None;
+    let mut faces = Vec::new();
+    for _ in 0..=segments {
+        let normal = DVec2::new(-direction.y, direction.x) * (width / 2.0);
+        let (right, left) = (node - normal, node + normal);
+        if let Some((r0, l0)) = previous {
+            let mut quad = vec![r0, right, left, l0];
+            if signed_area(&quad) < 0.0 {
+                quad.reverse();
+            }
+            faces.push(quad);
+        }
+        previous = Some((right, left));
+        node += direction * step;
+        direction = turn.apply(direction);
+    }
+    net(faces)
+}
+
+/// A straight band of `length` × `width` in triangles whose long edges zigzag by `zig`, its
+/// ends slanted by `slant`: the bands the strip engineers aim for.
+fn zigzag_band(length: f64, width: f64, slant: f64, zig: f64) -> Net {
+    let n = ((length / width).ceil() as usize).max(1);
+    let step = length / n as f64;
+    let mut faces = Vec::new();
+    for k in 0..n {
+        let x = k as f64 * step;
+        let dz = if k % 2 == 0 { zig } else { -zig };
+        let (b0, b1) = (DVec2::new(x, 0.0), DVec2::new(x + step, 0.0));
+        let t0 = DVec2::new(x + slant + dz, width);
+        let t1 = DVec2::new(x + step + slant - dz, width);
+        faces.push(vec![b0, b1, t1]);
+        faces.push(vec![b0, t1, t0]);
+    }
+    net(faces)
+}
+
+/// Numbers in [0, 1) from a seed (xorshift), for fixtures.
+fn uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[test]
+fn straight_bands_pack_in_rows_near_the_area_bound() {
+    // 100 bands per layer, 100–400 mm by 8–25 mm, on A3 (margin 5, spacing 2): face area
+    // 3.1 and 3.4 sheets; the spacing alone adds about an eighth, so 4 sheets would need a
+    // nest denser than 90 %. Today: 5 and 5 (as the shelves), the first four of layer A at
+    // 0.69–0.77 faces.
+    let mut unit = uniform(1);
+    let nets: Vec<Net> = (0..200)
+        .map(|_| {
+            let length = 100.0 + 300.0 * unit();
+            let width = 8.0 + 17.0 * unit();
+            let slant = width * (unit() - 0.5);
+            zigzag_band(length, width, slant, width * 0.3 * unit())
+        })
+        .collect();
+    let labels = labels(nets.len());
+    let items: Vec<NestItem<'_>> = items(&nets, &labels)
+        .into_iter()
+        .enumerate()
+        .map(|(k, item)| NestItem { layer: if k % 2 == 0 { Layer::A } else { Layer::B }, ..item })
+        .collect();
+    let options = options(420.0, 297.0, Packer::TrueShape);
+    let nesting = nest(&items, &options).unwrap();
+    let printable = 410.0 * 287.0;
+    for layer in Layer::BOTH {
+        let sheets: Vec<&Sheet> = nesting.sheets.iter().filter(|s| s.layer == layer).collect();
+        let area: f64 = sheets.iter().map(|s| s.face_area()).sum();
+        let bound = (area / printable).ceil() as usize;
+        assert!(sheets.len() <= bound + 1, "{layer:?}: {} sheets, bound {bound}", sheets.len());
+        assert!(sheets.iter().all(|s| sheet_is_valid(s, options.spacing, 0.0)));
+        // Every sheet but the last of the layer is at least 65 % faces.
+        let full = sheets.iter().filter(|s| s.face_area() >= 0.65 * printable).count();
+        assert!(full + 1 >= sheets.len(), "{layer:?}: {full} of {} sheets full", sheets.len());
+    }
+}
+
+#[test]
+fn a_piece_goes_into_the_hollow_of_another() {
+    // A U of three 20 mm squares' worth of bars, 100 × 60 with a 60 × 40 hollow, and a 30 mm
+    // square: on a 110 × 70 printable area the square fits only in the hollow.
+    let bar = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        vec![DVec2::new(x0, y0), DVec2::new(x1, y0), DVec2::new(x1, y1), DVec2::new(x0, y1)]
+    };
+    let u = net(vec![
+        bar(0.0, 0.0, 20.0, 20.0),
+        bar(20.0, 0.0, 80.0, 20.0),
+        bar(80.0, 0.0, 100.0, 20.0),
+        bar(0.0, 20.0, 20.0, 60.0),
+        bar(80.0, 20.0, 100.0, 60.0),
+    ]);
+    let square = net(vec![bar(0.0, 0.0, 30.0, 30.0)]);
+    let nets = vec![u, square];
+    let labels = labels(nets.len());
+    let items: Vec<NestItem<'_>> = items(&nets, &labels);
+    let options = NestOptions { spacing: 2.0, ..options(120.0, 80.0, Packer::TrueShape) };
+    let nesting = nest(&items, &options).unwrap();
+    assert_eq!(nesting.shelf_sheets, [2, 0]);
+    assert_eq!(nesting.sheets.len(), 1);
+    check(&nets, &nesting, &options);
+}
+
+mod properties {
+    use proptest::prelude::{Strategy as Generator, prop, prop_assert, proptest};
+    use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
+
+    use super::*;
+
+    /// One random strip: a kind (straight chain, arc, hook, zigzag band, triangle, L), its
+    /// size and how it lies in its net.
+    fn strip() -> impl Generator<Value = Net> {
+        (0usize..6, 20.0f64..420.0, 4.0f64..40.0, 0u32..64).prop_map(
+            |(kind, length, width, turn)| match kind {
+                0 => {
+                    let segments = ((length / 15.0) as usize).max(1);
+                    chain(segments, length / segments as f64, width / 2.0, Rotation::IDENTITY)
+                }
+                1 => chain(12, length / 12.0, width / 2.0, Rotation::turn(1, 96)),
+                2 => chain(10, length / 10.0, width / 3.0, Rotation::turn(3, 64)),
+                3 => zigzag_band(length, width / 2.0, width / 4.0, width / 10.0),
+                4 => triangle(length / 3.0 + 5.0, width + 5.0, Rotation::turn(turn, 64)),
+                _ => l_shape(width / 2.0 + 3.0, DVec2::new(length, -width)),
+            },
+        )
+    }
+
+    proptest! {
+        #![proptest_config(Config {
+            cases: 24,
+            rng_algorithm: RngAlgorithm::ChaCha,
+            rng_seed: RngSeed::Fixed(0x0e57_5eed),
+            failure_persistence: None,
+            max_shrink_iters: 256,
+            ..Config::default()
+        })]
+
+        /// Whatever the strips and the sheet, the true-shape nest holds every invariant of
+        /// [`check`]: each strip once, inside the margins, `spacing` apart (exactly), rigid and
+        /// unmirrored, and never more sheets per layer than the shelves.
+        #[test]
+        fn sheets_are_never_above_the_shelf_floor(
+            nets in proptest::collection::vec(strip(), 1..14),
+            width in 150.0f64..450.0,
+            height in 100.0f64..320.0,
+            margin in 0.0f64..8.0,
+            spacing in 0.5f64..3.0,
+            rotations in prop::sample::select(vec![1u32, 2, 4, 8]),
+            effort in 1u32..4,
+            seed in 0u64..1000,
+        ) {
+            let labels = labels(nets.len());
+            let items = items(&nets, &labels);
+            let strategy = Strategy { packer: Packer::TrueShape, rotations, seed, effort };
+            let options = NestOptions { width, height, margin, spacing, strategy };
+            match nest(&items, &options) {
+                Ok(nesting) => check(&nets, &nesting, &options),
+                // A strip too long for the sheet in every direction is refused by both packers.
+                Err(error) => {
+                    prop_assert!(error.message.contains("does not fit the printable area"));
+                    let shelf = Strategy { packer: Packer::Shelf, ..strategy };
+                    let shelves = nest(&items, &NestOptions { strategy: shelf, ..options });
+                    prop_assert!(shelves.is_err());
+                }
+            }
+        }
+    }
+}
