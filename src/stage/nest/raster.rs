@@ -9,6 +9,8 @@
 //! The raster only proposes: positions are checked by the collision engine and the exact
 //! predicates before they are used (see `true_shape.rs`).
 
+use std::sync::Arc;
+
 use crate::geom::DVec2;
 
 /// Extra reach of every shape's cells, mm: a shape moved in f32 may shift by rounding.
@@ -52,6 +54,8 @@ pub(super) struct Cells {
     widest: Vec<i32>,
     /// Leftmost covered column, and one past the rightmost.
     columns: (i32, i32),
+    /// The rows in the order a search tests them ([`spread`]).
+    order: Vec<u32>,
 }
 
 impl Cells {
@@ -60,7 +64,8 @@ impl Cells {
             rows.iter().map(|r| r.iter().map(|&(a, b)| b - a).max().unwrap_or(0)).collect();
         let left = rows.iter().filter_map(|r| r.first()).map(|r| r.0).min().unwrap_or(0);
         let right = rows.iter().filter_map(|r| r.last()).map(|r| r.1).max().unwrap_or(0);
-        Cells { bottom, rows, widest, columns: (left, right) }
+        let order = spread(rows.len()).into_iter().map(|k| k as u32).collect();
+        Cells { bottom, rows, widest, columns: (left, right), order }
     }
 
     /// The same cells moved by `(dx, dy)`.
@@ -194,11 +199,12 @@ fn merge(runs: &mut Vec<(i32, i32)>) {
 }
 
 /// The free cells of a sheet's grid: per row, runs `[start, end)` of free columns, and the
-/// longest of them.
+/// longest of them. Rows are shared between copies until one changes them, so trying a piece
+/// on a copy of a sheet costs only the rows it covers.
 #[derive(Clone, Debug)]
 pub(super) struct FreeSpace {
     columns: i32,
-    free: Vec<Vec<(i32, i32)>>,
+    free: Vec<Arc<Vec<(i32, i32)>>>,
     widest: Vec<i32>,
 }
 
@@ -209,7 +215,7 @@ impl FreeSpace {
         let rows = grid.rows.max(0) as usize;
         FreeSpace {
             columns: grid.columns,
-            free: vec![row; rows],
+            free: vec![Arc::new(row); rows],
             widest: vec![grid.columns.max(0); rows],
         }
     }
@@ -222,7 +228,7 @@ impl FreeSpace {
                 continue;
             };
             for &(a, b) in runs {
-                subtract(&mut self.free[r], a, b);
+                subtract(Arc::make_mut(&mut self.free[r]), a, b);
             }
             self.widest[r] = self.free[r].iter().map(|&(a, b)| b - a).max().unwrap_or(0);
         }
@@ -256,7 +262,7 @@ impl FreeSpace {
             }
             free.retain(|&(a, b)| a < b);
             self.widest[row as usize] = free.iter().map(|&(a, b)| b - a).max().unwrap_or(0);
-            self.free[row as usize] = free;
+            self.free[row as usize] = Arc::new(free);
         }
     }
 
@@ -272,7 +278,6 @@ impl FreeSpace {
         let mut best: Option<(f64, (i32, i32))> = None;
         let mut allowed: Vec<(i32, i32)> = Vec::new();
         let mut next: Vec<(i32, i32)> = Vec::new();
-        let order = spread(shape.rows.len());
         let mut dy = -shape.bottom;
         'rows: while dy <= rows - height - shape.bottom {
             let base = shape.bottom + dy;
@@ -289,7 +294,8 @@ impl FreeSpace {
             }
             allowed.clear();
             allowed.push((-left, most));
-            for &k in &order {
+            for &k in &shape.order {
+                let k = k as usize;
                 let row = (base + k as i32) as usize;
                 // A row too narrow for the shape's row over it rules out every shift that puts
                 // a row at least as wide there: skip past them.

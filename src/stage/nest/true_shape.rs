@@ -485,26 +485,26 @@ impl Nester<'_> {
                 self.commit(&mut sheet, opener, candidate).then_some(sheet)
             })
             .collect();
-        let best = if openings.len() > 1 {
-            let ahead: Vec<usize> = rest.iter().copied().take(LOOKAHEAD).collect();
-            let values: Vec<f64> = openings
-                .par_iter()
-                .map(|sheet| {
-                    let mut trial = sheet.clone();
-                    self.fill(&mut trial, &ahead, attempt);
-                    trial.area
-                })
-                .collect();
-            // The first of the best, so ties go to the earlier orientation.
-            (0..values.len()).fold(0, |best, k| if values[k] > values[best] { k } else { best })
-        } else {
-            0
-        };
-        if best >= openings.len() {
-            return None;
+        if openings.len() < 2 {
+            let mut sheet = openings.pop()?;
+            self.fill(&mut sheet, rest, attempt);
+            return Some(sheet);
         }
-        let mut sheet = openings.swap_remove(best);
-        self.fill(&mut sheet, rest, attempt);
+        // Each opening filled from the next few parts; the one that holds most goes on from
+        // there (the look-ahead is the start of its fill).
+        let ahead = rest.len().min(LOOKAHEAD);
+        let mut trials: Vec<SheetState> = openings
+            .into_par_iter()
+            .map(|mut sheet| {
+                self.fill(&mut sheet, &rest[..ahead], attempt);
+                sheet
+            })
+            .collect();
+        // The first of the best, so ties go to the earlier orientation.
+        let best = (0..trials.len())
+            .fold(0, |best, k| if trials[k].area > trials[best].area { k } else { best });
+        let mut sheet = trials.swap_remove(best);
+        self.fill(&mut sheet, &rest[ahead..], attempt);
         Some(sheet)
     }
 
