@@ -555,7 +555,9 @@ impl Nester<'_> {
         attempt: &Attempt,
         budget: &mut usize,
     ) -> bool {
-        let others: Vec<usize> = (0..sheets.len()).filter(|&j| j != from).collect();
+        // Emptier sheets first: they have the most room.
+        let mut others: Vec<usize> = (0..sheets.len()).filter(|&j| j != from).collect();
+        others.sort_by(|&a, &b| sheets[a].area.total_cmp(&sheets[b].area).then(a.cmp(&b)));
         for &j in &others {
             if *budget == 0 {
                 return false;
