@@ -12,10 +12,18 @@
 //!   rechecked on the net's own faces, moved in f64 exactly as they will be written, with the
 //!   exact predicates of [`super::invariants`], and rejected if it fails.
 //! - **Search.** Parts by decreasing area; each sheet is filled from the parts left, each part
-//!   in its best position over its orientations: candidate positions (the sheet's corners,
-//!   beside and above every piece on it, seeded random ones) each pushed down and left as far as
-//!   it goes, the lowest (then leftmost) kept. The part that opens a sheet tries each of its
-//!   orientations with a short look-ahead fill and keeps the one that fills most.
+//!   in its best position over its orientations. Candidate positions come from a raster of the
+//!   sheet's free cells ([`super::raster`]): for every orientation, the free position with the
+//!   least top + lean × right edge (attempts cycle through leans for rows, columns and between),
+//!   over the whole sheet, holes between pieces included; the collision engine then slides it down and
+//!   left as far as it goes. The part that opens a sheet tries each of its orientations with a
+//!   short look-ahead fill of the next few parts and keeps the one that fills most.
+//! - **Improvement.** After the constructive fill, while the nest takes more sheets than the
+//!   area bound, the least filled sheet is emptied: each of its pieces (largest first) moves onto
+//!   another sheet (emptier sheets first), directly or into the room a smaller piece of that
+//!   sheet leaves when it moves on; what cannot move is nested afresh together with another
+//!   sheet's pieces on one sheet. Every move is a search of the same kind, so it is checked like
+//!   any placement; a budget of searches per part bounds the work.
 //! - **Effort.** `effort` whole nests are made, the first in order of decreasing area and the
 //!   others in orders perturbed by the seed; the one with fewest sheets (then the most compact)
 //!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
