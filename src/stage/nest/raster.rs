@@ -105,7 +105,7 @@ fn cells(polygon: &[DVec2], origin: DVec2, cell: f64) -> Cells {
         lo = lo.min(p.y);
         hi = hi.max(p.y);
     }
-    if n < 3 || !(lo <= hi) {
+    if n < 3 || lo.is_nan() || hi.is_nan() || lo > hi {
         return Cells::new(0, Vec::new());
     }
     let bottom = (lo - slack).floor() as i32;
@@ -213,9 +213,11 @@ impl FreeSpace {
     pub fn new(grid: &Grid) -> FreeSpace {
         let row = if grid.columns > 0 { vec![(0, grid.columns)] } else { Vec::new() };
         let rows = grid.rows.max(0) as usize;
+        // Every row shares the one free run until a piece covers it (copy on write).
+        let shared = Arc::new(row);
         FreeSpace {
             columns: grid.columns,
-            free: vec![Arc::new(row); rows],
+            free: vec![shared; rows],
             widest: vec![grid.columns.max(0); rows],
         }
     }
