@@ -314,6 +314,8 @@ pub struct RepairReport {
     pub concave_faces_split: usize,
     /// Faces running round a hole along a bridge edge, split into triangles.
     pub bridged_faces_split: usize,
+    /// Flat faces of four or more corners split into triangles so that strips fold every edge.
+    pub polygons_split_for_strips: usize,
     /// Triangles the split faces became.
     pub triangles_from_splits: usize,
     /// Faces with fewer than three distinct corners, dropped.
@@ -348,6 +350,7 @@ impl RepairReport {
             offset_faces_split: r.offset_faces_split,
             concave_faces_split: r.concave_faces_split,
             bridged_faces_split: r.bridged_faces_split,
+            polygons_split_for_strips: r.polygons_split_for_strips,
             triangles_from_splits: r.triangles_from_splits,
             collapsed_faces_dropped: r.collapsed_faces_dropped,
             zero_area_faces_dropped: r.zero_area_faces_dropped,

@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use crate::cache::{Cache, Key, KeyBuilder, StageKey};
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{Material, ModelSpec, Project, StripAlgorithm, StripChoice};
+use crate::manifest::{Material, ModelSpec, Project, RepairMode, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
 use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
@@ -142,18 +142,51 @@ pub fn build_cached(
     let mut warnings = Vec::new();
     let mut models = Vec::with_capacity(project.models.len());
     for spec in &project.models {
-        progress(&format!("loading {}", spec.name));
-        let mut runner = Runner::new(cache, Some(&spec.name));
-        let (loaded, mesh_hash) = load_stage(project, spec, files, &mut runner)?;
-        let spec = &seed_in_mesh(project, spec, &loaded.source_faces, loaded.file_faces)?;
-        warnings.extend(loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)));
-        let (mut model, model_warnings) =
-            model_stages_with(project, spec, loaded.mesh, mesh_hash, runner, progress)?;
-        model.repairs = loaded.repairs;
+        let (model, model_warnings) = model_cached(project, spec, files, cache, false, progress)?;
+        // A face folds to at most two neighbours in each layer of chains (and a closed mesh of
+        // quads has more connections than two forests hold), so where polygons leave edges
+        // unfolded, the mesh is split into triangles and the strips chosen again; the split
+        // mesh is kept when it folds more.
+        let retry = spec.repair.mode == RepairMode::Auto
+            && !model.strips.unconnected.is_empty()
+            && model.mesh.face_ids().any(|f| model.mesh.face(f).len() > 3);
+        let split = match retry {
+            true => Some(model_cached(project, spec, files, cache, true, progress)?),
+            false => None,
+        };
+        let (model, model_warnings) = match split {
+            Some(split) if split.0.strips.unconnected.len() < model.strips.unconnected.len() => {
+                split
+            }
+            _ => (model, model_warnings),
+        };
         warnings.extend(model_warnings);
         models.push(model);
     }
     finish_cached(project, models, warnings, cache, progress)
+}
+
+/// One model through the cache, from its mesh file to its nets, with its load warnings
+/// first; `split_polygons` splits the mesh's polygons into triangles as it loads.
+fn model_cached(
+    project: &Project,
+    spec: &ModelSpec,
+    files: &Files,
+    cache: &Cache,
+    split_polygons: bool,
+    progress: Progress<'_>,
+) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
+    progress(&format!("loading {}", spec.name));
+    let mut runner = Runner::new(cache, Some(&spec.name));
+    let (loaded, mesh_hash) = load_stage(project, spec, files, split_polygons, &mut runner)?;
+    let spec = &seed_in_mesh(project, spec, &loaded.source_faces, loaded.file_faces)?;
+    let mut warnings: Vec<Diagnostic> =
+        loaded.warnings.into_iter().map(|d| d.in_file(&spec.mesh_display)).collect();
+    let (mut model, model_warnings) =
+        model_stages_with(project, spec, loaded.mesh, mesh_hash, runner, progress)?;
+    model.repairs = loaded.repairs;
+    warnings.extend(model_warnings);
+    Ok((model, warnings))
 }
 
 /// The model with its `seed_face`, which counts the file's faces, moved to the mesh's
@@ -200,6 +233,7 @@ fn load_stage(
     project: &Project,
     spec: &ModelSpec,
     files: &Files,
+    split_polygons: bool,
     runner: &mut Runner<'_>,
 ) -> Result<(load::Loaded, Key), BuildError> {
     let (bytes, bytes_hash) = files.read_hashed(&spec.mesh).map_err(|e| {
@@ -212,12 +246,13 @@ fn load_stage(
         scale: spec.scale,
         repair: spec.repair,
         compensation: project.paper.compensation,
+        split_polygons,
     };
     // Compensation is a load option (faces must stay flat in both layers), but a mesh that
     // loads the same under a new thickness has the same content hash: nothing after reruns.
     let key = StageKey::new("load", load::VERSION)
         .input("mesh file", bytes_hash)
-        .option("format, scale, repair, min_part_faces and compensation", &options);
+        .option("format, scale, repair, min_part_faces, compensation and polygons split", &options);
     let unchanged = |entry: &LoadEntry| {
         entry.resources.iter().all(|(uri, hash)| {
             files.read_hashed(&base.join(uri)).is_ok_and(|(_, read)| read == *hash)

@@ -132,6 +132,7 @@ impl Generator {
             scale: 1.0,
             repair: RepairOptions { mode: RepairMode::Strict, min_part_faces: 1 },
             compensation: 0.7,
+            split_polygons: false,
         };
         load::load(text.as_bytes(), &no_resources, &options)
             .map(|loaded| loaded.mesh)

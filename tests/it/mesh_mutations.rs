@@ -96,6 +96,7 @@ fn never_panics(format: MeshFormat, valid: Vec<u8>) {
         scale: 1.0,
         repair: RepairOptions { mode, min_part_faces: 3 },
         compensation: 0.3,
+        split_polygons: false,
     };
     assert!(load::load(&valid, &no_resources, &options(RepairMode::Auto)).is_ok(), "{format:?}");
     let cases = std::env::var("PROPTEST_CASES").ok().and_then(|c| c.parse().ok()).unwrap_or(CASES);

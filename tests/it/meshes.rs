@@ -471,9 +471,14 @@ struct Built {
 
 /// Builds `file` (written into a fresh project) with the binary; panics unless it succeeds.
 fn build(file: &str, bytes: &[u8], scale: f64, extra: &str) -> Built {
+    build_with(file, bytes, &manifest(file, scale, extra))
+}
+
+/// [`build`] with a manifest of its own.
+fn build_with(file: &str, bytes: &[u8], manifest: &str) -> Built {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join(file), bytes).unwrap();
-    std::fs::write(dir.path().join("twofold.toml"), manifest(file, scale, extra)).unwrap();
+    std::fs::write(dir.path().join("twofold.toml"), manifest).unwrap();
     let run = twofold(dir.path(), &["build", "twofold.toml"]);
     assert_eq!(run.code, Some(0), "{file}: {}", run.stderr);
     let out = dir.path().join("out");
@@ -497,6 +502,7 @@ fn loaded(file: &str, bytes: &[u8], scale: f64) -> (Vec<[f64; 3]>, Vec<Vec<u32>>
         scale,
         repair: RepairOptions { mode: RepairMode::Auto, min_part_faces: 3 },
         compensation: 0.3,
+        split_polygons: false,
     };
     let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
         Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
@@ -635,7 +641,13 @@ fn blender_exports_build_and_report_their_repairs() {
         (
             "bevelled-cube.ply",
             40.0,
-            RepairReport { non_planar_faces_split: 24, triangles_from_splits: 48, ..none() },
+            // Its quads left edges unfolded: split into triangles, which fold every edge.
+            RepairReport {
+                non_planar_faces_split: 24,
+                polygons_split_for_strips: 66,
+                triangles_from_splits: 180,
+                ..none()
+            },
         ),
         ("cone.stl", 40.0, none()),
     ];
@@ -643,10 +655,9 @@ fn blender_exports_build_and_report_their_repairs() {
         let (_, bytes) = blender(file);
         let built = build(file, &bytes, scale, "");
         assert_eq!(repairs_of(&built.report), repairs, "{file}: {}", built.stderr);
-        // Triangle meshes fold every connection; where quads stay, chains of strips cannot
-        // always (the counting bound of `report.json`), so a few are left to glue by hand.
-        let coverage = built.report["models"][0]["coverage"].as_f64().unwrap();
-        assert!(coverage > 0.95, "{file}: coverage {coverage}");
+        // Triangle meshes fold every connection; a mesh whose quads leave some unfolded is
+        // split into triangles, which fold them all.
+        assert_eq!(built.report["models"][0]["coverage"], 1.0, "{file}: {}", built.stderr);
     }
 }
 
@@ -721,4 +732,42 @@ fn seed_face_counts_the_files_faces_through_the_repairs() {
     }
     // A split face stands for its first triangle.
     build("saddle.obj", saddle().obj().as_bytes(), 20.0, "seed_face = 8");
+}
+
+#[test]
+fn a_closed_mesh_of_quads_is_split_into_triangles_where_its_strips_leave_edges_unfolded() {
+    // A face folds to at most two neighbours in each layer of chains, so a closed mesh whose
+    // every face has four neighbours cannot be folded whole; its triangles can.
+    let n = 6;
+    let obj = twofold::shapes::quad_sphere(n, 120.0).to_obj("");
+    let quads = 6 * (n * n) as usize;
+
+    let built = build("box.obj", obj.as_bytes(), 1.0, "");
+    assert_eq!(built.report["models"][0]["coverage"], 1.0, "{}", built.stderr);
+    let repairs = repairs_of(&built.report);
+    assert!(repairs.polygons_split_for_strips > 0, "{repairs:?}");
+    // Every quad split once: some for the offsets (at the corners), the rest for the strips.
+    assert_eq!(repairs.polygons_split_for_strips + repairs.offset_faces_split, quads);
+    assert_eq!(repairs.triangles_from_splits, 2 * quads);
+    assert_eq!(built.layout.models[0].faces.len(), 2 * quads);
+    let said = format!("split {} faces of four or more corners", repairs.polygons_split_for_strips);
+    assert!(built.stderr.contains(&said), "{}", built.stderr);
+
+    // Strict loading keeps the quads, and the edges left unfolded are reported to glue by hand.
+    // (Without compensation: its corner quads do not stay planar in the offset layers.)
+    let no_offset = manifest("box.obj", 1.0, "repair = \"strict\"")
+        .replace("thickness = 0.3", "thickness = 0.3\ncompensation = 0.0");
+    let strict = build_with("box.obj", obj.as_bytes(), &no_offset);
+    let model = &strict.report["models"][0];
+    assert!(model["coverage"].as_f64().unwrap() < 1.0, "{}", strict.stderr);
+    assert_eq!(repairs_of(&strict.report), RepairReport::default());
+    assert_eq!(strict.layout.models[0].faces.len(), quads);
+    assert!(strict.stderr.contains("folded in neither layer"), "{}", strict.stderr);
+
+    // An open grid of quads folds whole as it is: nothing is split.
+    let grid = twofold::shapes::quad_grid(12, 8, 10.0).to_obj("");
+    let flat = build("grid.obj", grid.as_bytes(), 1.0, "");
+    assert_eq!(flat.report["models"][0]["coverage"], 1.0, "{}", flat.stderr);
+    assert_eq!(repairs_of(&flat.report), RepairReport::default());
+    assert_eq!(flat.layout.models[0].faces.len(), 12 * 8);
 }

@@ -174,6 +174,7 @@ impl Generator {
             scale: 1.0,
             repair: twofold::manifest::RepairOptions::default(),
             compensation: 0.0,
+            split_polygons: false,
         };
         load::load(text.as_bytes(), &no_resources, &options)
             .map(|loaded| loaded.mesh)

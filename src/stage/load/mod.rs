@@ -50,6 +50,9 @@ pub struct LoadOptions {
     pub repair: RepairOptions,
     /// `[paper] compensation`, mm: faces must stay flat in both layers' offset meshes.
     pub compensation: f64,
+    /// Split every face of four or more corners into triangles (under `repair = "auto"`):
+    /// the driver asks for it when the strips of the faces as they are leave edges unfolded.
+    pub split_polygons: bool,
 }
 
 /// A loaded mesh and the non-fatal findings about it (faces re-oriented, ...).
@@ -86,7 +89,13 @@ pub fn load(
         MeshFormat::Ply => ply::parse(bytes)?,
         MeshFormat::Off => off::parse(bytes)?,
     };
-    let validated = validate::validate(raw, options.scale, options.compensation, &options.repair)?;
+    let validated = validate::validate(
+        raw,
+        options.scale,
+        options.compensation,
+        &options.repair,
+        options.split_polygons,
+    )?;
     Ok(Loaded {
         mesh: validated.mesh,
         warnings: validated.warnings,
@@ -121,6 +130,7 @@ mod tests {
             scale,
             repair: RepairOptions { mode: RepairMode::Strict, min_part_faces: 1 },
             compensation: 0.0,
+            split_polygons: false,
         }
     }
 

@@ -52,6 +52,9 @@ pub struct Repairs {
     pub concave_faces_split: usize,
     /// Faces whose outline runs to a hole and back along a bridge edge, split into triangles.
     pub bridged_faces_split: usize,
+    /// Flat faces of four or more corners split into triangles because strips could not fold
+    /// every edge around them (`LoadOptions::split_polygons`).
+    pub polygons_split_for_strips: usize,
     /// Triangles the split faces became.
     pub triangles_from_splits: usize,
     /// Faces with fewer than three distinct corners, dropped.
@@ -787,6 +790,53 @@ pub(super) fn split_for_offsets(
         ),
     ));
     Ok(faces)
+}
+
+/// Splits every face of four or more corners into triangles (each face's source kept, its
+/// winding kept), for a mesh whose strips could not fold every edge around its polygons: a
+/// face folds to at most two neighbours in each layer of chains, so a closed mesh of quads, or
+/// a 32-gon cap, always leaves edges unfolded, and its triangles do not. The new edges lie in
+/// the polygon's plane, so they are folds of 0° and are not scored.
+pub(super) fn split_for_strips(
+    raw: &RawMesh,
+    positions: &[DVec3],
+    faces: Faces,
+    repairs: &mut Repairs,
+    warnings: &mut Vec<Diagnostic>,
+) -> Result<Faces, Diagnostic> {
+    let mut tally = Tally::default();
+    let mut triangles_made = 0usize;
+    let mut out = Faces::default();
+    for (face, source) in faces.faces.into_iter().zip(faces.sources) {
+        if face.len() <= 3 {
+            out.push(face, source);
+            continue;
+        }
+        let points: Vec<DVec3> = face.iter().map(|&v| positions[v as usize]).collect();
+        let normal = newell_normal(points.iter().copied());
+        let Some(triangles) = triangulate(&points, &face, normal) else {
+            return Err(winds_round(raw, source));
+        };
+        triangles_made += triangles.len();
+        if !tally.first.iter().any(|&(_, f)| f == source) {
+            tally.add(raw, source);
+        }
+        for [a, b, c] in triangles {
+            out.push(vec![face[a], face[b], face[c]], source);
+        }
+    }
+    repairs.polygons_split_for_strips = tally.count;
+    repairs.triangles_from_splits += triangles_made;
+    warnings.extend(tally.warning(
+        raw,
+        format!(
+            "split {} faces of four or more corners into {triangles_made} triangles, because \
+             strips of the faces as they were left edges unfolded (a face folds to at most two \
+             neighbours in each layer); the new edges are flat and not scored",
+            tally.count
+        ),
+    ));
+    Ok(out)
 }
 
 /// Whether a polygon lays flat isometrically from any of its edges, as `flat` lays faces

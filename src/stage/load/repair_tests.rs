@@ -18,7 +18,11 @@ fn load_with(
     min_part_faces: u32,
 ) -> Result<Loaded, Diagnostic> {
     let repair = RepairOptions { mode, min_part_faces };
-    load(bytes, &no_resources, &LoadOptions { format, scale: 1.0, repair, compensation: 0.0 })
+    load(
+        bytes,
+        &no_resources,
+        &LoadOptions { format, scale: 1.0, repair, compensation: 0.0, split_polygons: false },
+    )
 }
 
 /// Loads with `repair = "auto"`, keeping every part.
@@ -63,6 +67,47 @@ fn a_face_out_of_plane_is_split_and_strict_refuses_it() {
     assert_manifold(&loaded.mesh);
     let e = strict(obj);
     assert!(e.message.contains("face 0 is not planar (0.050 mm out of its plane)"), "{e}");
+}
+
+#[test]
+fn polygons_are_split_for_strips_only_when_asked_and_only_under_auto() {
+    // A flat square, a flat pentagon beside it and a triangle above: 1 + 1.25 + 0.5 mm².
+    let obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 2.5 0.5 0\nv 2 1 0\nv 0 2 0\n\
+        f 1 2 3 4\nf 2 5 6 7 3\nf 4 3 8\n";
+    let options = |mode, split_polygons| LoadOptions {
+        format: MeshFormat::Obj,
+        scale: 1.0,
+        repair: RepairOptions { mode, min_part_faces: 1 },
+        compensation: 0.0,
+        split_polygons,
+    };
+    let kept = load(obj, &no_resources, &options(RepairMode::Auto, false)).unwrap();
+    assert_eq!(kept.mesh.face_count(), 3);
+    assert_eq!(kept.repairs, Repairs::default());
+    let split = load(obj, &no_resources, &options(RepairMode::Auto, true)).unwrap();
+    assert_eq!(split.mesh.face_count(), 2 + 3 + 1);
+    assert_eq!(split.source_faces, vec![0, 0, 1, 1, 1, 2]);
+    assert_eq!(
+        split.repairs,
+        Repairs { polygons_split_for_strips: 2, triangles_from_splits: 5, ..Repairs::default() }
+    );
+    // The triangles wind as their polygon did: the mesh stays consistently oriented.
+    assert_manifold(&split.mesh);
+    for f in split.mesh.face_ids() {
+        let corners = split.mesh.face(f).iter().map(|&v| split.mesh.position(v));
+        assert!(crate::mesh::newell_normal(corners).z > 0.0, "face {f:?} turned over");
+    }
+    let area = |mesh: &Mesh| -> f64 {
+        let z = |f| crate::mesh::newell_normal(mesh.face(f).iter().map(|&v| mesh.position(v))).z;
+        mesh.face_ids().map(z).sum::<f64>() / 2.0
+    };
+    assert!((area(&split.mesh) - area(&kept.mesh)).abs() < 1e-12);
+    assert!((area(&kept.mesh) - 2.75).abs() < 1e-12);
+    let w = warning(&split, "split 2 faces of four or more corners into 5 triangles");
+    assert_eq!(w.location.map(|l| l.line), Some(9));
+    // Strict loading never splits.
+    let strict = load(obj, &no_resources, &options(RepairMode::Strict, true)).unwrap();
+    assert_eq!(strict.mesh.face_count(), 3);
 }
 
 #[test]

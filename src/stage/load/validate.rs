@@ -187,6 +187,7 @@ pub(super) fn validate(
     scale: f64,
     compensation: f64,
     repair: &RepairOptions,
+    split_polygons: bool,
 ) -> Result<Validated, Diagnostic> {
     let positions = scaled_positions(&raw, scale)?;
     if raw.faces.is_empty() {
@@ -250,6 +251,11 @@ pub(super) fn validate(
         &mut repairs,
         &mut warnings,
     )?;
+    let flat = if split_polygons && !strict {
+        repair::split_for_strips(&raw, &positions, flat, &mut repairs, &mut warnings)?
+    } else {
+        flat
+    };
     let Faces { faces, sources } = flat;
     debug_assert!(interior_edges_run_both_ways(&faces));
     let (positions, faces) = compact(&positions, faces);
