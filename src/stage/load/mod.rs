@@ -37,7 +37,7 @@ use crate::manifest::{MeshFormat, RepairOptions};
 use crate::mesh::Mesh;
 
 /// Bump when the loaded mesh or its warnings change for the same bytes and options.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// What the load stage needs besides the bytes.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

@@ -302,12 +302,14 @@ fn cut(
         }
     }
     let sheet = rules.width * rules.height;
+    let pieces: Vec<Pieces> =
+        chains.iter().map(|(points, via)| Pieces::of(points, via, other, rules)).collect();
     let mut best: Option<((u32, usize, u32), Vec<ConnectionId>)> = None;
     for &piece_cost in piece_costs {
         let mut cuts = Vec::new();
         let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
-        for (points, via) in &chains {
-            let plan = plan(points, via, other, rules, piece_cost);
+        for ((_, via), pieces) in chains.iter().zip(&pieces) {
+            let plan = pieces.plan(piece_cost);
             cuts.extend(plan.cuts.iter().map(|&k| via[k - 1]));
             total.lost += plan.value.lost;
             total.pieces += plan.value.pieces;
@@ -331,96 +333,122 @@ fn cut(
 /// a cut by less than a tenth of a sheet's side, and the work grows with its square.
 const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 
-/// The cutting of one chain (positions `k`: between face `k − 1` and face `k`) by the dynamic
-/// programme of the module doc, with `piece_cost` per piece (`None`: the fewest pieces).
+/// The pieces one chain may be cut into (positions `k`: between face `k − 1` and face `k`),
+/// for the dynamic programme of the module doc: what each piece takes on the sheet does not
+/// depend on the price of a piece, so it is measured once per chain and solved for every price.
 /// `points` are the faces laid flat in one frame, `via[k − 1]` the connection between faces
 /// `k − 1` and `k`.
 ///
 /// The programme runs over *cut points*: where the other layer folds, thinned to at most
 /// [`CUT_POINTS_PER_DIAGONAL`] per sheet diagonal of chain. Between two cut points the faces
 /// form a segment whose hull is computed once; a piece's hull is merged segment by segment.
-fn plan(
-    points: &[&[DVec2]],
-    via: &[ConnectionId],
-    other: &[bool],
-    rules: &CutRules,
-    piece_cost: Option<f64>,
-) -> Plan {
-    let n = points.len();
-    let count_pieces = piece_cost.is_none();
-    let piece_cost = piece_cost.unwrap_or(0.0);
-    let centre = |k: usize| {
-        points[k].iter().copied().fold(DVec2::ZERO, |a, p| a + p) / points[k].len() as f64
-    };
-    let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
-    let step = diagonal / CUT_POINTS_PER_DIAGONAL;
-    // A cut where the other layer does not fold loses that connection, so those are tried
-    // only if nothing else fits.
-    for strict in [true, false] {
-        // The cut points, 0 and n included.
-        let mut cuts = vec![0usize];
-        let mut run = 0.0;
-        for k in 1..n {
-            run += centre(k).distance(centre(k - 1));
-            if !strict || (other[via[k - 1].index()] && run >= step) {
-                cuts.push(k);
-                run = 0.0;
+/// A cut where the other layer does not fold loses that connection, so those are offered only
+/// when no cutting at the other layer's folds fits.
+struct Pieces {
+    /// The cut points, 0 and the chain's length included.
+    cuts: Vec<usize>,
+    /// Per cut point `i`, the pieces from it that fit: the cut point `j` each ends at, and
+    /// its footprint.
+    from: Vec<Vec<(usize, f64)>>,
+    /// Whether each cut point's cut loses its connection (the last, the chain's end, never).
+    loses: Vec<bool>,
+}
+
+impl Pieces {
+    fn of(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRules) -> Pieces {
+        let n = points.len();
+        let centres: Vec<DVec2> = points
+            .iter()
+            .map(|p| p.iter().copied().fold(DVec2::ZERO, |a, q| a + q) / p.len() as f64)
+            .collect();
+        let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
+        let step = diagonal / CUT_POINTS_PER_DIAGONAL;
+        for strict in [true, false] {
+            let mut cuts = vec![0usize];
+            let mut run = 0.0;
+            for k in 1..n {
+                run += centres[k].distance(centres[k - 1]);
+                if !strict || (other[via[k - 1].index()] && run >= step) {
+                    cuts.push(k);
+                    run = 0.0;
+                }
+            }
+            cuts.push(n);
+            let m = cuts.len();
+            let segments: Vec<Vec<DVec2>> = (0..m - 1)
+                .map(|j| {
+                    let cloud: Vec<DVec2> =
+                        (cuts[j]..cuts[j + 1]).flat_map(|k| points[k].iter().copied()).collect();
+                    convex_hull(&cloud)
+                })
+                .collect();
+            let mut from = vec![Vec::new(); m];
+            let mut reached = vec![false; m];
+            reached[0] = true;
+            for i in 0..m - 1 {
+                let mut hull: Vec<DVec2> = Vec::new();
+                for j in i + 1..m {
+                    hull.extend_from_slice(&segments[j - 1]);
+                    hull = convex_hull(&hull);
+                    let single = cuts[j] - cuts[i] == 1;
+                    let print = footprint(&hull, rules.width, rules.height);
+                    if let Some(area) = print.area.or(single.then_some(0.0)) {
+                        from[i].push((j, area));
+                        reached[j] |= reached[i];
+                    } else if print.hopeless {
+                        break;
+                    }
+                }
+            }
+            // Every face alone counts as fitting, so the second pass always reaches the end.
+            if reached[m - 1] || !strict {
+                let loses = cuts.iter().map(|&k| k > 0 && k < n && !other[via[k - 1].index()]);
+                return Pieces { loses: loses.collect(), cuts, from };
             }
         }
-        cuts.push(n);
-        let m = cuts.len();
-        let segments: Vec<Vec<DVec2>> = (0..m - 1)
-            .map(|j| {
-                let cloud: Vec<DVec2> =
-                    (cuts[j]..cuts[j + 1]).flat_map(|k| points[k].iter().copied()).collect();
-                convex_hull(&cloud)
-            })
-            .collect();
+        unreachable!("the second pass returns")
+    }
+
+    /// The best cutting with `piece_cost` per piece (`None`: the fewest pieces).
+    fn plan(&self, piece_cost: Option<f64>) -> Plan {
+        let m = self.cuts.len();
+        let count_pieces = piece_cost.is_none();
+        let piece_cost = piece_cost.unwrap_or(0.0);
         // best[j]: the best cutting of faces 0..cuts[j], a cut before face cuts[j].
         let mut best: Vec<Option<(Value, usize)>> = vec![None; m];
         best[0] = Some((Value::ZERO, 0));
         for i in 0..m - 1 {
             let Some((base, _)) = best[i] else { continue };
-            let mut hull: Vec<DVec2> = Vec::new();
-            for j in i + 1..m {
-                hull.extend_from_slice(&segments[j - 1]);
-                hull = convex_hull(&hull);
-                let single = cuts[j] - cuts[i] == 1;
-                let print = footprint(&hull, rules.width, rules.height);
-                if let Some(area) = print.area.or(single.then_some(0.0)) {
-                    let end = cuts[j];
-                    let lost = u32::from(end < n && !other[via[end - 1].index()]);
-                    let value = Value {
-                        lost: base.lost + lost,
-                        pieces: base.pieces + 1,
-                        cost: base.cost + area + piece_cost,
-                        area: base.area + area,
-                    };
-                    if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
-                        best[j] = Some((value, i));
-                    }
-                } else if print.hopeless {
-                    break;
+            for &(j, area) in &self.from[i] {
+                let value = Value {
+                    lost: base.lost + u32::from(self.loses[j]),
+                    pieces: base.pieces + 1,
+                    cost: base.cost + area + piece_cost,
+                    area: base.area + area,
+                };
+                if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
+                    best[j] = Some((value, i));
                 }
             }
         }
-        let Some((value, _)) = best[m - 1] else { continue };
+        let Some((value, _)) = best[m - 1] else {
+            // Not reached (no cutting fits): every cut point cut.
+            let lost = self.loses.iter().filter(|&&l| l).count() as u32;
+            let value = Value { lost, pieces: m as u32 - 1, ..Value::ZERO };
+            return Plan { cuts: self.cuts[1..m - 1].to_vec(), value };
+        };
         let mut chosen = Vec::new();
         let mut j = m - 1;
         while j > 0 {
             let Some((_, i)) = best[j] else { break };
             if i > 0 {
-                chosen.push(cuts[i]);
+                chosen.push(self.cuts[i]);
             }
             j = i;
         }
         chosen.reverse();
-        return Plan { cuts: chosen, value };
+        Plan { cuts: chosen, value }
     }
-    // Every face alone counts as fitting, so the second pass always finds a cutting; were it
-    // not so, every connection would be cut.
-    let lost = (1..n).filter(|&k| !other[via[k - 1].index()]).count() as u32;
-    Plan { cuts: (1..n).collect(), value: Value { lost, pieces: n as u32, ..Value::ZERO } }
 }
 
 #[cfg(test)]
@@ -491,7 +519,7 @@ mod tests {
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         let other = vec![true; 29];
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = plan(&points, &via, &other, &rules, Some(1.0)).cuts;
+        let cuts = Pieces::of(&points, &via, &other, &rules).plan(Some(1.0)).cuts;
         assert_eq!(cuts.len(), 2, "{cuts:?}");
         assert!(cuts.iter().all(|k| k % 10 == 0), "{cuts:?}");
     }
@@ -504,7 +532,7 @@ mod tests {
         // The other layer folds only every third connection.
         let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = plan(&points, &via, &other, &rules, None).cuts;
+        let cuts = Pieces::of(&points, &via, &other, &rules).plan(None).cuts;
         assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
         assert_eq!(cuts.len(), 3, "{cuts:?}");
     }
