@@ -35,6 +35,23 @@ impl Files {
         read
     }
 
+    /// [`Files::read_hashed`] of a file of at most `limit` bytes. A larger file is not read:
+    /// the error (of kind `FileTooLarge`) says its size, and its path is recorded as one that
+    /// could not be read, so watch mode still sees it change.
+    pub fn read_hashed_at_most(&self, path: &Path, limit: u64) -> std::io::Result<(Vec<u8>, Key)> {
+        if let Ok(meta) = std::fs::metadata(path)
+            && meta.len() > limit
+        {
+            self.read.borrow_mut().push((path.to_path_buf(), None));
+            let mb = |bytes: u64| bytes.div_ceil(1 << 20);
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::FileTooLarge,
+                format!("it is {} MB, more than twofold reads ({} MB)", mb(meta.len()), mb(limit)),
+            ));
+        }
+        self.read_hashed(path)
+    }
+
     /// Every path read so far, sorted, without duplicates.
     pub fn paths(&self) -> Vec<PathBuf> {
         let mut paths: Vec<PathBuf> = self.read.borrow().iter().map(|(p, _)| p.clone()).collect();

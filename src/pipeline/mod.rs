@@ -236,10 +236,19 @@ fn load_stage(
     split_polygons: bool,
     runner: &mut Runner<'_>,
 ) -> Result<(load::Loaded, Key), BuildError> {
-    let (bytes, bytes_hash) = files.read_hashed(&spec.mesh).map_err(|e| {
-        Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
-            .in_file(&spec.mesh_display)
-    })?;
+    let (bytes, bytes_hash) =
+        files.read_hashed_at_most(&spec.mesh, load::MAX_FILE_BYTES).map_err(|e| {
+            let error =
+                Diagnostic::error(format!("cannot read mesh file of model `{}`: {e}", spec.name))
+                    .in_file(&spec.mesh_display);
+            match e.kind() {
+                std::io::ErrorKind::FileTooLarge => error.with_help(
+                    "decimate the mesh in your modeller: a paper model has hundreds or \
+                     thousands of faces",
+                ),
+                _ => error,
+            }
+        })?;
     let base = spec.mesh.parent().map(PathBuf::from).unwrap_or_default();
     let options = LoadOptions {
         format: spec.format,

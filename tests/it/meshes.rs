@@ -771,3 +771,20 @@ fn a_closed_mesh_of_quads_is_split_into_triangles_where_its_strips_leave_edges_u
     assert_eq!(repairs_of(&flat.report), RepairReport::default());
     assert_eq!(flat.layout.models[0].faces.len(), 12 * 8);
 }
+
+#[test]
+fn a_mesh_file_beyond_the_size_limit_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    // A sparse file: as large as the limit and a byte, written in no time.
+    let file = std::fs::File::create(dir.path().join("scan.stl")).unwrap();
+    file.set_len(load::MAX_FILE_BYTES + 1).unwrap();
+    drop(file);
+    std::fs::write(dir.path().join("twofold.toml"), manifest("scan.stl", 1.0, "")).unwrap();
+    let run = twofold(dir.path(), &["build", "twofold.toml"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    let limit = load::MAX_FILE_BYTES >> 20;
+    let said = format!("it is {} MB, more than twofold reads ({limit} MB)", limit + 1);
+    assert!(run.stderr.contains(&said), "{}", run.stderr);
+    assert!(run.stderr.contains("scan.stl"), "{}", run.stderr);
+    assert!(run.stderr.contains("decimate the mesh"), "{}", run.stderr);
+}

@@ -30,7 +30,7 @@ mod triangulate;
 mod validate;
 
 pub use repair::Repairs;
-pub use validate::MAX_FACES;
+pub use validate::{MAX_FACES, MAX_FILE_BYTES};
 
 use crate::diagnostic::Diagnostic;
 use crate::manifest::{MeshFormat, RepairOptions};

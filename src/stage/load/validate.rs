@@ -24,6 +24,10 @@ const MAX_COORDINATE_MM: f64 = 1e7;
 /// More faces than this (in the file, or after splitting) are refused: a paper model has
 /// hundreds or thousands, and a mesh this large would take the strip selection hours.
 pub const MAX_FACES: usize = 1_000_000;
+/// Mesh files larger than this (bytes) are not read: an ASCII STL of [`MAX_FACES`] faces is
+/// about 270 MB, and reading and parsing more would take minutes and gigabytes for a mesh
+/// that is refused anyway.
+pub const MAX_FILE_BYTES: u64 = 512 << 20;
 /// Welding tolerance relative to the bounding-box diagonal.
 const WELD_RELATIVE: f64 = 1e-9;
 /// The welding tolerance never drops below this, so a mesh of one repeated point still welds.
