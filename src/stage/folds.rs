@@ -8,7 +8,6 @@
 
 use crate::geom::DVec3;
 use crate::mesh::{FaceId, Mesh, VertexId};
-use crate::stage::Layer;
 
 /// Mountain or valley, as seen from the side of the sheet that faces up (the cutter).
 #[derive(
@@ -39,14 +38,15 @@ impl FoldKind {
     }
 }
 
-/// The kind of a fold of `layer` whose edge is `convex` on the model (a ridge seen from
+/// The kind of a fold (of either layer: each is laid outward side up) whose edge is `convex`
+/// on the model (a ridge seen from
 /// outside), when the sheet is cut with its printed side up (`flipped == false`: the net as
 /// `unfold` lays it, outward side up) or turned over (`flipped == true`).
 ///
 /// `unfold` lays every net outward side up (`flipped == false`); a sheet cut the other side up
 /// (`[paper] side_up`) is mirrored after nesting, and `stage::sides::mirror` turns each fold's
 /// kind there.
-pub fn kind(_layer: Layer, flipped: bool, convex: bool) -> FoldKind {
+pub fn kind(flipped: bool, convex: bool) -> FoldKind {
     if convex != flipped { FoldKind::Mountain } else { FoldKind::Valley }
 }
 
@@ -140,11 +140,9 @@ mod tests {
 
     #[test]
     fn flipping_the_sheet_swaps_mountains_and_valleys() {
-        for layer in Layer::BOTH {
-            assert_eq!(kind(layer, false, true), FoldKind::Mountain);
-            assert_eq!(kind(layer, false, false), FoldKind::Valley);
-            assert_eq!(kind(layer, true, true), FoldKind::Valley);
-            assert_eq!(kind(layer, true, false), FoldKind::Mountain);
-        }
+        assert_eq!(kind(false, true), FoldKind::Mountain);
+        assert_eq!(kind(false, false), FoldKind::Valley);
+        assert_eq!(kind(true, true), FoldKind::Valley);
+        assert_eq!(kind(true, false), FoldKind::Mountain);
     }
 }

@@ -127,8 +127,7 @@ pub fn unfold(
         let nets = &mut layers[layer.index()];
         let mut k = 0;
         while k < strips.len() {
-            let (net, parents) =
-                unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours, layer);
+            let (net, parents) = unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours);
             let pairs = overlaps(mesh, &net);
             if pairs.is_empty() {
                 debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
@@ -336,7 +335,6 @@ fn unfold_strip(
     points: &[DVec3],
     strip: &Strip,
     fold_neighbours: &[Vec<ConnectionId>],
-    layer: Layer,
 ) -> (Net, Vec<Option<(usize, ConnectionId)>>) {
     let root = strip.faces[0];
     let mut faces =
@@ -385,8 +383,8 @@ fn unfold_strip(
                     if connection.faces[0] == f {
                         let g = connection.other(f);
                         let (convex, angle) = folds::dihedral(mesh, points, f, g, [a, b]);
-                        // Nets are cut as laid (outward side up) until a layer can be mirrored.
-                        let kind = folds::kind(layer, false, convex);
+                        // Laid outward side up; `stage::sides` mirrors sheets cut the other way.
+                        let kind = folds::kind(false, convex);
                         folds.push(Fold { segment, kind, angle });
                     }
                 }

@@ -175,7 +175,7 @@ fn loss_was_forced(
         fold_neighbours[g.index()].push(d);
     }
     let points = &offsets.layers[layer.index()];
-    let (net, parents) = unfold_strip(mesh, dual, points, strip, &fold_neighbours, layer);
+    let (net, parents) = unfold_strip(mesh, dual, points, strip, &fold_neighbours);
     let up = |s: usize| parents[s].expect("only the root has no parent");
     let depth = |mut s: usize| {
         let mut d = 0;
