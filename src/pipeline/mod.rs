@@ -150,10 +150,9 @@ pub fn build_cached(
         let retry = spec.repair.mode == RepairMode::Auto
             && !model.strips.unconnected.is_empty()
             && model.mesh.face_ids().any(|f| model.mesh.face(f).len() > 3);
-        let split = match retry {
-            true => Some(model_cached(project, spec, files, cache, true, progress)?),
-            false => None,
-        };
+        // Should the split mesh fail where the mesh as loaded did not, the first build stands.
+        let split =
+            retry.then(|| model_cached(project, spec, files, cache, true, progress).ok()).flatten();
         let (model, model_warnings) = match split {
             Some(split) if split.0.strips.unconnected.len() < model.strips.unconnected.len() => {
                 split
