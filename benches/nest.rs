@@ -16,7 +16,7 @@ use twofold::manifest::Project;
 use twofold::pipeline::{self, Files, ModelBuild};
 use twofold::shapes;
 use twofold::stage::Layer;
-use twofold::stage::nest::{self, NestItem, NestOptions};
+use twofold::stage::nest::{self, NestItem};
 
 /// The example projects, each also an end-to-end test.
 const EXAMPLES: [&str; 6] =
@@ -48,37 +48,14 @@ fn items(models: &[ModelBuild]) -> Vec<NestItem<'_>> {
     models
         .iter()
         .enumerate()
-        .flat_map(|(m, model)| {
-            Layer::BOTH.into_iter().flat_map(move |layer| {
-                let labels = &model.labels[layer.index()];
-                model.nets.layers[layer.index()].iter().enumerate().map(move |(k, net)| NestItem {
-                    model: m,
-                    layer,
-                    strip: k,
-                    label: &labels[k],
-                    layer_labels: labels,
-                    net,
-                })
-            })
-        })
+        .flat_map(|(m, model)| pipeline::nest_items(m, &model.nets, &model.labels))
         .collect()
-}
-
-fn options(project: &Project) -> NestOptions {
-    let paper = &project.paper;
-    NestOptions {
-        width: paper.sheet.width,
-        height: paper.sheet.height,
-        margin: paper.margin,
-        spacing: paper.spacing,
-        strategy: project.nesting,
-    }
 }
 
 /// Times the nest of one build's nets.
 fn bench_nest(c: &mut Criterion, name: &str, project: &Project, models: &[ModelBuild]) {
     let items = items(models);
-    let options = options(project);
+    let options = pipeline::nest_options(project);
     let nesting = nest::nest(&items, &options).expect("nets fit the sheet");
     let sheets = Layer::BOTH.map(|l| nesting.sheets.iter().filter(|s| s.layer == l).count());
     eprintln!(

@@ -574,7 +574,7 @@ fn strip_labels(several: bool, name: &str, strips: &StripSets) -> [Vec<String>; 
 }
 
 /// The nets of model `model` to nest, layer A first.
-fn nest_items<'a>(
+pub fn nest_items<'a>(
     model: usize,
     nets: &'a Nets,
     labels: &'a [Vec<String>; 2],
@@ -592,7 +592,7 @@ fn nest_items<'a>(
 }
 
 /// What nesting reads from the project.
-fn nest_options(project: &Project) -> NestOptions {
+pub fn nest_options(project: &Project) -> NestOptions {
     let paper = &project.paper;
     NestOptions {
         width: paper.sheet.width,

@@ -144,3 +144,68 @@ pub fn snapshot(dir: &std::path::Path) -> std::collections::BTreeMap<PathBuf, Ve
     }
     files
 }
+
+/// splitmix64, for per-face choices in generated meshes.
+pub fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// `shape` jittered by `jitter` times its mean edge.
+pub fn jittered(shape: &Shape, jitter: f64, seed: u64) -> Shape {
+    twofold::shapes::jitter(shape, jitter * shape.to_mesh().average_edge_length(), seed)
+}
+
+/// An `nx` × `ny` grid of squares of `cell` mm lifted to
+/// z = (saddle·(x² − y²) + dome·(x² + y²)) / half-extent, each square split into two triangles
+/// along the diagonal `other(k, i, j)` chooses (square `k`, column `i`, row `j`), or left out
+/// where `keep(i, j)` says so.
+pub fn lifted_grid(
+    (nx, ny, cell): (usize, usize, f64),
+    (saddle, dome): (f64, f64),
+    keep: impl Fn(usize, usize) -> bool,
+    other: impl Fn(usize, usize, usize) -> bool,
+) -> Shape {
+    let grid = twofold::shapes::quad_grid(nx, ny, cell);
+    let (hx, hy) = (nx as f64 * cell / 2.0, ny as f64 * cell / 2.0);
+    let half = hx.max(hy);
+    let vertices = grid
+        .vertices
+        .iter()
+        .map(|v| {
+            let (x, y) = (v.x - hx, v.y - hy);
+            let z = (saddle * (x * x - y * y) + dome * (x * x + y * y)) / half;
+            twofold::geom::DVec3::new(x, y, z)
+        })
+        .collect();
+    let mut faces = Vec::new();
+    for (k, quad) in grid.faces.iter().enumerate() {
+        let (i, j) = (k % nx, k / nx);
+        if !keep(i, j) {
+            continue;
+        }
+        let [a, b, c, d] = [quad[0], quad[1], quad[2], quad[3]];
+        if other(k, i, j) {
+            faces.extend([vec![a, b, d], vec![b, c, d]]);
+        } else {
+            faces.extend([vec![a, b, c], vec![a, c, d]]);
+        }
+    }
+    Shape { vertices, faces }
+}
+
+/// `shape` as the load stage validates it with `options` (its format is OBJ).
+pub fn validated(
+    shape: &Shape,
+    options: &twofold::stage::load::LoadOptions,
+) -> Result<twofold::mesh::Mesh, String> {
+    let text = shape.to_obj("");
+    let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
+        Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
+    };
+    twofold::stage::load::load(text.as_bytes(), &no_resources, options)
+        .map(|loaded| loaded.mesh)
+        .map_err(|d| format!("the generated mesh does not load: {d}"))
+}

@@ -22,12 +22,14 @@ use twofold::manifest::{MeshFormat, RepairMode, RepairOptions};
 use twofold::mesh::Mesh;
 use twofold::shapes;
 use twofold::stage::dual::{DualGraph, dual_graph};
-use twofold::stage::load::{self, LoadOptions};
+use twofold::stage::load::LoadOptions;
 use twofold::stage::offset::{OffsetOptions, offset};
 use twofold::stage::strips::{
     self, Algorithm, FIT_SLACK, FIT_SLACK_MM, StripOptions, StripSets, invariants,
 };
 use twofold::stage::unfold;
+
+use crate::common::{jittered, lifted_grid, mix, validated};
 
 /// Cases of the property (each runs two selections and unfolds each twice).
 const CASES: u32 = 40;
@@ -67,19 +69,6 @@ enum Generator {
     SineWave { scale: f64, jitter: f64, seed: u64 },
 }
 
-/// splitmix64, for per-square choices.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// `shape` jittered by `jitter` times its mean edge.
-fn jittered(shape: &shapes::Shape, jitter: f64, seed: u64) -> shapes::Shape {
-    shapes::jitter(shape, jitter * shape.to_mesh().average_edge_length(), seed)
-}
-
 impl Generator {
     fn shape(&self) -> shapes::Shape {
         match *self {
@@ -90,28 +79,9 @@ impl Generator {
                 jittered(&shapes::torus(major, minor, radius, tube * radius), jitter, seed)
             }
             Generator::Grid { nx, ny, cell, mixed, saddle, dome, jitter, seed } => {
-                let grid = shapes::quad_grid(nx, ny, cell);
-                let (hx, hy) = (nx as f64 * cell / 2.0, ny as f64 * cell / 2.0);
-                let half = hx.max(hy);
-                let vertices = grid
-                    .vertices
-                    .iter()
-                    .map(|v| {
-                        let (x, y) = (v.x - hx, v.y - hy);
-                        let z = (saddle * (x * x - y * y) + dome * (x * x + y * y)) / half;
-                        DVec3::new(x, y, z)
-                    })
-                    .collect();
-                let mut faces = Vec::new();
-                for (k, quad) in grid.faces.iter().enumerate() {
-                    let [a, b, c, d] = [quad[0], quad[1], quad[2], quad[3]];
-                    if mixed && mix(seed ^ k as u64) & 1 == 1 {
-                        faces.extend([vec![a, b, d], vec![b, c, d]]);
-                    } else {
-                        faces.extend([vec![a, b, c], vec![a, c, d]]);
-                    }
-                }
-                shapes::jitter(&shapes::Shape { vertices, faces }, jitter * cell, seed)
+                let other = |k: usize, _, _| mixed && mix(seed ^ k as u64) & 1 == 1;
+                let grid = lifted_grid((nx, ny, cell), (saddle, dome), |_, _| true, other);
+                shapes::jitter(&grid, jitter * cell, seed)
             }
             Generator::SineWave { scale, jitter, seed } => {
                 let wave = shapes::sine_wave();
@@ -123,10 +93,6 @@ impl Generator {
 
     /// The mesh as the load stage validates it (closed parts turned outwards).
     fn mesh(&self) -> Result<Mesh, TestCaseError> {
-        let text = self.shape().to_obj("");
-        let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
-            Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
-        };
         let options = LoadOptions {
             format: MeshFormat::Obj,
             scale: 1.0,
@@ -134,9 +100,7 @@ impl Generator {
             compensation: 0.7,
             split_polygons: false,
         };
-        load::load(text.as_bytes(), &no_resources, &options)
-            .map(|loaded| loaded.mesh)
-            .map_err(|d| TestCaseError::fail(format!("the generated mesh does not load: {d}")))
+        validated(&self.shape(), &options).map_err(TestCaseError::fail)
     }
 }
 

@@ -17,14 +17,14 @@ use twofold::mesh::Mesh;
 use twofold::pipeline;
 use twofold::shapes;
 use twofold::stage::dual::{ConnectionId, DualGraph, dual_graph};
-use twofold::stage::load::{self, LoadOptions};
+use twofold::stage::load::LoadOptions;
 use twofold::stage::offset::{OffsetOptions, offset};
 use twofold::stage::strips::{
     self, Algorithm, FIT_SLACK, FIT_SLACK_MM, Shape, Strip, StripOptions, StripSets, invariants,
 };
 use twofold::stage::unfold::{self, Net};
 
-use crate::common;
+use crate::common::{self, jittered, lifted_grid, mix, validated};
 
 /// Cases per test function (four functions; each case runs six selections, unfolds each twice
 /// and builds one). About ten seconds in all on two cores.
@@ -84,19 +84,6 @@ enum Generator {
     Cube { size: f64 },
 }
 
-/// splitmix64, for per-quad choices.
-fn mix(mut z: u64) -> u64 {
-    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-/// `shape` jittered by `jitter` times its mean edge.
-fn jittered(shape: &shapes::Shape, jitter: f64, seed: u64) -> shapes::Shape {
-    shapes::jitter(shape, jitter * shape.to_mesh().average_edge_length(), seed)
-}
-
 impl Generator {
     fn shape(&self) -> shapes::Shape {
         match *self {
@@ -111,41 +98,18 @@ impl Generator {
                 jitter,
                 seed,
             } => {
-                let grid = shapes::quad_grid(nx, ny, cell);
-                let (hx, hy) = (nx as f64 * cell / 2.0, ny as f64 * cell / 2.0);
-                let half = hx.max(hy);
-                let vertices = grid
-                    .vertices
-                    .iter()
-                    .map(|v| {
-                        let (x, y) = (v.x - hx, v.y - hy);
-                        let z = (saddle * (x * x - y * y) + dome * (x * x + y * y)) / half;
-                        DVec3::new(x, y, z)
+                let keep = |i, j| {
+                    hole.is_none_or(|[i0, i1, j0, j1]: [usize; 4]| {
+                        !((i0..=i1).contains(&i) && (j0..=j1).contains(&j))
                     })
-                    .collect();
-                let mut faces = Vec::new();
-                for (k, quad) in grid.faces.iter().enumerate() {
-                    let (i, j) = (k % nx, k / nx);
-                    if let Some([i0, i1, j0, j1]) = hole
-                        && (i0..=i1).contains(&i)
-                        && (j0..=j1).contains(&j)
-                    {
-                        continue;
-                    }
-                    let other = match diagonals {
-                        Diagonals::Same => false,
-                        Diagonals::Chessboard => (i + j) % 2 == 1,
-                        Diagonals::Random(s) => mix(s ^ k as u64) & 1 == 1,
-                    };
-                    let [a, b, c, d] = [quad[0], quad[1], quad[2], quad[3]];
-                    if other {
-                        faces.extend([vec![a, b, d], vec![b, c, d]]);
-                    } else {
-                        faces.extend([vec![a, b, c], vec![a, c, d]]);
-                    }
-                }
-                let shape = shapes::Shape { vertices, faces };
-                shapes::jitter(&shape, jitter * cell, seed)
+                };
+                let other = |k: usize, i: usize, j: usize| match diagonals {
+                    Diagonals::Same => false,
+                    Diagonals::Chessboard => (i + j) % 2 == 1,
+                    Diagonals::Random(s) => mix(s ^ k as u64) & 1 == 1,
+                };
+                let grid = lifted_grid((nx, ny, cell), (saddle, dome), keep, other);
+                shapes::jitter(&grid, jitter * cell, seed)
             }
             Generator::Hypar { rows, jitter, seed } => {
                 jittered(&shapes::hypar_triangular(rows), jitter, seed)
@@ -165,10 +129,6 @@ impl Generator {
     /// The mesh as the load stage validates it (unused vertices dropped, closed parts turned
     /// outwards).
     fn mesh(&self) -> Result<Mesh, TestCaseError> {
-        let text = self.shape().to_obj("");
-        let no_resources = |uri: &str| -> std::io::Result<Vec<u8>> {
-            Err(std::io::Error::new(std::io::ErrorKind::NotFound, uri.to_owned()))
-        };
         let options = LoadOptions {
             format: MeshFormat::Obj,
             scale: 1.0,
@@ -176,9 +136,7 @@ impl Generator {
             compensation: 0.0,
             split_polygons: false,
         };
-        load::load(text.as_bytes(), &no_resources, &options)
-            .map(|loaded| loaded.mesh)
-            .map_err(|d| TestCaseError::fail(format!("the generated mesh does not load: {d}")))
+        validated(&self.shape(), &options).map_err(TestCaseError::fail)
     }
 }
 

@@ -761,16 +761,9 @@ pub(super) fn split_for_offsets(
                 ));
             }
             let points: Vec<DVec3> = face.iter().map(|&v| at(v)).collect();
-            let normal = newell_normal(points.iter().copied());
-            let Some(triangles) = triangulate(&points, &face, normal) else {
-                return Err(winds_round(raw, source));
-            };
-            triangles_made += triangles.len();
+            triangles_made += split_into_triangles(raw, &points, &face, source, &mut out)?;
             if !tally.first.iter().any(|&(_, f)| f == source) {
                 tally.add(raw, source);
-            }
-            for [a, b, c] in triangles {
-                out.push(vec![face[a], face[b], face[c]], source);
             }
             changed = true;
         }
@@ -790,6 +783,26 @@ pub(super) fn split_for_offsets(
         ),
     ));
     Ok(faces)
+}
+
+/// Splits `face` (corners at `points`, from the file's face `source`) into triangles by ear
+/// clipping, winding as the face does, onto `out`; returns how many. An error when the face
+/// overlaps itself.
+fn split_into_triangles(
+    raw: &RawMesh,
+    points: &[DVec3],
+    face: &[u32],
+    source: usize,
+    out: &mut Faces,
+) -> Result<usize, Diagnostic> {
+    let normal = newell_normal(points.iter().copied());
+    let Some(triangles) = triangulate(points, face, normal) else {
+        return Err(winds_round(raw, source));
+    };
+    for &[a, b, c] in &triangles {
+        out.push(vec![face[a], face[b], face[c]], source);
+    }
+    Ok(triangles.len())
 }
 
 /// Splits every face of four or more corners into triangles (each face's source kept, its
@@ -813,16 +826,9 @@ pub(super) fn split_for_strips(
             continue;
         }
         let points: Vec<DVec3> = face.iter().map(|&v| positions[v as usize]).collect();
-        let normal = newell_normal(points.iter().copied());
-        let Some(triangles) = triangulate(&points, &face, normal) else {
-            return Err(winds_round(raw, source));
-        };
-        triangles_made += triangles.len();
+        triangles_made += split_into_triangles(raw, &points, &face, source, &mut out)?;
         if !tally.first.iter().any(|&(_, f)| f == source) {
             tally.add(raw, source);
-        }
-        for [a, b, c] in triangles {
-            out.push(vec![face[a], face[b], face[c]], source);
         }
     }
     repairs.polygons_split_for_strips = tally.count;

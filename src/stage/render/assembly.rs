@@ -758,20 +758,7 @@ mod tests {
             .collect();
         let page = page(&plan(steps, vec![]), &SheetsSummary::default(), None);
         assert!(page.height > MIN_PAGE_HEIGHT);
-        let mut max_y = f64::NEG_INFINITY;
-        let mut max_x = f64::NEG_INFINITY;
-        let mut stack: Vec<&Node> = page.nodes.iter().collect();
-        while let Some(node) = stack.pop() {
-            match node {
-                Node::Group(g) => stack.extend(&g.nodes),
-                Node::Path(p) => {
-                    for q in p.lines.iter().flat_map(|l| &l.points) {
-                        max_y = max_y.max(q.y);
-                        max_x = max_x.max(q.x);
-                    }
-                }
-            }
-        }
+        let DVec2 { x: max_x, y: max_y } = extent(&page);
         assert!(max_y <= page.height - MARGIN + 1e-9, "{max_y} {}", page.height);
         assert!(max_x <= PAGE_WIDTH - MARGIN + 1e-9, "{max_x}");
     }
