@@ -24,9 +24,11 @@ use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::layer::Layer;
+use super::merge;
 use super::patch::{PatchRules, Patches};
 use super::{
-    Strip, StripSets, TooLarge, assemble, invariants, outward, singletons, strips_of_folds,
+    Algorithm, Strip, StripSets, TooLarge, assemble, invariants, outward, singletons,
+    strips_of_folds,
 };
 
 /// The share of a sheet's printable area that the nester fills with the pieces' rectangles
@@ -80,11 +82,25 @@ pub(super) fn for_sheet(
     // What A's cuts lose, B may still fold before it is cut in turn (its patches check
     // overlap only; the cut after them makes every piece fit). What B's cuts lose stays
     // unfolded: A is cut already, and folding it there would join pieces unchecked.
-    let lost = cut(&mut a, &b.folded, &rules, piece_costs);
+    let (lost, cost_a) = cut(&mut a, &b.folded, &rules, piece_costs);
     for c in lost {
         b.try_fold(c);
     }
-    cut(&mut b, &a.folded, &rules, piece_costs);
+    let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
+    // The pieces laid flat afresh, each its own patch, and joined end to end where that pays
+    // (not for the paper's algorithm, kept as the paper has it for comparison).
+    let [a, b] = [(&a.folded, cost_a), (&b.folded, cost_b)].map(|(folded, cost)| {
+        let mut layer = Layer::new(singles.clone(), dual);
+        for strip in strips_of_folds(mesh, dual, folded) {
+            for c in outward(dual, &strip) {
+                layer.try_fold(c);
+            }
+        }
+        if sets.algorithm != Algorithm::Paper {
+            merge::join_ends(&mut layer, &rules, cost);
+        }
+        layer
+    });
     let cut_layers =
         [strips_of_folds(mesh, dual, &a.folded), strips_of_folds(mesh, dual, &b.folded)];
     // Each piece lies within one of its layer's patches, in that patch's frame.
@@ -162,15 +178,28 @@ impl Value {
 
 /// How a piece sits on the sheet: its rectangle's area in the best orientation that fits, and
 /// whether it fits at all (`None`: it does not, in any hull-edge orientation).
-struct Footprint {
-    area: Option<f64>,
+pub(super) struct Footprint {
+    pub(super) area: Option<f64>,
     /// The piece can no longer fit, however it grows (wider than the sheet every way, or
     /// longer than its diagonal).
     hopeless: bool,
 }
 
-fn footprint(hull: &[DVec2], width: f64, height: f64) -> Footprint {
+pub(super) fn footprint(hull: &[DVec2], width: f64, height: f64) -> Footprint {
     let (long, short) = (width.max(height), width.min(height));
+    // A point this close to the one before it (a hull's rounding twin) makes an edge with no
+    // trustworthy direction, and stalls the calipers: it is dropped.
+    let scale = hull.iter().map(|p| p.distance(hull[0])).fold(0.0, f64::max);
+    let mut clean: Vec<DVec2> = Vec::with_capacity(hull.len());
+    for &p in hull {
+        if clean.last().is_none_or(|q| q.distance(p) > 1e-9 * scale) {
+            clean.push(p);
+        }
+    }
+    while clean.len() > 1 && clean[0].distance(clean[clean.len() - 1]) <= 1e-9 * scale {
+        clean.pop();
+    }
+    let hull = clean.as_slice();
     let h = hull.len();
     if h < 3 {
         return Footprint { area: Some(0.0), hopeless: false };
@@ -276,13 +305,13 @@ struct Plan {
 
 /// Cuts every chain of `layer` (see the module doc), with the best of `piece_costs`. `other`
 /// says which connections the other layer folds. Returns the connections cut that the other
-/// layer does not fold (lost unless someone folds them again).
+/// layer does not fold (lost unless someone folds them again), and the piece cost chosen.
 fn cut(
     layer: &mut Layer<'_>,
     other: &[bool],
     rules: &CutRules,
     piece_costs: &[Option<f64>],
-) -> Vec<ConnectionId> {
+) -> (Vec<ConnectionId>, Option<f64>) {
     let dual = layer.dual();
     let mut chains: Vec<(Vec<&[DVec2]>, Vec<ConnectionId>)> = Vec::new();
     // Pieces that are not chains of two or more (single faces) take what they take whatever
@@ -304,7 +333,13 @@ fn cut(
     let sheet = rules.width * rules.height;
     let pieces: Vec<Pieces> =
         chains.iter().map(|(points, via)| Pieces::of(points, via, other, rules)).collect();
-    let mut best: Option<((u32, usize, u32), Vec<ConnectionId>)> = None;
+    // Per piece cost tried: (connections lost, predicted sheets, pieces), the cuts, the cost.
+    struct Tried {
+        key: (u32, usize, u32),
+        cuts: Vec<ConnectionId>,
+        piece_cost: Option<f64>,
+    }
+    let mut best: Option<Tried> = None;
     for &piece_cost in piece_costs {
         let mut cuts = Vec::new();
         let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
@@ -316,17 +351,17 @@ fn cut(
             total.area += plan.value.area;
         }
         let key = (total.lost, predicted_sheets(total.area, sheet), total.pieces);
-        if best.as_ref().is_none_or(|(b, _)| key < *b) {
-            best = Some((key, cuts));
+        if best.as_ref().is_none_or(|b| key < b.key) {
+            best = Some(Tried { key, cuts, piece_cost });
         }
     }
-    let cuts = best.map(|(_, cuts)| cuts).unwrap_or_default();
+    let (cuts, chosen) = best.map(|b| (b.cuts, b.piece_cost)).unwrap_or_default();
     let mut lost: Vec<ConnectionId> = cuts.iter().copied().filter(|c| !other[c.index()]).collect();
     for c in cuts {
         layer.unfold(c);
     }
     lost.sort_unstable();
-    lost
+    (lost, chosen)
 }
 
 /// Cut points per sheet diagonal the programme chooses among, at most: finer than that moves
@@ -509,6 +544,31 @@ mod tests {
                 (a, b) => assert_eq!(a.is_some(), b.is_some(), "case {case}: {a:?} {b:?}"),
             }
         }
+    }
+
+    #[test]
+    fn a_hull_with_rounding_twins_keeps_its_rectangle() {
+        // A hull as `convex_hull` gave it for six faces laid flat: two of its points are
+        // 2e-15 mm apart, an edge with no trustworthy direction.
+        let hull: Vec<DVec2> = [
+            (-24.893257677988572, 18.16007015892179),
+            (-13.931688699602196, 6.715085045967068),
+            (-13.931688699602194, 6.715085045967066),
+            (11.773322005657509, -10.403056282358063),
+            (22.01683561905136, -11.773000581081174),
+            (10.792110200493921, 5.10702591327572e-15),
+            (-15.334646491255938, 19.115588593514605),
+        ]
+        .map(|(x, y)| DVec2::new(x, y))
+        .to_vec();
+        let polygon: f64 = (0..hull.len())
+            .map(|i| hull[i].perp_dot(hull[(i + 1) % hull.len()]) / 2.0)
+            .sum::<f64>()
+            .abs();
+        let area = footprint(&hull, 200.0, 120.0).area.expect("fits");
+        let slow = footprint_by_brute_force(&hull, 200.0, 120.0).expect("fits");
+        assert!(area >= polygon, "{area} < the hull's own area {polygon}");
+        assert!((area - slow).abs() <= 1e-9 * slow, "{area} {slow}");
     }
 
     #[test]

@@ -3,11 +3,15 @@
 //!
 //! - `regular` (`regular.rs`): the zigzag rows of a grid mesh, one direction per layer (3.2.1);
 //! - `cover` (`cover.rs`): two layers of chains for any mesh;
-//! - `auto`: both of those (regular only on a grid), the better kept;
+//! - `straight` (`straight.rs`): rows along the smoothest direction field (`field.rs`,
+//!   `matching.rs`), so strips unfold straight;
+//! - `auto`: all of those (regular only on a grid), the best kept;
 //! - `paper` (here): the paper's algorithm for arbitrary topology (3.2.2), for comparison.
 //!
-//! `shape = "tree"` then grows chains into trees (`forests.rs` where quads need it). All of
-//! them grow strips in rigid flat patches (`patch.rs`), chains in `layer.rs`.
+//! Every result's chains are cut for the sheet (`cut.rs`) and their pieces joined end to end
+//! again where that saves a strip and no card (`merge.rs`). `shape = "tree"` grows chains into
+//! trees (`forests.rs` where quads need it). All of them grow strips in rigid flat patches
+//! (`patch.rs`), chains in `layer.rs`.
 //!
 //! The paper's algorithm:
 //!
@@ -31,6 +35,7 @@ mod field;
 mod forests;
 mod layer;
 mod matching;
+mod merge;
 mod number;
 mod patch;
 mod regular;
@@ -48,7 +53,7 @@ use crate::stage::dual::{ConnectionId, DualGraph};
 use patch::{PatchRules, Patches};
 
 /// Bump when the selection changes for the same inputs (cache keys, issue 4).
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are

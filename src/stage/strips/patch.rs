@@ -42,6 +42,17 @@ struct Patch {
     hull: Vec<DVec2>,
 }
 
+/// Two patches about to be joined across a connection: the small one moves by
+/// `p ↦ pa + rotation (p − qa)`.
+struct Join {
+    big_id: u32,
+    small_id: u32,
+    pa: DVec2,
+    qa: DVec2,
+    rotation: Rotation,
+    hull: Vec<DVec2>,
+}
+
 /// A partition of the mesh's faces into patches, each laid flat.
 #[derive(Clone, Debug)]
 pub struct Patches<'m> {
@@ -92,48 +103,9 @@ impl<'m> Patches<'m> {
     /// Joins the patches on either side of connection `c` if they differ and the joined patch
     /// stays free of overlaps and fits. Returns whether it joined.
     pub fn try_join(&mut self, c: ConnectionId) -> bool {
-        let connection = *self.dual.connection(c);
-        let [f, g] = connection.faces;
-        let (pf, pg) = (self.owner(f), self.owner(g));
-        if pf == pg {
-            return false;
-        }
-        let (big_id, small_id, fb, fs) = {
-            let nf = self.patch(pf).faces.len();
-            let ng = self.patch(pg).faces.len();
-            if nf >= ng { (pf, pg, f, g) } else { (pg, pf, g, f) }
-        };
-        let [a, b] = connection.edge;
-        let big = self.patch(big_id);
-        let small = self.patch(small_id);
-        let fb_points = &big.points[self.slot[fb.index()] as usize];
-        let fs_points = &small.points[self.slot[fs.index()] as usize];
-        let (Some(pa), Some(pb)) = (
-            flat::point_of(self.mesh, fb, fb_points, a),
-            flat::point_of(self.mesh, fb, fb_points, b),
-        ) else {
-            return false;
-        };
-        let (Some(qa), Some(qb)) = (
-            flat::point_of(self.mesh, fs, fs_points, a),
-            flat::point_of(self.mesh, fs, fs_points, b),
-        ) else {
-            return false;
-        };
-        // The rigid motion taking the small patch's copy of the edge onto the big one's.
-        let u = qb - qa;
-        let w = pb - pa;
-        let norm = u.length() * w.length();
-        if norm == 0.0 {
-            return false;
-        }
-        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
+        let Some(join) = self.join_across(c) else { return false };
+        let Join { big_id, small_id, pa, qa, rotation, hull } = join;
         let moved = |p: DVec2| pa + rotation.apply(p - qa);
-
-        let moved_hull: Vec<DVec2> = small.hull.iter().map(|&p| moved(p)).collect();
-        let mut joint_points = big.hull.clone();
-        joint_points.extend_from_slice(&moved_hull);
-        let hull = convex_hull(&joint_points);
         let bounds = Bounds::of(hull.iter().copied());
         let size = bounds.size();
         let (w_fit, h_fit) = (self.rules.width, self.rules.height);
@@ -141,6 +113,7 @@ impl<'m> Patches<'m> {
         if !quick && fit_rotation(&hull, w_fit, h_fit).is_none() {
             return false;
         }
+        let (big, small) = (self.patch(big_id), self.patch(small_id));
 
         let moved_faces: Vec<Vec<DVec2>> =
             small.points.iter().map(|pts| pts.iter().map(|&p| moved(p)).collect()).collect();
@@ -163,6 +136,55 @@ impl<'m> Patches<'m> {
         big.bounds = bounds;
         big.hull = hull;
         true
+    }
+
+    /// The convex hull the patches on either side of `c` would have joined (in the larger
+    /// one's frame), without joining them; `None` if they are one patch already or the edge
+    /// is degenerate.
+    pub fn joined_hull(&self, c: ConnectionId) -> Option<Vec<DVec2>> {
+        self.join_across(c).map(|join| join.hull)
+    }
+
+    /// The convex hull of the patch holding face `f`, in its frame.
+    pub fn hull(&self, f: FaceId) -> &[DVec2] {
+        &self.patch(self.owner(f)).hull
+    }
+
+    /// The rigid motion that lays the smaller patch beside `c` onto the larger one, and the
+    /// joined hull.
+    fn join_across(&self, c: ConnectionId) -> Option<Join> {
+        let connection = *self.dual.connection(c);
+        let [f, g] = connection.faces;
+        let (pf, pg) = (self.owner(f), self.owner(g));
+        if pf == pg {
+            return None;
+        }
+        let (big_id, small_id, fb, fs) = {
+            let nf = self.patch(pf).faces.len();
+            let ng = self.patch(pg).faces.len();
+            if nf >= ng { (pf, pg, f, g) } else { (pg, pf, g, f) }
+        };
+        let [a, b] = connection.edge;
+        let big = self.patch(big_id);
+        let small = self.patch(small_id);
+        let fb_points = &big.points[self.slot[fb.index()] as usize];
+        let fs_points = &small.points[self.slot[fs.index()] as usize];
+        let pa = flat::point_of(self.mesh, fb, fb_points, a)?;
+        let pb = flat::point_of(self.mesh, fb, fb_points, b)?;
+        let qa = flat::point_of(self.mesh, fs, fs_points, a)?;
+        let qb = flat::point_of(self.mesh, fs, fs_points, b)?;
+        // The rigid motion taking the small patch's copy of the edge onto the big one's.
+        let u = qb - qa;
+        let w = pb - pa;
+        let norm = u.length() * w.length();
+        if norm == 0.0 {
+            return None;
+        }
+        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
+        let mut joint_points = big.hull.clone();
+        joint_points.extend(small.hull.iter().map(|&p| pa + rotation.apply(p - qa)));
+        let hull = convex_hull(&joint_points);
+        Some(Join { big_id, small_id, pa, qa, rotation, hull })
     }
 
     /// Whether face `face` at `points` would collide with any face of `patch`.
