@@ -2,9 +2,7 @@
 //! the outputs (only when everything succeeded) and prints a summary.
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
-
-use indicatif::{ProgressBar, ProgressStyle};
+use std::time::Instant;
 
 use crate::cache::Cache;
 use crate::manifest::{self, Project};
@@ -128,11 +126,6 @@ fn run_with(
     if let Some(out) = out {
         project.out_dir = out.to_path_buf();
     }
-    let bar = if progress { ProgressBar::new_spinner() } else { ProgressBar::hidden() };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} {elapsed}")
-            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
-    );
     if skip_if_fresh && let Some(last) = pipeline::fresh::up_to_date(&project, files, cache) {
         match pipeline::fresh::confirm(&project, &last) {
             Ok(Some(report)) => {
@@ -150,10 +143,9 @@ fn run_with(
             }
         }
     }
-    bar.enable_steady_tick(Duration::from_millis(120));
-    let result =
-        pipeline::build_cached(&project, files, cache, &|stage| bar.set_message(stage.to_string()));
-    bar.finish_and_clear();
+    let line = super::progress::Line::start(progress);
+    let result = pipeline::build_cached(&project, files, cache, &line);
+    line.finish();
     match result {
         Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
         Err(BuildError::Input(problems)) => {

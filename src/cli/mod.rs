@@ -4,6 +4,7 @@
 mod build;
 mod check;
 mod init;
+mod progress;
 mod report;
 mod schema;
 mod watch;

@@ -116,14 +116,26 @@ impl From<Diagnostic> for BuildError {
     }
 }
 
-/// Stage names reported to a progress callback.
-pub type Progress<'a> = &'a dyn Fn(&str);
+/// What a running build tells whoever runs it: each stage as it begins, and the pieces placed
+/// while nesting. Any `Fn(&str)` hears the stages only.
+pub trait Progress: Sync {
+    /// A stage begins: its name and, for a model's stages, the model's.
+    fn stage(&self, name: &str);
+    /// Pieces placed so far while a layer nests (told from the nester's threads).
+    fn placed(&self, _placed: nest::Placed) {}
+}
+
+impl<F: Fn(&str) + Sync> Progress for F {
+    fn stage(&self, name: &str) {
+        self(name)
+    }
+}
 
 /// Runs the whole pipeline for a project, without a cache.
 pub fn build(
     project: &Project,
     files: &Files,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<Build, BuildError> {
     build_cached(project, files, &Cache::disabled(), progress)
 }
@@ -137,7 +149,7 @@ pub fn build_cached(
     project: &Project,
     files: &Files,
     cache: &Cache,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<Build, BuildError> {
     let mut warnings = Vec::new();
     let mut models = Vec::with_capacity(project.models.len());
@@ -173,9 +185,9 @@ fn model_cached(
     files: &Files,
     cache: &Cache,
     split_polygons: bool,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
-    progress(&format!("loading {}", spec.name));
+    progress.stage(&format!("loading {}", spec.name));
     let mut runner = Runner::new(cache, Some(&spec.name));
     let (loaded, mesh_hash) = load_stage(project, spec, files, split_polygons, &mut runner)?;
     let spec = &seed_in_mesh(project, spec, &loaded.source_faces, loaded.file_faces)?;
@@ -352,7 +364,7 @@ pub fn model_stages(
     project: &Project,
     spec: &ModelSpec,
     mesh: Mesh,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
     let cache = Cache::disabled();
     let runner = Runner::new(&cache, Some(&spec.name));
@@ -367,12 +379,12 @@ fn model_stages_with(
     mesh: Mesh,
     mesh_hash: Key,
     mut runner: Runner<'_>,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<(ModelBuild, Vec<Diagnostic>), BuildError> {
     let mut warnings = Vec::new();
     let several = project.models.len() > 1;
 
-    progress(&format!("selecting strips of {}", spec.name));
+    progress.stage(&format!("selecting strips of {}", spec.name));
     let dual_key = StageKey::new("dual", dual::VERSION).input("mesh", mesh_hash);
     let (dual, _) = runner.pure("dual", dual_key, || dual::dual_graph(&mesh));
     let seed_face = match spec.seed_face {
@@ -396,7 +408,7 @@ fn model_stages_with(
             strips::select(&mesh, &dual, &strip_options).map_err(|d| d.in_file(&spec.mesh_display))
         })?;
 
-    progress(&format!("unfolding {}", spec.name));
+    progress.stage(&format!("unfolding {}", spec.name));
     let offset_options = OffsetOptions { compensation: project.paper.compensation };
     let offset_key = StageKey::new("offset", offset::VERSION)
         .input("mesh", mesh_hash)
@@ -614,7 +626,7 @@ pub fn finish(
     project: &Project,
     models: Vec<ModelBuild>,
     warnings: Vec<Diagnostic>,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<Build, BuildError> {
     finish_cached(project, models, warnings, &Cache::disabled(), progress)
 }
@@ -626,13 +638,13 @@ pub fn finish_cached(
     models: Vec<ModelBuild>,
     warnings: Vec<Diagnostic>,
     cache: &Cache,
-    progress: Progress<'_>,
+    progress: &dyn Progress,
 ) -> Result<Build, BuildError> {
     let paper = &project.paper;
     let mut warnings = warnings;
     let guidance = stage::guidance::project_warnings(paper, &project.cutter, &project.tags);
     warnings.splice(0..0, guidance.into_iter().map(|d| d.in_file(&project.manifest_path)));
-    progress("nesting");
+    progress.stage("nesting");
     let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
     let mut runner = Runner::new(cache, None);
     let items: Vec<NestItem<'_>> = models
@@ -660,7 +672,8 @@ pub fn finish_cached(
         .option("[paper] sheet, margin and spacing, [nesting]", &nest_options)
         .option("[paper] side_up", &paper.side_up.name());
     let (nesting, nesting_hash) = runner.stage("nest", nest_key, || {
-        let mut nesting = nest::nest(&items, &nest_options)?;
+        let mut nesting =
+            nest::nest_reporting(&items, &nest_options, &|placed| progress.placed(placed))?;
         // Turned over here, so layout.json, the sheets and the tags see the pieces as cut.
         stage::sides::orient(&mut nesting, paper.side_up);
         Ok::<_, Diagnostic>(nesting)
@@ -706,7 +719,7 @@ pub fn finish_cached(
     let material = material_use(project, &models, &nesting);
     let mut report = report(project, &models, &nesting, &material, &warnings);
 
-    progress("rendering");
+    progress.stage("rendering");
     let begun = Instant::now();
     let mut outputs = Vec::new();
     // Each sheet's drawing is keyed by the sheet's own content, so a nesting that moved some

@@ -409,3 +409,16 @@ fn init_without_a_mesh_is_rejected_by_check_only_for_the_missing_model_obj() {
     assert_eq!(errors.len(), 1, "{}", run.stderr);
     assert!(errors[0].contains("model.obj"), "{}", run.stderr);
 }
+
+#[test]
+fn a_build_whose_messages_go_to_a_file_shows_no_progress_line() {
+    // The icosphere builds for longer than the second after which the progress line appears
+    // on a terminal; here standard error is a pipe, so only the summary is written.
+    let project = copy_example("icosphere");
+    let run = twofold(project.path(), &["build", "twofold.toml"]);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    assert!(run.stderr.contains("sheet(s)"), "the summary: {}", run.stderr);
+    for sign in ["pieces placed", "nesting", "\u{1b}", "\r"] {
+        assert!(!run.stderr.contains(sign), "{sign:?} in {:?}", run.stderr);
+    }
+}

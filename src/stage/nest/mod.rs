@@ -225,6 +225,27 @@ impl Placement {
 /// sheets than the shelves (and the shelves also when the nester cannot place a net at all).
 /// Fails when a net fits the printable area in no orientation.
 pub fn nest(items: &[NestItem<'_>], options: &NestOptions) -> Result<Nesting, Diagnostic> {
+    nest_reporting(items, options, &|_| {})
+}
+
+/// Pieces placed so far while a layer nests.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Placed {
+    /// The layer nesting.
+    pub layer: Layer,
+    /// Its pieces placed so far, by the attempt furthest along.
+    pub placed: usize,
+    /// Its pieces.
+    pub pieces: usize,
+}
+
+/// [`nest`], telling `report` the pieces placed as the true-shape nester places them (from
+/// several threads; never fewer than it said before, for a layer).
+pub fn nest_reporting(
+    items: &[NestItem<'_>],
+    options: &NestOptions,
+    report: &(dyn Fn(Placed) + Sync),
+) -> Result<Nesting, Diagnostic> {
     let mut sheets: Vec<Sheet> = Vec::new();
     let mut packers = [options.strategy.packer; 2];
     let mut shelf_sheets = [0; 2];
@@ -232,9 +253,17 @@ pub fn nest(items: &[NestItem<'_>], options: &NestOptions) -> Result<Nesting, Di
         let layer_items: Vec<&NestItem<'_>> = items.iter().filter(|i| i.layer == layer).collect();
         let shelves = shelf::pack(&layer_items, options)?;
         shelf_sheets[layer.index()] = shelves.len();
+        let pieces = layer_items.len();
+        let furthest = std::sync::atomic::AtomicUsize::new(0);
+        let placed = |placed: usize| {
+            let before = furthest.fetch_max(placed, std::sync::atomic::Ordering::Relaxed);
+            if placed > before {
+                report(Placed { layer, placed, pieces });
+            }
+        };
         let chosen = match options.strategy.packer {
             Packer::Shelf => shelves,
-            Packer::TrueShape => match true_shape::pack(&layer_items, options) {
+            Packer::TrueShape => match true_shape::pack(&layer_items, options, &placed) {
                 Some(nested) if nested.len() <= shelves.len() => nested,
                 _ => {
                     packers[layer.index()] = Packer::Shelf;

@@ -210,6 +210,30 @@ fn the_same_inputs_give_the_same_nest_on_any_number_of_threads() {
 }
 
 #[test]
+fn the_true_shape_nester_reports_the_pieces_it_places_layer_by_layer() {
+    let nets = mixed_nets();
+    let labels = labels(nets.len());
+    let items = items(&nets, &labels);
+    let options = options(297.0, 210.0, Packer::TrueShape);
+    let told = std::sync::Mutex::new(Vec::new());
+    let reported =
+        nest_reporting(&items, &options, &|placed| told.lock().unwrap().push(placed)).unwrap();
+    assert_eq!(reported, nest(&items, &options).unwrap(), "reporting changes nothing");
+    let told = told.into_inner().unwrap();
+    for layer in Layer::BOTH {
+        let pieces = items.iter().filter(|i| i.layer == layer).count();
+        let counts: Vec<usize> =
+            told.iter().filter(|p| p.layer == layer).map(|p| p.placed).collect();
+        assert!(told.iter().filter(|p| p.layer == layer).all(|p| p.pieces == pieces));
+        assert!(counts.windows(2).all(|w| w[0] < w[1]), "{layer:?} counts rise: {counts:?}");
+        assert_eq!(counts.last(), Some(&pieces), "{layer:?} ends with every piece placed");
+    }
+    // Layer A is told before layer B.
+    let first_b = told.iter().position(|p| p.layer == Layer::B).unwrap();
+    assert!(told[first_b..].iter().all(|p| p.layer == Layer::B));
+}
+
+#[test]
 fn a_net_too_large_for_the_sheet_is_an_error() {
     let nets = vec![bar(400.0, 30.0, 4)];
     let labels = labels(1);

@@ -29,6 +29,7 @@
 //!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
 //!   their results picked by index, so the outcome is the same on every machine and thread count.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
 use jagua_rs::collision_detection::hazards::filter::NoFilter;
@@ -197,9 +198,10 @@ struct Candidate {
 }
 
 /// One whole nest's choices.
-#[derive(Clone, Copy)]
 struct Attempt {
     number: u32,
+    /// Pieces on the sheets this attempt's constructive pass has closed so far.
+    placed: AtomicUsize,
     /// How much a position's right edge counts against it, per mm of its top edge.
     lean: f32,
     /// Whether the order of decreasing area is perturbed.
@@ -212,7 +214,12 @@ const LEANS: [f32; 3] = [1e-3, 10.0, 0.1];
 impl Attempt {
     fn new(number: u32) -> Attempt {
         let cycle = number as usize;
-        Attempt { number, lean: LEANS[cycle % LEANS.len()], shuffled: cycle >= LEANS.len() }
+        Attempt {
+            number,
+            placed: AtomicUsize::new(0),
+            lean: LEANS[cycle % LEANS.len()],
+            shuffled: cycle >= LEANS.len(),
+        }
     }
 }
 
@@ -230,11 +237,25 @@ struct Nester<'a> {
     /// The area bound: no nest of these parts takes fewer sheets.
     bound: usize,
     options: &'a NestOptions,
+    /// Told the pieces an attempt's constructive pass has placed, as it places them.
+    report: &'a (dyn Fn(usize) + Sync),
+}
+
+/// Whether a fill's placements count as pieces placed (the constructive pass) or are trials
+/// and improvements.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Tally {
+    Counted,
+    Uncounted,
 }
 
 /// Nests one layer's nets; one plan per sheet, or `None` when some net cannot be nested (too
 /// tight a fit for the grown outline, or an outline jagua rejects): the shelves take over.
-pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec<SheetPlan>> {
+pub(super) fn pack(
+    items: &[&NestItem<'_>],
+    options: &NestOptions,
+    report: &(dyn Fn(usize) + Sync),
+) -> Option<Vec<SheetPlan>> {
     if items.is_empty() {
         return Some(Vec::new());
     }
@@ -264,7 +285,7 @@ pub(super) fn pack(items: &[&NestItem<'_>], options: &NestOptions) -> Option<Vec
     let parts = parts?;
     let area: f64 = parts.iter().map(|p| p.area).sum();
     let bound = (area / (printable.x * printable.y)).ceil() as usize;
-    let nester = Nester { items, parts, empty, room, grid, bound, options };
+    let nester = Nester { items, parts, empty, room, grid, bound, options, report };
 
     // Attempts run a few at a time, in parallel; a nest at the area bound ends the search, as
     // no later one can take fewer sheets. Fewest sheets, then the smallest total of the sheets'
@@ -471,7 +492,10 @@ impl Nester<'_> {
         let mut left = self.order(attempt);
         let mut sheets = Vec::new();
         while !left.is_empty() {
-            let sheet = self.open(&left, attempt)?;
+            let sheet = self.open(&left, attempt, Tally::Counted)?;
+            let placed = attempt.placed.fetch_add(sheet.pieces.len(), Ordering::Relaxed);
+            // The fill told its own placements; not the opener's, nor the look-ahead's.
+            (self.report)(placed + sheet.pieces.len());
             left.retain(|&k| !sheet.holds(k));
             sheets.push(sheet);
         }
@@ -483,7 +507,7 @@ impl Nester<'_> {
     /// A new sheet filled from `queue` (in order): its first part opens it in the orientation
     /// that lets a short look-ahead fill most, then every part that fits goes on. `None` when
     /// the first part fits no empty sheet.
-    fn open(&self, queue: &[usize], attempt: &Attempt) -> Option<SheetState> {
+    fn open(&self, queue: &[usize], attempt: &Attempt, tally: Tally) -> Option<SheetState> {
         let (&opener, rest) = queue.split_first()?;
         let empty = self.empty_sheet();
         let mut openings: Vec<SheetState> = (0..self.parts[opener].orientations.len())
@@ -495,7 +519,7 @@ impl Nester<'_> {
             .collect();
         if openings.len() < 2 {
             let mut sheet = openings.pop()?;
-            self.fill(&mut sheet, rest, attempt);
+            self.fill(&mut sheet, rest, attempt, tally);
             return Some(sheet);
         }
         // Each opening filled from the next few parts; the one that holds most goes on from
@@ -504,7 +528,7 @@ impl Nester<'_> {
         let mut trials: Vec<SheetState> = openings
             .into_par_iter()
             .map(|mut sheet| {
-                self.fill(&mut sheet, &rest[..ahead], attempt);
+                self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
                 sheet
             })
             .collect();
@@ -512,7 +536,7 @@ impl Nester<'_> {
         let best = (0..trials.len())
             .fold(0, |best, k| if trials[k].area > trials[best].area { k } else { best });
         let mut sheet = trials.swap_remove(best);
-        self.fill(&mut sheet, &rest[ahead..], attempt);
+        self.fill(&mut sheet, &rest[ahead..], attempt, tally);
         Some(sheet)
     }
 
@@ -542,7 +566,7 @@ impl Nester<'_> {
             let merged = partners.into_iter().find_map(|j| {
                 let queue = self
                     .by_area(pieces.iter().copied().chain(sheets[j].pieces.iter().map(|p| p.part)));
-                let sheet = self.open(&queue, attempt)?;
+                let sheet = self.open(&queue, attempt, Tally::Uncounted)?;
                 (sheet.pieces.len() == queue.len()).then_some((j, sheet))
             });
             let Some((j, sheet)) = merged else { return };
@@ -635,7 +659,7 @@ impl Nester<'_> {
     /// Places each part of `queue` that fits, in order, at its best position: the orientations
     /// ranked by their lowest free positions on the raster, the first that settles and passes
     /// the exact check kept.
-    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt) {
+    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, tally: Tally) {
         for &part in queue {
             let orientations = &self.parts[part].orientations;
             let mut found: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
@@ -650,6 +674,9 @@ impl Nester<'_> {
             for (_, o, shift) in found {
                 let settled = self.settle(sheet, part, o, shift);
                 if settled.is_some_and(|candidate| self.commit(sheet, part, candidate)) {
+                    if tally == Tally::Counted {
+                        (self.report)(attempt.placed.load(Ordering::Relaxed) + sheet.pieces.len());
+                    }
                     break;
                 }
             }
@@ -720,7 +747,7 @@ impl Nester<'_> {
     /// Places `part` on a sheet at its best position, if it fits; says whether it did.
     fn place(&self, sheet: &mut SheetState, part: usize, attempt: &Attempt) -> bool {
         let before = sheet.pieces.len();
-        self.fill(sheet, &[part], attempt);
+        self.fill(sheet, &[part], attempt, Tally::Uncounted);
         sheet.pieces.len() > before
     }
 
