@@ -89,9 +89,13 @@ pub(super) fn for_sheet(
     let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
     // The pieces laid flat afresh, each its own patch, and joined end to end where that pays
     // (not for the paper's algorithm, kept as the paper has it for comparison).
-    let [a, b] = [(&a.folded, cost_a), (&b.folded, cost_b)].map(|(folded, cost)| {
+    // (The cut layers' patches go first: a mesh's worth of patches each.)
+    let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
+    drop((a, b));
+    let [folded_a, folded_b] = folded;
+    let [a, b] = [(folded_a, cost_a), (folded_b, cost_b)].map(|(folded, cost)| {
         let mut layer = Layer::new(singles.clone(), dual);
-        for strip in strips_of_folds(mesh, dual, folded) {
+        for strip in strips_of_folds(mesh, dual, &folded) {
             for c in outward(dual, &strip) {
                 layer.try_fold(c);
             }

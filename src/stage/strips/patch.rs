@@ -190,23 +190,27 @@ impl<'m> Patches<'m> {
     /// Whether face `face` at `points` would collide with any face of `patch`.
     fn collides(&self, patch: &Patch, face: FaceId, points: &[DVec2]) -> bool {
         let clearance = self.rules.clearance;
+        let verts = self.mesh.face(face);
+        let collides_with = |k: u32| {
+            let other = patch.faces[k as usize];
+            let other_points = &patch.points[k as usize];
+            let shares_vertex = self.mesh.face(other).iter().any(|v| verts.contains(v));
+            let gap = if shares_vertex { -TOUCH_TOLERANCE } else { clearance };
+            !convex_separated_by(points, other_points, gap)
+        };
+        if patch.grid.is_empty() {
+            return (0..patch.faces.len() as u32).any(collides_with);
+        }
         let b = Bounds::of(points.iter().copied());
         let (lo, hi) = (
             cell_of(b.min - clearance, self.rules.cell),
             cell_of(b.max + clearance, self.rules.cell),
         );
-        let verts = self.mesh.face(face);
         for gx in lo.0..=hi.0 {
             for gy in lo.1..=hi.1 {
                 let Some(bucket) = patch.grid.get(&(gx, gy)) else { continue };
-                for &k in bucket {
-                    let other = patch.faces[k as usize];
-                    let other_points = &patch.points[k as usize];
-                    let shares_vertex = self.mesh.face(other).iter().any(|v| verts.contains(v));
-                    let gap = if shares_vertex { -TOUCH_TOLERANCE } else { clearance };
-                    if !convex_separated_by(points, other_points, gap) {
-                        return true;
-                    }
+                if bucket.iter().any(|&k| collides_with(k)) {
+                    return true;
                 }
             }
         }
@@ -243,15 +247,25 @@ fn cell_of(p: DVec2, cell: f64) -> (i64, i64) {
     ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
 }
 
+/// Patches of fewer faces keep no collision grid: a new face is checked against each of
+/// theirs (most patches are single faces, and a grid per face would be most of their memory).
+const GRID_FROM: usize = 16;
+
 fn insert(patch: &mut Patch, face: FaceId, points: Vec<DVec2>, cell: f64) {
-    let k = patch.points.len() as u32;
     debug_assert_eq!(patch.faces.last(), Some(&face));
-    let b = Bounds::of(points.iter().copied());
-    let (lo, hi) = (cell_of(b.min, cell), cell_of(b.max, cell));
-    for gx in lo.0..=hi.0 {
-        for gy in lo.1..=hi.1 {
-            patch.grid.entry((gx, gy)).or_default().push(k);
+    patch.points.push(points);
+    let faces = patch.points.len();
+    if faces < GRID_FROM {
+        return;
+    }
+    let first = if patch.grid.is_empty() { 0 } else { faces - 1 };
+    for k in first..faces {
+        let b = Bounds::of(patch.points[k].iter().copied());
+        let (lo, hi) = (cell_of(b.min, cell), cell_of(b.max, cell));
+        for gx in lo.0..=hi.0 {
+            for gy in lo.1..=hi.1 {
+                patch.grid.entry((gx, gy)).or_default().push(k as u32);
+            }
         }
     }
-    patch.points.push(points);
 }
