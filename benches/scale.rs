@@ -5,8 +5,11 @@
 //! million-face meshes (minutes per sample). Throughput is in faces per second, so a stage that
 //! grows linearly shows a flat rate across sizes.
 //!
-//! Each benchmark takes criterion's fewest samples (ten): `cargo bench --bench scale -- 1k`
-//! runs the small sizes, `-- "grid 100k"` one mesh.
+//! Groups are named by kind and face count (`grid 968`, `sphere 1280`, `grid 10082`, `sphere
+//! 20480`, `grid 100352`, `sphere 81920`). Each benchmark takes criterion's fewest samples
+//! (ten): `cargo bench --bench scale -- "grid 968"` runs one mesh. "finish" is what
+//! `pipeline::finish` does after the models' stages: nesting, `layout.json`, sheets and the
+//! assembly sheet.
 
 use std::path::Path;
 use std::time::Duration;
@@ -54,21 +57,20 @@ fn sphere(k: u32) -> Shape {
     shapes::icosphere(k, radius)
 }
 
-/// The meshes: (name, shape), small to large.
+/// The meshes, small to large, each named by its kind and face count: grids of about 1k,
+/// 10k, 100k (and 1M) faces, icospheres of the nearest sizes there are (20 · 4^k faces).
 fn meshes() -> Vec<(String, Shape)> {
-    let mut list = vec![
-        ("grid 1k".to_owned(), saddle_grid(22)),
-        ("sphere 1k".to_owned(), sphere(3)),
-        ("grid 10k".to_owned(), saddle_grid(71)),
-        ("sphere 10k".to_owned(), sphere(5)),
-        ("grid 100k".to_owned(), saddle_grid(224)),
-        ("sphere 100k".to_owned(), sphere(6)),
-    ];
+    let mut list =
+        vec![saddle_grid(22), sphere(3), saddle_grid(71), sphere(5), saddle_grid(224), sphere(6)];
     if std::env::var_os("TWOFOLD_BENCH_MILLION").is_some() {
-        list.push(("grid 1M".to_owned(), saddle_grid(707)));
-        list.push(("sphere 1M".to_owned(), sphere(8)));
+        list.push(saddle_grid(707));
+        list.push(sphere(8));
     }
-    list
+    let kind = |k: usize| if k.is_multiple_of(2) { "grid" } else { "sphere" };
+    list.into_iter()
+        .enumerate()
+        .map(|(k, s)| (format!("{} {}", kind(k), s.faces.len()), s))
+        .collect()
 }
 
 /// A project of one model, the mesh written as OBJ into `dir`.
@@ -151,7 +153,7 @@ fn scale(c: &mut Criterion) {
             b.iter_with_large_drop(|| nest::nest(&items, &nest_options).expect("nets fit"))
         });
 
-        group.bench_function("layout, sheets and assembly", |b| {
+        group.bench_function("finish: nest, layout, sheets, assembly", |b| {
             b.iter_batched(
                 || vec![model.clone()],
                 |models| pipeline::finish(&project, models, Vec::new(), &quiet).expect("finishes"),
