@@ -1,5 +1,5 @@
 //! The progress line a build shows on the terminal: the stage running, and while nesting the
-//! pieces placed of the layer's total. It appears only once a build has run for a second (a
+//! pieces placed of both layers' total (the layers nest at once). It appears only once a build has run for a second (a
 //! quick build prints nothing but its summary), draws only to a terminal (indicatif hides it
 //! when standard error is redirected), and not at all with `--quiet`.
 
@@ -22,8 +22,8 @@ pub(super) struct Line {
     /// Stops the thread that shows the line after [`DELAY`].
     stop: Option<Sender<()>>,
     shower: Option<JoinHandle<()>>,
-    /// The stage named last, to go back to the spinner when nesting ends.
-    nesting: Mutex<bool>,
+    /// While nesting: per layer, its pieces placed and its pieces (the layers nest at once).
+    nesting: Mutex<Option<[(usize, usize); 2]>>,
 }
 
 impl Line {
@@ -44,7 +44,7 @@ impl Line {
         } else {
             (None, None)
         };
-        Line { bar, stop, shower, nesting: Mutex::new(false) }
+        Line { bar, stop, shower, nesting: Mutex::new(None) }
     }
 
     /// Clears the line (and keeps it from appearing).
@@ -63,22 +63,22 @@ impl Line {
 impl Progress for Line {
     fn stage(&self, name: &str) {
         let mut nesting = self.nesting.lock().unwrap_or_else(|e| e.into_inner());
-        if *nesting {
+        if nesting.take().is_some() {
             self.bar.set_style(spinner());
-            *nesting = false;
         }
         self.bar.set_message(name.to_string());
     }
 
     fn placed(&self, placed: Placed) {
         let mut nesting = self.nesting.lock().unwrap_or_else(|e| e.into_inner());
-        if !*nesting {
+        let counts = nesting.get_or_insert_with(|| {
             self.bar.set_style(counter());
-            *nesting = true;
-        }
-        self.bar.set_message(format!("nesting layer {}", placed.layer.letter()));
-        self.bar.set_length(placed.pieces as u64);
-        self.bar.set_position(placed.placed as u64);
+            self.bar.set_message("nesting");
+            [(0, 0); 2]
+        });
+        counts[placed.layer.index()] = (placed.placed, placed.pieces);
+        self.bar.set_length(counts.iter().map(|c| c.1 as u64).sum());
+        self.bar.set_position(counts.iter().map(|c| c.0 as u64).sum());
     }
 }
 

@@ -246,35 +246,23 @@ pub fn nest_reporting(
     options: &NestOptions,
     report: &(dyn Fn(Placed) + Sync),
 ) -> Result<Nesting, Diagnostic> {
+    // The layers share no sheet: they nest at once, and their sheets are numbered A first.
+    let layer_items = Layer::BOTH
+        .map(|layer| items.iter().filter(|i| i.layer == layer).collect::<Vec<&NestItem<'_>>>());
+    let (a, b) = rayon::join(
+        || nest_layer(Layer::A, &layer_items[0], options, report),
+        || nest_layer(Layer::B, &layer_items[1], options, report),
+    );
     let mut sheets: Vec<Sheet> = Vec::new();
     let mut packers = [options.strategy.packer; 2];
     let mut shelf_sheets = [0; 2];
-    for layer in Layer::BOTH {
-        let layer_items: Vec<&NestItem<'_>> = items.iter().filter(|i| i.layer == layer).collect();
-        let shelves = shelf::pack(&layer_items, options)?;
-        shelf_sheets[layer.index()] = shelves.len();
-        let pieces = layer_items.len();
-        let furthest = std::sync::atomic::AtomicUsize::new(0);
-        let placed = |placed: usize| {
-            let before = furthest.fetch_max(placed, std::sync::atomic::Ordering::Relaxed);
-            if placed > before {
-                report(Placed { layer, placed, pieces });
-            }
-        };
-        let chosen = match options.strategy.packer {
-            Packer::Shelf => shelves,
-            Packer::TrueShape => match true_shape::pack(&layer_items, options, &placed) {
-                Some(nested) if nested.len() <= shelves.len() => nested,
-                _ => {
-                    packers[layer.index()] = Packer::Shelf;
-                    shelves
-                }
-            },
-        };
-        for placements in chosen {
+    for (layer, nested) in Layer::BOTH.into_iter().zip([a?, b?]) {
+        packers[layer.index()] = nested.packer;
+        shelf_sheets[layer.index()] = nested.shelf_sheets;
+        for placements in nested.sheets {
             let mut pieces: Vec<Piece> = placements
                 .iter()
-                .map(|&(k, placement)| place(layer_items[k], &placement))
+                .map(|&(k, placement)| place(layer_items[layer.index()][k], &placement))
                 .collect();
             // Pieces in a stable order on each sheet: by model, then strip.
             pieces.sort_by_key(|p| (p.model, p.strip));
@@ -290,6 +278,40 @@ pub fn nest_reporting(
     }
     debug_assert!(sheets.iter().all(|s| invariants::sheet_is_valid(s, options.spacing, 1e-6)));
     Ok(Nesting { sheets, packers, shelf_sheets })
+}
+
+/// One layer's nest: its sheets' plans, the packer they came from, the shelves' sheet count.
+struct LayerNest {
+    sheets: Vec<SheetPlan>,
+    packer: Packer,
+    shelf_sheets: usize,
+}
+
+/// Nests one layer's items (see [`nest`]).
+fn nest_layer(
+    layer: Layer,
+    items: &[&NestItem<'_>],
+    options: &NestOptions,
+    report: &(dyn Fn(Placed) + Sync),
+) -> Result<LayerNest, Diagnostic> {
+    let shelves = shelf::pack(items, options)?;
+    let shelf_sheets = shelves.len();
+    let pieces = items.len();
+    let furthest = std::sync::atomic::AtomicUsize::new(0);
+    let placed = |placed: usize| {
+        let before = furthest.fetch_max(placed, std::sync::atomic::Ordering::Relaxed);
+        if placed > before {
+            report(Placed { layer, placed, pieces });
+        }
+    };
+    let (sheets, packer) = match options.strategy.packer {
+        Packer::Shelf => (shelves, Packer::Shelf),
+        Packer::TrueShape => match true_shape::pack(items, options, &placed) {
+            Some(nested) if nested.len() <= shelves.len() => (nested, Packer::TrueShape),
+            _ => (shelves, Packer::Shelf),
+        },
+    };
+    Ok(LayerNest { sheets, packer, shelf_sheets })
 }
 
 /// The pieces of one sheet: indices into the layer's items, each with its placement.

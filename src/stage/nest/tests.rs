@@ -228,9 +228,6 @@ fn the_true_shape_nester_reports_the_pieces_it_places_layer_by_layer() {
         assert!(counts.windows(2).all(|w| w[0] < w[1]), "{layer:?} counts rise: {counts:?}");
         assert_eq!(counts.last(), Some(&pieces), "{layer:?} ends with every piece placed");
     }
-    // Layer A is told before layer B.
-    let first_b = told.iter().position(|p| p.layer == Layer::B).unwrap();
-    assert!(told[first_b..].iter().all(|p| p.layer == Layer::B));
 }
 
 #[test]
