@@ -88,8 +88,8 @@ pub(super) fn for_sheet(
     }
     let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
     // The pieces laid flat afresh, each its own patch, and joined end to end where that pays
-    // (not for the paper's algorithm, kept as the paper has it for comparison).
-    // (The cut layers' patches go first: a mesh's worth of patches each.)
+    // (not for the paper's algorithm, kept as the paper has it for comparison). The cut
+    // layers' patches, a mesh's worth each, are dropped first.
     let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
     drop((a, b));
     let [folded_a, folded_b] = folded;
