@@ -18,7 +18,6 @@ use criterion::{
     BatchSize, BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group,
     criterion_main, measurement::WallTime,
 };
-use twofold::geom::DVec3;
 use twofold::manifest::{MeshFormat, Project, RepairOptions};
 use twofold::pipeline::{self, Files};
 use twofold::shapes::{self, Shape};
@@ -35,19 +34,7 @@ const THICKNESS: f64 = 0.3;
 /// `n` × `n` quads of 2 mm centred at the origin, split along one diagonal, on the saddle
 /// z = x·y / (2 · half-width): 2 n² faces.
 fn saddle_grid(n: usize) -> Shape {
-    let grid = shapes::quad_grid(n, n, 2.0);
-    let half = n as f64;
-    let vertices = grid
-        .vertices
-        .iter()
-        .map(|v| {
-            let (x, y) = (v.x - half, v.y - half);
-            DVec3::new(x, y, x * y / (2.0 * half))
-        })
-        .collect();
-    let faces =
-        grid.faces.iter().flat_map(|q| [vec![q[0], q[1], q[2]], vec![q[0], q[2], q[3]]]).collect();
-    Shape { vertices, faces }
+    shapes::saddle_grid(n, 2.0, 2.0 * n as f64)
 }
 
 /// An icosphere of 20 · 4^k faces whose edges are about 3 mm.

@@ -15,7 +15,6 @@ use std::time::Duration;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use twofold::geom::DVec3;
 use twofold::shapes::{self, Shape};
 use twofold::stage::dual::dual_graph;
 use twofold::stage::strips::{self, Algorithm, StripOptions};
@@ -30,19 +29,7 @@ const GRID_SIDES: [usize; 3] = [112, 158, 224];
 /// same diagonal, lifted onto the saddle z = x·y / 2000 mm (the paper's hyperbolic paraboloid,
 /// gentler), so strips are curved and must be split for the sheet.
 fn saddle_grid(n: usize) -> Shape {
-    let grid = shapes::quad_grid(n, n, 5.0);
-    let half = n as f64 * 5.0 / 2.0;
-    let vertices = grid
-        .vertices
-        .iter()
-        .map(|v| {
-            let (x, y) = (v.x - half, v.y - half);
-            DVec3::new(x, y, x * y / 2000.0)
-        })
-        .collect();
-    let faces =
-        grid.faces.iter().flat_map(|q| [vec![q[0], q[1], q[2]], vec![q[0], q[2], q[3]]]).collect();
-    Shape { vertices, faces }
+    shapes::saddle_grid(n, 5.0, 2000.0)
 }
 
 /// Times `select` on one mesh for each algorithm, after one untimed selection whose figures are

@@ -322,6 +322,25 @@ pub fn quad_grid(nx: usize, ny: usize, size: f64) -> Shape {
     Shape { vertices, faces }
 }
 
+/// An `n` × `n` grid of square quads with edge `edge`, centred at the origin, each split along
+/// the same diagonal into two triangles (2 n² faces), lifted onto the saddle z = x·y / `lift`:
+/// the benchmarks' open mesh of any size.
+pub fn saddle_grid(n: usize, edge: f64, lift: f64) -> Shape {
+    let grid = quad_grid(n, n, edge);
+    let half = n as f64 * edge / 2.0;
+    let vertices = grid
+        .vertices
+        .iter()
+        .map(|v| {
+            let (x, y) = (v.x - half, v.y - half);
+            DVec3::new(x, y, x * y / lift)
+        })
+        .collect();
+    let faces =
+        grid.faces.iter().flat_map(|q| [vec![q[0], q[1], q[2]], vec![q[0], q[2], q[3]]]).collect();
+    Shape { vertices, faces }
+}
+
 /// A cube with edge `size` centred at the origin, each side split into `n` × `n` square quads
 /// (6 n² faces), outward counter-clockwise: a closed mesh of quadrilaterals.
 pub fn quad_sphere(n: u32, size: f64) -> Shape {

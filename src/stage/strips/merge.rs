@@ -32,18 +32,15 @@ pub(super) fn join_ends(layer: &mut Layer<'_>, rules: &CutRules, piece_cost: Opt
             if faces == 1 { (f64::INFINITY, f64::INFINITY) } else { (rules.width, rules.height) };
         footprint(hull, w, h).area
     };
-    // Faces and area per piece, by the piece's patch id, and the layer's total.
+    // Area per piece, by the piece's patch id, and the layer's total.
     let faces = dual.face_count();
-    let mut sizes = vec![0usize; faces];
-    for f in (0..faces as u32).map(FaceId) {
-        sizes[layer.patches.owner(f) as usize] += 1;
-    }
     let mut area = vec![0.0f64; faces];
     let mut total = 0.0;
     for f in (0..faces as u32).map(FaceId) {
         let owner = layer.patches.owner(f) as usize;
         if owner == f.index() {
-            area[owner] = area_of(layer.patches.hull(f), sizes[owner]).unwrap_or(sheet);
+            let size = layer.patches.size(f);
+            area[owner] = area_of(layer.patches.hull(f), size).unwrap_or(sheet);
             total += area[owner];
         }
     }
@@ -61,7 +58,8 @@ pub(super) fn join_ends(layer: &mut Layer<'_>, rules: &CutRules, piece_cost: Opt
                 continue;
             }
             let Some(hull) = layer.patches.joined_hull(c) else { continue };
-            let Some(joined) = area_of(&hull, sizes[pf] + sizes[pg]) else { continue };
+            let size = layer.patches.size(f) + layer.patches.size(g);
+            let Some(joined) = area_of(&hull, size) else { continue };
             let added = joined - area[pf] - area[pg];
             if added < limit {
                 offers.push((added, c, joined));
@@ -82,9 +80,7 @@ pub(super) fn join_ends(layer: &mut Layer<'_>, rules: &CutRules, piece_cost: Opt
             if !layer.try_fold(c) {
                 continue;
             }
-            let owner = layer.patches.owner(f) as usize;
-            let (lost, kept) = if owner == pf { (pg, pf) } else { (pf, pg) };
-            sizes[kept] += sizes[lost];
+            let kept = layer.patches.owner(f) as usize;
             area[kept] = joined;
             total += added;
             touched[kept] = true;

@@ -145,6 +145,11 @@ impl<'m> Patches<'m> {
         self.join_across(c).map(|join| join.hull)
     }
 
+    /// How many faces the patch holding face `f` has.
+    pub fn size(&self, f: FaceId) -> usize {
+        self.patch(self.owner(f)).faces.len()
+    }
+
     /// The convex hull of the patch holding face `f`, in its frame.
     pub fn hull(&self, f: FaceId) -> &[DVec2] {
         &self.patch(self.owner(f)).hull
