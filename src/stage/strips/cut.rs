@@ -87,30 +87,42 @@ pub(super) fn for_sheet(
         b.try_fold(c);
     }
     let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
-    // The pieces laid flat afresh, each its own patch, and joined end to end where that pays
-    // (not for the paper's algorithm, kept as the paper has it for comparison). The cut
-    // layers' patches, a mesh's worth each, are dropped first.
+    // The pieces laid flat afresh, each its own patch, and joined where that pays (not for
+    // the paper's algorithm, kept as the paper has it for comparison). The cut layers'
+    // patches, a mesh's worth each, are dropped first.
     let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
     drop((a, b));
-    let [folded_a, folded_b] = folded;
-    let [a, b] = [(folded_a, cost_a), (folded_b, cost_b)].map(|(folded, cost)| {
+    let lay = |folded: &[bool]| {
         let mut layer = Layer::new(singles.clone(), dual);
-        for strip in strips_of_folds(mesh, dual, &folded) {
+        for strip in strips_of_folds(mesh, dual, folded) {
             for c in outward(dual, &strip) {
                 layer.try_fold(c);
             }
         }
-        if sets.algorithm != Algorithm::Paper {
-            merge::join_ends(&mut layer, &rules, cost);
-        }
         layer
-    });
+    };
+    let (folded, footprint) = if sets.algorithm == Algorithm::Paper {
+        let [a, b] = folded.map(|folded| lay(&folded));
+        let footprint = [&a, &b].map(|layer| {
+            let strips = strips_of_folds(mesh, dual, &layer.folded);
+            // Each piece lies within one of its layer's patches, in that patch's frame.
+            layer_area(&layer.patches, &strips, &rules)
+        });
+        ([a.folded, b.folded], footprint)
+    } else {
+        // Splices cut where the other layer folds: one layer at a time, B seeing A's cuts.
+        let splicer = merge::Splicer { mesh, dual, fit, rules };
+        let [folded_a, folded_b] = folded;
+        let a = splicer.splice(merge::nets(&lay(&folded_a)), &folded_b, cost_a);
+        let folded_a = merge::folds(dual, &a);
+        let b = splicer.splice(merge::nets(&lay(&folded_b)), &folded_a, cost_b);
+        let folded_b = merge::folds(dual, &b);
+        ([folded_a, folded_b], [&a, &b].map(|nets| nets.iter().map(|n| n.area()).sum()))
+    };
+    let [folded_a, folded_b] = folded;
     let cut_layers =
-        [strips_of_folds(mesh, dual, &a.folded), strips_of_folds(mesh, dual, &b.folded)];
-    // Each piece lies within one of its layer's patches, in that patch's frame.
-    let footprint = [(&cut_layers[0], &a.patches), (&cut_layers[1], &b.patches)]
-        .map(|(strips, patches)| layer_area(patches, strips, &rules));
-    let mut cut_sets = assemble(mesh, dual, cut_layers, [a.folded, b.folded], sets.algorithm);
+        [strips_of_folds(mesh, dual, &folded_a), strips_of_folds(mesh, dual, &folded_b)];
+    let mut cut_sets = assemble(mesh, dual, cut_layers, [folded_a, folded_b], sets.algorithm);
     cut_sets.footprint = footprint;
     Ok(cut_sets)
 }

@@ -8,8 +8,8 @@
 //! - `auto`: all of those (regular only on a grid), the best kept;
 //! - `paper` (here): the paper's algorithm for arbitrary topology (3.2.2), for comparison.
 //!
-//! Every result's chains are cut for the sheet (`cut.rs`) and their pieces joined end to end
-//! again where that saves a strip and no card (`merge.rs`). `shape = "tree"` grows chains into
+//! Every result's chains are cut for the sheet (`cut.rs`) and their pieces joined again, end to
+//! end or spliced into each other's middles, where that saves a strip and no sheet (`merge.rs`). `shape = "tree"` grows chains into
 //! trees (`forests.rs` where quads need it). All of them grow strips in rigid flat patches
 //! (`patch.rs`), chains in `layer.rs`.
 //!
@@ -53,7 +53,7 @@ use crate::stage::dual::{ConnectionId, DualGraph};
 use patch::{PatchRules, Patches};
 
 /// Bump when the selection changes for the same inputs (cache keys, issue 4).
-pub const VERSION: u32 = 4;
+pub const VERSION: u32 = 5;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are

@@ -138,23 +138,6 @@ impl<'m> Patches<'m> {
         true
     }
 
-    /// The convex hull the patches on either side of `c` would have joined (in the larger
-    /// one's frame), without joining them; `None` if they are one patch already or the edge
-    /// is degenerate.
-    pub fn joined_hull(&self, c: ConnectionId) -> Option<Vec<DVec2>> {
-        self.join_across(c).map(|join| join.hull)
-    }
-
-    /// How many faces the patch holding face `f` has.
-    pub fn size(&self, f: FaceId) -> usize {
-        self.patch(self.owner(f)).faces.len()
-    }
-
-    /// The convex hull of the patch holding face `f`, in its frame.
-    pub fn hull(&self, f: FaceId) -> &[DVec2] {
-        &self.patch(self.owner(f)).hull
-    }
-
     /// The rigid motion that lays the smaller patch beside `c` onto the larger one, and the
     /// joined hull.
     fn join_across(&self, c: ConnectionId) -> Option<Join> {
