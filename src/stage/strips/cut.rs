@@ -51,15 +51,17 @@ pub(super) struct CutRules {
 }
 
 /// Cuts both layers' chains for the sheet (layer A first, where B folds; then B, where A
-/// still folds), each layer with the best of `piece_costs` (see the module doc), and measures
-/// the result: what each layer's strips take on the sheet. Strips that branch are measured but
-/// not cut. `fit` is what a strip must fit.
+/// still folds), each layer with the best of `piece_costs` (see the module doc), joins the
+/// pieces again ([`merge`]; never raising a layer's predicted sheets if `hold_sheets`), and
+/// measures the result: what each layer's strips take on the sheet. Strips that branch are
+/// measured but not cut. `fit` is what a strip must fit.
 pub(super) fn for_sheet(
     mesh: &Mesh,
     dual: &DualGraph,
     sets: StripSets,
     fit: PatchRules,
     piece_costs: &[Option<f64>],
+    hold_sheets: bool,
 ) -> Result<StripSets, TooLarge> {
     let open = PatchRules { width: f64::INFINITY, height: f64::INFINITY, ..fit };
     let singles = singletons(mesh, dual, open)?;
@@ -111,7 +113,7 @@ pub(super) fn for_sheet(
         ([a.folded, b.folded], footprint)
     } else {
         // Splices cut where the other layer folds: one layer at a time, B seeing A's cuts.
-        let splicer = merge::Splicer { mesh, dual, fit, rules };
+        let splicer = merge::Splicer { mesh, dual, fit, rules, hold_sheets };
         let [folded_a, folded_b] = folded;
         let a = splicer.splice(merge::nets(&lay(&folded_a)), &folded_b, cost_a);
         let folded_a = merge::folds(dual, &a);

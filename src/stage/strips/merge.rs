@@ -16,8 +16,9 @@
 //! Moves are greedy in rounds: every move found is priced by the sheet area its pieces add
 //! (their smallest fitting rectangles, [`super::cut`]'s footprint), the cheapest tried first,
 //! each piece moved at most once a round, until a round moves nothing. A move must add less
-//! area than the layer's piece cost (any area when the layer asked for the fewest pieces) and
-//! must not raise the sheets the layer's pieces are predicted to take.
+//! area than the layer's piece cost (any area when the layer asked for the fewest pieces) and,
+//! but at the fewest-strips end, must not raise the sheets the layer's pieces are predicted to
+//! take.
 
 use crate::flat;
 use crate::geom::{Bounds, DVec2, Rotation, convex_hull, convex_separated_by};
@@ -117,6 +118,8 @@ pub(super) struct Splicer<'m> {
     pub(super) dual: &'m DualGraph,
     pub(super) fit: PatchRules,
     pub(super) rules: CutRules,
+    /// Whether a move must not raise the sheets the layer's pieces are predicted to take.
+    pub(super) hold_sheets: bool,
 }
 
 /// The most splices one move makes before its final join.
@@ -190,7 +193,9 @@ impl Splicer<'_> {
                 if m.gone.iter().any(|&t| touched[t]) {
                     continue;
                 }
-                if predicted_sheets(total + m.added, sheet) > predicted_sheets(total, sheet) {
+                let more =
+                    predicted_sheets(total + m.added, sheet) > predicted_sheets(total, sheet);
+                if self.hold_sheets && more {
                     continue;
                 }
                 for &t in &m.gone {
@@ -397,6 +402,7 @@ mod tests {
         other: impl Fn(FaceId, FaceId) -> bool,
         (width, height): (f64, f64),
         piece_cost: Option<f64>,
+        hold_sheets: bool,
     ) -> Vec<Vec<u32>> {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
@@ -412,7 +418,13 @@ mod tests {
         }
         let other: Vec<bool> =
             dual.connections.iter().map(|c| other(c.faces[0], c.faces[1])).collect();
-        let splicer = Splicer { mesh: &mesh, dual: &dual, fit, rules: CutRules { width, height } };
+        let splicer = Splicer {
+            mesh: &mesh,
+            dual: &dual,
+            fit,
+            rules: CutRules { width, height },
+            hold_sheets,
+        };
         let after = splicer.splice(nets(&layer), &other, piece_cost);
         for net in &after {
             // Each piece a chain, its links between its consecutive faces.
@@ -443,13 +455,22 @@ mod tests {
     /// `faces` faces kept, each row one piece: the rows' ends meet across the connection
     /// between faces 0 and 5 (and 4 and 9).
     fn join_rows(faces: usize, sheet: (f64, f64), piece_cost: Option<f64>) -> usize {
+        join_rows_holding(faces, sheet, piece_cost, true)
+    }
+
+    fn join_rows_holding(
+        faces: usize,
+        sheet: (f64, f64),
+        piece_cost: Option<f64>,
+        hold_sheets: bool,
+    ) -> usize {
         let mut grid = shapes::quad_grid(5, 2, 10.0);
         grid.faces.truncate(faces);
         let rows: Vec<Vec<u32>> = vec![(0..5).collect(), (5..faces as u32).collect()]
             .into_iter()
             .filter(|r: &Vec<u32>| !r.is_empty())
             .collect();
-        merged(&grid, &rows, |_, _| false, sheet, piece_cost).len()
+        merged(&grid, &rows, |_, _| false, sheet, piece_cost, hold_sheets).len()
     }
 
     #[test]
@@ -472,6 +493,15 @@ mod tests {
         assert_eq!(join_rows(6, (100.0, 60.0), Some(10.0)), 2);
         assert_eq!(join_rows(6, (100.0, 60.0), Some(1000.0)), 1);
         assert_eq!(join_rows(6, (100.0, 60.0), None), 1);
+    }
+
+    #[test]
+    fn only_the_fewest_strips_end_joins_into_another_sheet() {
+        // The L of a row of five and one face (50 × 20 mm, 1000 mm²) against the row and the
+        // face (500 + 100 mm²) on a 55 × 21 mm sheet: predicted at 0.85 of its 1155 mm², one
+        // sheet apart, two joined.
+        assert_eq!(join_rows_holding(6, (55.0, 21.0), None, true), 2);
+        assert_eq!(join_rows_holding(6, (55.0, 21.0), None, false), 1);
     }
 
     #[test]
@@ -503,7 +533,7 @@ mod tests {
             }
             pieces.push(chain);
         }
-        let after = merged(&shape, &pieces, |_, _| true, (1000.0, 1000.0), None);
+        let after = merged(&shape, &pieces, |_, _| true, (1000.0, 1000.0), None, true);
         assert!(after.len() < pieces.len(), "{} pieces, {} before", after.len(), pieces.len());
         // Some piece was cut and its parts went to two pieces: a splice, not only joins.
         let piece_of = |f: u32| after.iter().position(|p| p.contains(&f));

@@ -364,8 +364,11 @@ fn attempt(
         },
     };
     let rules = patch_rules(mesh, options);
-    let for_sheet =
-        |sets, costs: &[Option<f64>]| cut::for_sheet(mesh, copy_dual, sets, rules, costs);
+    // At the fewest-strips end the joins may take more sheets; otherwise they must not.
+    let hold_sheets = options.economy != Economy::Strips;
+    let for_sheet = |sets, costs: &[Option<f64>]| {
+        cut::for_sheet(mesh, copy_dual, sets, rules, costs, hold_sheets)
+    };
     // Trees grow from the chains as they would be cut for the sheet, so they never do worse
     // than those chains; asked for to have fewer strips, they are then only measured.
     let results: Vec<StripSets> = match options.shape {
