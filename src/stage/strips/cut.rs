@@ -115,9 +115,9 @@ pub(super) fn for_sheet(
         // Splices cut where the other layer folds: one layer at a time, B seeing A's cuts.
         let splicer = merge::Splicer { mesh, dual, fit, rules, hold_sheets };
         let [folded_a, folded_b] = folded;
-        let a = splicer.splice(merge::nets(&lay(&folded_a)), &folded_b, cost_a);
+        let a = splicer.splice(merge::nets(mesh, dual, &folded_a), &folded_b, cost_a);
         let folded_a = merge::folds(dual, &a);
-        let b = splicer.splice(merge::nets(&lay(&folded_b)), &folded_a, cost_b);
+        let b = splicer.splice(merge::nets(mesh, dual, &folded_b), &folded_a, cost_b);
         let folded_b = merge::folds(dual, &b);
         ([folded_a, folded_b], [&a, &b].map(|nets| nets.iter().map(|n| n.area()).sum()))
     };

@@ -26,7 +26,6 @@ use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::cut::{CutRules, footprint, predicted_sheets};
-use super::layer::Layer;
 use super::patch::PatchRules;
 
 /// Faces sharing a mesh vertex may touch there (as in [`super::patch`]).
@@ -73,33 +72,39 @@ impl Net {
     }
 }
 
-/// The layer's pieces as nets, read from its patches (each piece laid flat in one).
-pub(super) fn nets(layer: &Layer<'_>) -> Vec<Net> {
-    let dual = layer.dual();
+/// The pieces of the chains `folded` makes, each laid flat along its chain. The chains were
+/// laid flat once without overlap (they are a cut layer's), so they are not checked again.
+pub(super) fn nets(mesh: &Mesh, dual: &DualGraph, folded: &[bool]) -> Vec<Net> {
     let faces = dual.face_count();
+    let links = |f: FaceId| dual.connections_of(f).iter().copied().filter(|c| folded[c.index()]);
     let mut seen = vec![false; faces];
     let mut nets = Vec::new();
     for start in (0..faces as u32).map(FaceId) {
-        if seen[start.index()] || layer.chains.degree(start) == 2 {
+        if seen[start.index()] || links(start).count() == 2 {
             continue;
         }
-        let (mut faces, mut links, mut points) = (vec![], vec![], vec![]);
+        let mut points = vec![flat::place_root(mesh, mesh.vertices(), start)];
+        let (mut faces, mut chain) = (vec![start], vec![]);
         let (mut prev, mut at) = (None, start);
-        loop {
-            seen[at.index()] = true;
-            faces.push(at);
-            points.push(layer.patches.placed(at).to_vec());
-            let chains = &layer.chains;
-            let step = chains.faces[at.index()]
-                .iter()
-                .zip(chains.links[at.index()])
-                .find_map(|(&f, c)| f.filter(|&f| Some(f) != prev).zip(c));
-            let Some((next, c)) = step else { break };
-            links.push(c);
-            (prev, at) = (Some(at), next);
+        seen[start.index()] = true;
+        while let Some(c) = links(at).find(|&c| Some(c) != prev) {
+            let next = dual.connection(c).other(at);
+            let [a, b] = dual.connection(c).edge;
+            let placed = points.last().expect("placed");
+            let (Some(pa), Some(pb)) =
+                (flat::point_of(mesh, at, placed, a), flat::point_of(mesh, at, placed, b))
+            else {
+                break;
+            };
+            points.push(flat::place_across(mesh, mesh.vertices(), next, (a, pa), (b, pb)));
+            seen[next.index()] = true;
+            faces.push(next);
+            chain.push(c);
+            (prev, at) = (Some(c), next);
         }
-        nets.push(Net::new(faces, links, points));
+        nets.push(Net::new(faces, chain, points));
     }
+    debug_assert!(seen.iter().all(|&s| s), "chains have ends (no rings)");
     nets
 }
 
@@ -391,6 +396,7 @@ mod tests {
     use super::*;
     use crate::shapes::{self, Shape};
     use crate::stage::dual::dual_graph;
+    use crate::stage::strips::layer::Layer;
     use crate::stage::strips::patch::Patches;
 
     /// Joins and splices `pieces` (chains of `shape`'s faces, in order) on a sheet of
@@ -425,7 +431,7 @@ mod tests {
             rules: CutRules { width, height },
             hold_sheets,
         };
-        let after = splicer.splice(nets(&layer), &other, piece_cost);
+        let after = splicer.splice(nets(&mesh, &dual, &layer.folded), &other, piece_cost);
         for net in &after {
             // Each piece a chain, its links between its consecutive faces.
             for (k, c) in net.links.iter().enumerate() {
