@@ -24,6 +24,8 @@ use notify_debouncer_full::{
 };
 
 use super::build::{self, BuildOutcome, CacheChoice};
+use crate::cache;
+use crate::manifest::resolve::DEFAULT_OUT;
 use crate::output::StageStatus;
 
 /// How long the files must be quiet before a rebuild: an editor's save is several events
@@ -296,8 +298,11 @@ impl Interest {
         let manifest = resolved(manifest);
         let base = manifest.parent().map_or_else(PathBuf::new, Path::to_path_buf);
         // Until a build says where its outputs go: `--out`, or the default beside the manifest.
-        let outputs = settings.out.map_or_else(|| base.join("out"), resolved);
-        let mut caches = vec![base.join(".twofold")];
+        let outputs = settings.out.map_or_else(|| base.join(DEFAULT_OUT), resolved);
+        // The cache's folder (`.twofold/`), not only the cache itself: the write journal and
+        // locks live beside it.
+        let state = Path::new(cache::DEFAULT_DIR).parent().unwrap_or(Path::new(""));
+        let mut caches = vec![base.join(state)];
         caches.extend(build::cache_dir(&manifest, settings.cache).map(|d| resolved(&d)));
         Interest { inputs: BTreeSet::from([manifest.clone()]), manifest, base, outputs, caches }
     }
