@@ -68,13 +68,21 @@ pub(super) fn manifest_file(manifest_path: &Path) -> PathBuf {
     }
 }
 
+/// How a build runs, beside its manifest, outputs and cache.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PipelineOptions {
+    /// Show the progress line (on a terminal, after a second).
+    pub progress: bool,
+    /// Write nothing when the outputs on disk are already those of these inputs.
+    pub skip_if_fresh: bool,
+}
+
 /// Reads and resolves the manifest and runs the pipeline, printing problems as they come.
 pub(super) fn run_pipeline(
     manifest_path: &Path,
     out: Option<&Path>,
     cache: CacheChoice<'_>,
-    progress: bool,
-    skip_if_fresh: bool,
+    PipelineOptions { progress, skip_if_fresh }: PipelineOptions,
 ) -> PipelineRun {
     let manifest_path = &manifest_file(manifest_path);
     let files = Files::new();
@@ -180,7 +188,8 @@ pub(super) fn run(
 ) -> u8 {
     let started = Instant::now();
     // The comparison needs the models in memory, so it never stops at "up to date".
-    let run = run_pipeline(manifest_path, out, cache, !quiet, !compare);
+    let options = PipelineOptions { progress: !quiet, skip_if_fresh: !compare };
+    let run = run_pipeline(manifest_path, out, cache, options);
     let (project, build) = match run.outcome {
         BuildOutcome::Built { project, build } => (project, build),
         BuildOutcome::UpToDate { project, last, report } => {

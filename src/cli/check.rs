@@ -2,10 +2,12 @@
 
 use std::path::Path;
 
-use super::build::{BuildOutcome, CacheChoice, run_pipeline};
+use super::build::{BuildOutcome, CacheChoice, PipelineOptions, run_pipeline};
 
 pub(super) fn run(manifest: &Path) -> u8 {
-    match run_pipeline(manifest, None, CacheChoice::Off, false, false).outcome {
+    // No progress line, and a full build even when the outputs on disk are current.
+    let options = PipelineOptions { progress: false, skip_if_fresh: false };
+    match run_pipeline(manifest, None, CacheChoice::Off, options).outcome {
         BuildOutcome::Built { build, .. } => {
             for w in &build.warnings {
                 super::report::eprint(w);

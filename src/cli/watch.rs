@@ -233,13 +233,8 @@ impl Figures {
 fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
     let started = Instant::now();
     let result = std::panic::catch_unwind(AssertUnwindSafe(|| {
-        let run = build::run_pipeline(
-            settings.manifest,
-            settings.out,
-            settings.cache,
-            !settings.quiet,
-            true,
-        );
+        let options = build::PipelineOptions { progress: !settings.quiet, skip_if_fresh: true };
+        let run = build::run_pipeline(settings.manifest, settings.out, settings.cache, options);
         let (project, build) = match run.outcome {
             BuildOutcome::Built { project, build } => (project, build),
             BuildOutcome::UpToDate { project, report, .. } => {
