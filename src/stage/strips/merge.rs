@@ -180,16 +180,27 @@ impl Splicer<'_> {
         for (id, net) in nets.iter().enumerate() {
             place(&mut owner, &mut slot, id, net.as_ref().expect("all live"));
         }
+        // Per piece that found no move: the pieces its search looked at. While they all stand,
+        // searching from it again would find nothing again.
+        let mut idle: Vec<Option<Vec<usize>>> = vec![None; nets.len()];
         loop {
             let mut moves = Vec::new();
             let at = Search { nets: &nets, owner: &owner, slot: &slot, other, limit };
+            idle.resize(nets.len(), None);
             for (pid, p) in nets.iter().enumerate() {
                 let Some(p) = p else { continue };
+                let unchanged = |seen: &Vec<usize>| seen.iter().all(|&q| nets[q].is_some());
+                if idle[pid].as_ref().is_some_and(unchanged) {
+                    continue;
+                }
+                let mut seen = Vec::new();
+                let before = moves.len();
                 for p in [p.clone(), p.clone().reversed()].into_iter().take(p.faces.len().min(2)) {
                     let mut best = None;
-                    self.search(&at, &p, &mut vec![pid], &mut Vec::new(), &mut best);
+                    self.search(&at, &p, &mut vec![pid], &mut Vec::new(), &mut best, &mut seen);
                     moves.extend(best);
                 }
+                idle[pid] = (moves.len() == before).then_some(seen);
             }
             moves.sort_by(|x, y| x.added.total_cmp(&y.added).then(x.key.cmp(&y.key)));
             let mut touched = vec![false; nets.len()];
@@ -225,7 +236,9 @@ impl Splicer<'_> {
 
     /// Searches, from the free end (last face) of `free`, a chain of at most [`DEPTH`]
     /// splices that ends in a join with another piece's end; keeps the cheapest found in
-    /// `best`. `gone` are the pieces used so far (their faces are in `made` and `free`).
+    /// `best`. `gone` are the pieces used so far (their faces are in `made` and `free`);
+    /// every piece looked at goes into `seen`.
+    #[allow(clippy::too_many_arguments)]
     fn search(
         &self,
         at: &Search<'_>,
@@ -233,6 +246,7 @@ impl Splicer<'_> {
         gone: &mut Vec<usize>,
         made: &mut Vec<Net>,
         best: &mut Option<Move>,
+        seen: &mut Vec<usize>,
     ) {
         let r = *free.faces.last().expect("pieces have faces");
         for &c in self.dual.connections_of(r) {
@@ -241,6 +255,7 @@ impl Splicer<'_> {
             }
             let g = self.dual.connection(c).other(r);
             let qid = at.owner[g.index()] as usize;
+            seen.push(qid);
             if gone.contains(&qid) {
                 continue;
             }
@@ -284,7 +299,7 @@ impl Splicer<'_> {
                 let rest = if before { q.part(0, k) } else { q.part(k + 1, n).reversed() };
                 gone.push(qid);
                 made.push(joined);
-                self.search(at, &rest, gone, made, best);
+                self.search(at, &rest, gone, made, best, seen);
                 made.pop();
                 gone.pop();
             }
