@@ -52,8 +52,6 @@ pub(super) struct Cells {
     pub bottom: i32,
     pub rows: Vec<Vec<(i32, i32)>>,
     widest: Vec<i32>,
-    /// How many cells the shape covers.
-    count: i64,
     /// Leftmost covered column, and one past the rightmost.
     columns: (i32, i32),
     /// The rows in the order a search tests them ([`spread`]).
@@ -67,8 +65,7 @@ impl Cells {
         let left = rows.iter().filter_map(|r| r.first()).map(|r| r.0).min().unwrap_or(0);
         let right = rows.iter().filter_map(|r| r.last()).map(|r| r.1).max().unwrap_or(0);
         let order = spread(rows.len()).into_iter().map(|k| k as u32).collect();
-        let count = rows.iter().flatten().map(|&(a, b)| i64::from(b - a)).sum();
-        Cells { bottom, rows, widest, count, columns: (left, right), order }
+        Cells { bottom, rows, widest, columns: (left, right), order }
     }
 
     /// The same cells moved by `(dx, dy)`.
@@ -209,9 +206,6 @@ pub(super) struct FreeSpace {
     columns: i32,
     free: Vec<Arc<Vec<(i32, i32)>>>,
     widest: Vec<i32>,
-    /// Free cells in rows `..r`, for `r` up to the row count: a shape over rows `r..r + h`
-    /// needs `before[r + h] − before[r]` of at least its own cells.
-    before: Vec<i64>,
 }
 
 impl FreeSpace {
@@ -221,23 +215,11 @@ impl FreeSpace {
         let rows = grid.rows.max(0) as usize;
         // Every row shares the one free run until a piece covers it (copy on write).
         let shared = Arc::new(row);
-        let before = (0..=rows as i64).map(|r| r * i64::from(grid.columns.max(0))).collect();
         FreeSpace {
             columns: grid.columns,
             free: vec![shared; rows],
             widest: vec![grid.columns.max(0); rows],
-            before,
         }
-    }
-
-    /// Recounts the free cells per row after rows changed.
-    fn recount(&mut self) {
-        let mut total = 0;
-        for (r, row) in self.free.iter().enumerate() {
-            self.before[r] = total;
-            total += row.iter().map(|&(a, b)| i64::from(b - a)).sum::<i64>();
-        }
-        self.before[self.free.len()] = total;
     }
 
     /// Marks the cells `shape` covers as used.
@@ -252,7 +234,6 @@ impl FreeSpace {
             }
             self.widest[r] = self.free[r].iter().map(|&(a, b)| b - a).max().unwrap_or(0);
         }
-        self.recount();
     }
 
     /// The free rows `rows` recomputed from the shapes still placed (after a piece was taken
@@ -285,7 +266,6 @@ impl FreeSpace {
             self.widest[row as usize] = free.iter().map(|&(a, b)| b - a).max().unwrap_or(0);
             self.free[row as usize] = Arc::new(free);
         }
-        self.recount();
     }
 
     /// The free position of `shape` with the least `top + lean · right` (in cells), ties to the
@@ -297,21 +277,12 @@ impl FreeSpace {
         if height == 0 || right - left > self.columns || height > rows {
             return None;
         }
-        // Fewer free cells than the shape covers, on the sheet or in a band of rows: no room.
-        if shape.count > self.before[rows as usize] {
-            return None;
-        }
         let mut best: Option<(f64, (i32, i32))> = None;
         let mut allowed: Vec<(i32, i32)> = Vec::new();
         let mut next: Vec<(i32, i32)> = Vec::new();
         let mut dy = -shape.bottom;
         'rows: while dy <= rows - height - shape.bottom {
             let base = shape.bottom + dy;
-            let band = self.before[(base + height) as usize] - self.before[base as usize];
-            if band < shape.count {
-                dy += 1;
-                continue;
-            }
             let top = f64::from(base + height);
             // Shifts in x that keep every run free, as inclusive ranges; only those that would
             // beat the best so far.
