@@ -17,8 +17,8 @@
 //! (their smallest fitting rectangles, [`super::cut`]'s footprint), the cheapest tried first,
 //! each piece moved at most once a round, until a round moves nothing. A move must add less
 //! area than the layer's piece cost (any area when the layer asked for the fewest pieces) and,
-//! but at the fewest-strips end, must not raise the sheets the layer's pieces are predicted to
-//! take.
+//! except at the fewest-strips end, must not raise the sheets the layer's pieces are predicted
+//! to take.
 
 use crate::flat;
 use crate::geom::{Bounds, DVec2, Rotation, convex_hull, convex_separated_by};
@@ -140,7 +140,8 @@ struct Search<'a> {
 }
 
 /// One splice: the pieces it replaces (`gone`, by id) and the pieces that replace them, one
-/// fewer, adding `added` sheet area; `key` (its connections) orders moves of equal area.
+/// fewer, adding `added` sheet area; `key` (the piece it starts from, the connection of its
+/// final join) orders moves of equal area.
 struct Move {
     added: f64,
     key: (u32, u32),
@@ -149,9 +150,9 @@ struct Move {
 }
 
 impl Splicer<'_> {
-    /// Splices the layer's pieces `nets` (see the module doc), cutting only connections
-    /// `other` folds; `piece_cost` as for the joins. Returns the pieces after the splices, in
-    /// no particular order.
+    /// Joins and splices the layer's pieces `nets` (see the module doc), cutting only
+    /// connections `other` folds, each move adding less sheet area than `piece_cost` (`None`:
+    /// any). Returns the pieces after, in no particular order.
     pub(super) fn splice(
         &self,
         nets: Vec<Net>,
