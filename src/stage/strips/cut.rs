@@ -89,9 +89,9 @@ pub(super) fn for_sheet(
         b.try_fold(c);
     }
     let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
-    // The pieces laid flat afresh, each its own patch, and joined where that pays (not for
-    // the paper's algorithm, kept as the paper has it for comparison). The cut layers'
-    // patches, a mesh's worth each, are dropped first.
+    // The pieces laid flat afresh and joined where that pays (not for the paper's algorithm,
+    // kept as the paper has it for comparison). The cut layers' patches, a mesh's worth each,
+    // are dropped first.
     let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
     drop((a, b));
     let lay = |folded: &[bool]| {
