@@ -94,17 +94,16 @@ pub(super) fn for_sheet(
     // are dropped first.
     let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
     drop((a, b));
-    let lay = |folded: &[bool]| {
-        let mut layer = Layer::new(singles.clone(), dual);
-        for strip in strips_of_folds(mesh, dual, folded) {
-            for c in outward(dual, &strip) {
-                layer.try_fold(c);
-            }
-        }
-        layer
-    };
     let (folded, footprint) = if sets.algorithm == Algorithm::Paper {
-        let [a, b] = folded.map(|folded| lay(&folded));
+        let [a, b] = folded.map(|folded| {
+            let mut layer = Layer::new(singles.clone(), dual);
+            for strip in strips_of_folds(mesh, dual, &folded) {
+                for c in outward(dual, &strip) {
+                    layer.try_fold(c);
+                }
+            }
+            layer
+        });
         let footprint = [&a, &b].map(|layer| {
             let strips = strips_of_folds(mesh, dual, &layer.folded);
             // Each piece lies within one of its layer's patches, in that patch's frame.

@@ -21,15 +21,12 @@
 //! to take.
 
 use crate::flat;
-use crate::geom::{Bounds, DVec2, Rotation, convex_hull, convex_separated_by};
+use crate::geom::{Bounds, DVec2, convex_hull, convex_separated_by};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::cut::{CutRules, footprint, predicted_sheets};
-use super::patch::PatchRules;
-
-/// Faces sharing a mesh vertex may touch there (as in [`super::patch`]).
-const TOUCH_TOLERANCE: f64 = 1e-7;
+use super::patch::{Motion, PatchRules, gap};
 
 /// A piece as the splices see it: its faces in chain order, the connections between them, and
 /// each face laid flat in the piece's frame.
@@ -311,27 +308,13 @@ impl Splicer<'_> {
     /// the joined piece, if it fits the sheet in no more than `max_area` and unfolds without
     /// overlap (checked last, the dearest).
     fn join(&self, head: &Net, c: ConnectionId, tail: Net, max_area: f64) -> Option<Net> {
-        let fb = *head.faces.last()?;
-        let fs = tail.faces[0];
-        let [a, b] = self.dual.connection(c).edge;
-        let hp = head.points.last()?;
-        let pa = flat::point_of(self.mesh, fb, hp, a)?;
-        let pb = flat::point_of(self.mesh, fb, hp, b)?;
-        let qa = flat::point_of(self.mesh, fs, &tail.points[0], a)?;
-        let qb = flat::point_of(self.mesh, fs, &tail.points[0], b)?;
-        let (u, w) = (qb - qa, pb - pa);
-        let norm = u.length() * w.length();
-        if norm == 0.0 {
-            return None;
-        }
-        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
-        let moved: Vec<Vec<DVec2>> = tail
-            .points
-            .iter()
-            .map(|pts| pts.iter().map(|&p| pa + rotation.apply(p - qa)).collect())
-            .collect();
+        let fb = (*head.faces.last()?, head.points.last()?.as_slice());
+        let fs = (tail.faces[0], tail.points[0].as_slice());
+        let motion = Motion::across(self.mesh, self.dual, c, fb, fs)?;
+        let moved: Vec<Vec<DVec2>> =
+            tail.points.iter().map(|pts| pts.iter().map(|&p| motion.apply(p)).collect()).collect();
         let mut hull = head.hull.clone();
-        hull.extend(tail.hull.iter().map(|&p| pa + rotation.apply(p - qa)));
+        hull.extend(tail.hull.iter().map(|&p| motion.apply(p)));
         let mut net = Net {
             faces: head.faces.clone(),
             links: head.links.clone(),
@@ -369,8 +352,7 @@ impl Splicer<'_> {
             }
         }
         grid.sort_unstable();
-        for (face, pts) in faces.iter().zip(points) {
-            let verts = self.mesh.face(*face);
+        for (&face, pts) in faces.iter().zip(points) {
             let b = Bounds::of(pts.iter().copied());
             let (lo, hi) = (cell_of(b.min), cell_of(b.max));
             for gx in lo.0..=hi.0 {
@@ -380,9 +362,7 @@ impl Splicer<'_> {
                         if key != (gx, gy) {
                             break;
                         }
-                        let other = net.faces[k as usize];
-                        let shares = self.mesh.face(other).iter().any(|v| verts.contains(v));
-                        let gap = if shares { -TOUCH_TOLERANCE } else { clearance };
+                        let gap = gap(self.mesh, face, net.faces[k as usize], clearance);
                         if !convex_separated_by(pts, &net.points[k as usize], gap) {
                             return true;
                         }

@@ -33,6 +33,53 @@ pub struct PatchRules {
 /// Faces sharing a mesh vertex may touch there; allow this much rounding across the join.
 const TOUCH_TOLERANCE: f64 = 1e-7;
 
+/// How far apart faces `f` and `g` of one flat piece must stay: the clearance, or touching (up
+/// to rounding) where they share a mesh vertex.
+pub(super) fn gap(mesh: &Mesh, f: FaceId, g: FaceId, clearance: f64) -> f64 {
+    let verts = mesh.face(f);
+    if mesh.face(g).iter().any(|v| verts.contains(v)) { -TOUCH_TOLERANCE } else { clearance }
+}
+
+/// A rigid motion `p ↦ pa + rotation (p − qa)` in the plane.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Motion {
+    pub pa: DVec2,
+    pub qa: DVec2,
+    pub rotation: Rotation,
+}
+
+impl Motion {
+    /// The motion that lays face `fs`, placed at `fs_points`, across connection `c` onto its
+    /// neighbour `fb` placed at `fb_points` (its copy of the shared edge onto `fb`'s); `None`
+    /// if the edge is degenerate.
+    pub(super) fn across(
+        mesh: &Mesh,
+        dual: &DualGraph,
+        c: ConnectionId,
+        (fb, fb_points): (FaceId, &[DVec2]),
+        (fs, fs_points): (FaceId, &[DVec2]),
+    ) -> Option<Motion> {
+        let [a, b] = dual.connection(c).edge;
+        let pa = flat::point_of(mesh, fb, fb_points, a)?;
+        let pb = flat::point_of(mesh, fb, fb_points, b)?;
+        let qa = flat::point_of(mesh, fs, fs_points, a)?;
+        let qb = flat::point_of(mesh, fs, fs_points, b)?;
+        let u = qb - qa;
+        let w = pb - pa;
+        let norm = u.length() * w.length();
+        if norm == 0.0 {
+            return None;
+        }
+        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
+        Some(Motion { pa, qa, rotation })
+    }
+
+    /// Where the motion takes `p`.
+    pub(super) fn apply(&self, p: DVec2) -> DVec2 {
+        self.pa + self.rotation.apply(p - self.qa)
+    }
+}
+
 #[derive(Clone, Debug)]
 struct Patch {
     faces: Vec<FaceId>,
@@ -42,14 +89,11 @@ struct Patch {
     hull: Vec<DVec2>,
 }
 
-/// Two patches about to be joined across a connection: the small one moves by
-/// `p ↦ pa + rotation (p − qa)`.
+/// Two patches about to be joined across a connection: the small one moves by `motion`.
 struct Join {
     big_id: u32,
     small_id: u32,
-    pa: DVec2,
-    qa: DVec2,
-    rotation: Rotation,
+    motion: Motion,
     hull: Vec<DVec2>,
 }
 
@@ -104,8 +148,8 @@ impl<'m> Patches<'m> {
     /// stays free of overlaps and fits. Returns whether it joined.
     pub fn try_join(&mut self, c: ConnectionId) -> bool {
         let Some(join) = self.join_across(c) else { return false };
-        let Join { big_id, small_id, pa, qa, rotation, hull } = join;
-        let moved = |p: DVec2| pa + rotation.apply(p - qa);
+        let Join { big_id, small_id, motion, hull } = join;
+        let moved = |p: DVec2| motion.apply(p);
         let bounds = Bounds::of(hull.iter().copied());
         let size = bounds.size();
         let (w_fit, h_fit) = (self.rules.width, self.rules.height);
@@ -152,39 +196,24 @@ impl<'m> Patches<'m> {
             let ng = self.patch(pg).faces.len();
             if nf >= ng { (pf, pg, f, g) } else { (pg, pf, g, f) }
         };
-        let [a, b] = connection.edge;
         let big = self.patch(big_id);
         let small = self.patch(small_id);
         let fb_points = &big.points[self.slot[fb.index()] as usize];
         let fs_points = &small.points[self.slot[fs.index()] as usize];
-        let pa = flat::point_of(self.mesh, fb, fb_points, a)?;
-        let pb = flat::point_of(self.mesh, fb, fb_points, b)?;
-        let qa = flat::point_of(self.mesh, fs, fs_points, a)?;
-        let qb = flat::point_of(self.mesh, fs, fs_points, b)?;
         // The rigid motion taking the small patch's copy of the edge onto the big one's.
-        let u = qb - qa;
-        let w = pb - pa;
-        let norm = u.length() * w.length();
-        if norm == 0.0 {
-            return None;
-        }
-        let rotation = Rotation { cos: u.dot(w) / norm, sin: u.perp_dot(w) / norm };
+        let motion = Motion::across(self.mesh, self.dual, c, (fb, fb_points), (fs, fs_points))?;
         let mut joint_points = big.hull.clone();
-        joint_points.extend(small.hull.iter().map(|&p| pa + rotation.apply(p - qa)));
+        joint_points.extend(small.hull.iter().map(|&p| motion.apply(p)));
         let hull = convex_hull(&joint_points);
-        Some(Join { big_id, small_id, pa, qa, rotation, hull })
+        Some(Join { big_id, small_id, motion, hull })
     }
 
     /// Whether face `face` at `points` would collide with any face of `patch`.
     fn collides(&self, patch: &Patch, face: FaceId, points: &[DVec2]) -> bool {
         let clearance = self.rules.clearance;
-        let verts = self.mesh.face(face);
         let collides_with = |k: u32| {
-            let other = patch.faces[k as usize];
-            let other_points = &patch.points[k as usize];
-            let shares_vertex = self.mesh.face(other).iter().any(|v| verts.contains(v));
-            let gap = if shares_vertex { -TOUCH_TOLERANCE } else { clearance };
-            !convex_separated_by(points, other_points, gap)
+            let gap = gap(self.mesh, face, patch.faces[k as usize], clearance);
+            !convex_separated_by(points, &patch.points[k as usize], gap)
         };
         if patch.grid.is_empty() {
             return (0..patch.faces.len() as u32).any(collides_with);
