@@ -22,7 +22,8 @@ fn full_build(c: &mut Criterion) {
         c.bench_function(&format!("build {name}"), |b| {
             b.iter(|| {
                 let files = Files::new();
-                let build = pipeline::build(&project, &files, &quiet).expect("example builds");
+                let build = pipeline::build(&project, &files, &Cache::disabled(), &quiet)
+                    .expect("example builds");
                 std::hint::black_box(build.outputs.len())
             })
         });
@@ -44,7 +45,7 @@ fn cli_build(manifest: &Path, out: &Path, cache: &Path) -> usize {
     {
         return report.stages.len();
     }
-    let build = pipeline::build_cached(&project, &files, &cache, &quiet).expect("builds");
+    let build = pipeline::build(&project, &files, &cache, &quiet).expect("builds");
     pipeline::write::write_outputs(out, &build.outputs).expect("writes");
     pipeline::fresh::remember(&project, &files, &cache, &build);
     build.report.stages.len()

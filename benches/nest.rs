@@ -12,6 +12,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
+use twofold::cache::Cache;
 use twofold::manifest::Project;
 use twofold::pipeline::{self, Files, ModelBuild};
 use twofold::shapes;
@@ -32,7 +33,9 @@ fn project(name: &str) -> Project {
 /// Every model's nets, as the pipeline builds them.
 fn models(project: &Project) -> Vec<ModelBuild> {
     let quiet = |_: &str| {};
-    pipeline::build(project, &Files::new(), &quiet).expect("example builds").models
+    pipeline::build(project, &Files::new(), &Cache::disabled(), &quiet)
+        .expect("example builds")
+        .models
 }
 
 /// The project on an A3 sheet (420 × 297 mm).

@@ -18,6 +18,7 @@ use criterion::{
     BatchSize, BenchmarkGroup, Criterion, SamplingMode, Throughput, criterion_group,
     criterion_main, measurement::WallTime,
 };
+use twofold::cache::Cache;
 use twofold::manifest::{MeshFormat, Project, RepairOptions};
 use twofold::pipeline::{self, Files};
 use twofold::shapes::{self, Shape};
@@ -95,7 +96,8 @@ fn scale(c: &mut Criterion) {
 
         group.bench_function("whole build", |b| {
             b.iter_with_large_drop(|| {
-                pipeline::build(&project, &Files::new(), &quiet).expect("the mesh builds")
+                pipeline::build(&project, &Files::new(), &Cache::disabled(), &quiet)
+                    .expect("the mesh builds")
             })
         });
 
@@ -143,7 +145,10 @@ fn scale(c: &mut Criterion) {
         group.bench_function("finish: nest, layout, sheets, assembly", |b| {
             b.iter_batched(
                 || vec![model.clone()],
-                |models| pipeline::finish(&project, models, Vec::new(), &quiet).expect("finishes"),
+                |models| {
+                    pipeline::finish(&project, models, Vec::new(), &Cache::disabled(), &quiet)
+                        .expect("finishes")
+                },
                 BatchSize::PerIteration,
             )
         });

@@ -7,12 +7,13 @@
 
 use serde::{Deserialize, Serialize, Serializer};
 
-/// A float written with at most six decimals.
+/// A number written with at most six decimals: millimetres, milliseconds and ratios alike, so
+/// every figure in the files is free of float noise.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(transparent)]
-pub struct Mm(pub f64);
+pub struct Rounded(pub f64);
 
-impl Serialize for Mm {
+impl Serialize for Rounded {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         serializer.serialize_f64(round6(self.0))
     }
@@ -48,9 +49,9 @@ pub struct LayoutModel {
     /// Model name.
     pub name: String,
     /// Distance between the layers' surfaces, mm.
-    pub compensation: Mm,
+    pub compensation: Rounded,
     /// Welded mesh vertices, mm.
-    pub vertices: Vec<[Mm; 3]>,
+    pub vertices: Vec<[Rounded; 3]>,
     /// Faces as vertex index lists.
     pub faces: Vec<Vec<u32>>,
     /// Layers A and B.
@@ -74,7 +75,7 @@ pub struct LayoutLayers {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LayoutLayer {
     /// Offset mesh vertices (same indices as the model's).
-    pub vertices: Vec<[Mm; 3]>,
+    pub vertices: Vec<[Rounded; 3]>,
     /// Strips.
     pub strips: Vec<LayoutStrip>,
 }
@@ -98,11 +99,11 @@ pub struct LayoutSheet {
     /// `"A"` or `"B"`.
     pub layer: String,
     /// Width, mm.
-    pub width: Mm,
+    pub width: Rounded,
     /// Height, mm.
-    pub height: Mm,
+    pub height: Rounded,
     /// Margin, mm.
-    pub margin: Mm,
+    pub margin: Rounded,
     /// SVG file, relative to the output directory.
     pub svg: String,
     /// PDF file, relative to the output directory.
@@ -159,13 +160,13 @@ pub struct LayoutText {
     /// What it says.
     pub text: String,
     /// Centre of its box.
-    pub position: [Mm; 2],
+    pub position: [Rounded; 2],
     /// Unit direction of its baseline, reading left to right.
-    pub direction: [Mm; 2],
+    pub direction: [Rounded; 2],
     /// Letter height.
-    pub height: Mm,
+    pub height: Rounded,
     /// Width of its box.
-    pub width: Mm,
+    pub width: Rounded,
 }
 
 /// A placed face: one point per face vertex, in the face's vertex order; sheet mm, y down.
@@ -174,11 +175,11 @@ pub struct LayoutFace {
     /// Face index.
     pub face: u32,
     /// Points.
-    pub points: Vec<[Mm; 2]>,
+    pub points: Vec<[Rounded; 2]>,
     /// Holes cut out of the face (`[openings]`), each a polygon in the same coordinates;
     /// absent when it has none.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub openings: Vec<Vec<[Mm; 2]>>,
+    pub openings: Vec<Vec<[Rounded; 2]>>,
 }
 
 /// Bump when `report.json` changes its format (fields added, removed or redefined); the
@@ -227,7 +228,7 @@ pub struct StageRun {
     /// Built or cached.
     pub status: StageStatus,
     /// Wall time, ms.
-    pub ms: Mm,
+    pub ms: Rounded,
     /// For a built stage, what changed since it last ran with this cache (the parts of its
     /// key: an option such as `[paper] thickness`, or an upstream result such as `mesh`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -247,7 +248,7 @@ impl StageRun {
             model: model.map(str::to_owned),
             stage: stage.to_owned(),
             status,
-            ms: Mm(ms),
+            ms: Rounded(ms),
             because: Vec::new(),
         }
     }
@@ -271,9 +272,9 @@ pub struct ModelReport {
     /// Connections (interior edges, dual-graph edges).
     pub connections: usize,
     /// Mean edge length, mm.
-    pub average_edge_length: Mm,
+    pub average_edge_length: Rounded,
     /// Paper thickness over mean edge length (the paper's 0.01 rule of thumb, 3.3).
-    pub thickness_ratio: Mm,
+    pub thickness_ratio: Rounded,
     /// Strips per layer.
     pub strips: PerLayer<usize>,
     /// Faces in the longest strip per layer.
@@ -281,9 +282,9 @@ pub struct ModelReport {
     /// Connections folded in neither layer.
     pub unconnected: usize,
     /// Share of connections folded in at least one layer.
-    pub coverage: Mm,
+    pub coverage: Rounded,
     /// Share of strips that are chains (no branches).
-    pub chains: Mm,
+    pub chains: Rounded,
     /// The strip selection algorithm that made the strips.
     pub algorithm: String,
     /// Every algorithm the selection tried (`auto` tries several), with its figures before
@@ -377,18 +378,18 @@ pub struct PieceReport {
     /// Faces.
     pub faces: usize,
     /// Face area, mm².
-    pub area: Mm,
+    pub area: Rounded,
     /// Long side of its smallest bounding rectangle (at any angle), mm.
-    pub length: Mm,
+    pub length: Rounded,
     /// Short side of that rectangle, mm.
-    pub width: Mm,
+    pub width: Rounded,
     /// Face area over that rectangle's area: 1 for a rectangle, about 0.85 for a straight
     /// zigzag band of triangles, low for a curled strip.
-    pub fill: Mm,
+    pub fill: Rounded,
     /// Total turning of its unfolded centreline (the midpoints of its folds along its longest
     /// path), degrees: the sum of the absolute angles between consecutive segments; 0 for a
     /// straight band.
-    pub turning: Mm,
+    pub turning: Rounded,
 }
 
 impl PieceReport {
@@ -398,11 +399,11 @@ impl PieceReport {
             strip: layer.strip_id(piece.strip),
             sheet: format!("S{}", piece.sheet),
             faces: piece.faces,
-            area: Mm(piece.area),
-            length: Mm(piece.length),
-            width: Mm(piece.width),
-            fill: Mm(piece.fill),
-            turning: Mm(piece.turning),
+            area: Rounded(piece.area),
+            length: Rounded(piece.length),
+            width: Rounded(piece.width),
+            fill: Rounded(piece.fill),
+            turning: Rounded(piece.turning),
         }
     }
 }
@@ -431,16 +432,16 @@ pub struct LayerUseReport {
     /// density.
     pub area_bound_60: usize,
     /// Face area of the layer's pieces as placed (openings not taken off), mm².
-    pub face_area: Mm,
+    pub face_area: Rounded,
     /// One sheet's area inside the margins, mm².
-    pub printable_area: Mm,
+    pub printable_area: Rounded,
     /// `face_area / printable_area`: the face area in sheets (`area_bound` is its ceiling).
-    pub area_in_sheets: Mm,
+    pub area_in_sheets: Rounded,
     /// Face area over the printable area of the sheets used, `face_area / (sheets ×
     /// printable_area)` (each sheet's own is its `printable_density`).
-    pub printable_density: Mm,
+    pub printable_density: Rounded,
     /// Median fill of the layer's pieces.
-    pub fill_median: Mm,
+    pub fill_median: Rounded,
     /// Pieces (strips) of the layer.
     pub pieces: usize,
 }
@@ -455,11 +456,11 @@ pub struct MaterialTotalReport {
     /// The layers' area bounds at 60 %, added.
     pub area_bound_60: usize,
     /// `sheets / area_bound` (1 at the bound).
-    pub ratio: Mm,
+    pub ratio: Rounded,
     /// `sheets / area_bound_60` (at most 1: as good as a 60 % dense nest).
-    pub ratio_60: Mm,
+    pub ratio_60: Rounded,
     /// Median fill of every piece.
-    pub fill_median: Mm,
+    pub fill_median: Rounded,
     /// Pieces.
     pub pieces: usize,
 }
@@ -471,16 +472,16 @@ impl MaterialUseReport {
             sheets: l.sheets,
             area_bound: l.area_bound,
             area_bound_60: l.area_bound_60,
-            face_area: Mm(l.face_area),
-            printable_area: Mm(l.printable_area),
-            area_in_sheets: Mm(l.area_in_sheets()),
-            printable_density: Mm(l.printable_density()),
-            fill_median: Mm(l.fill_median),
+            face_area: Rounded(l.face_area),
+            printable_area: Rounded(l.printable_area),
+            area_in_sheets: Rounded(l.area_in_sheets()),
+            printable_density: Rounded(l.printable_density()),
+            fill_median: Rounded(l.fill_median),
             pieces: l.pieces,
         };
         let [a, b] = &figures.layers;
         let sheets = figures.sheets();
-        let over = |bound: usize| Mm(sheets as f64 / bound.max(1) as f64);
+        let over = |bound: usize| Rounded(sheets as f64 / bound.max(1) as f64);
         MaterialUseReport {
             a: layer(a),
             b: layer(b),
@@ -490,7 +491,7 @@ impl MaterialUseReport {
                 area_bound_60: figures.area_bound_60(),
                 ratio: over(figures.area_bound()),
                 ratio_60: over(figures.area_bound_60()),
-                fill_median: Mm(figures.fill_median),
+                fill_median: Rounded(figures.fill_median),
                 pieces: figures.pieces(),
             },
         }
@@ -509,9 +510,9 @@ pub struct TrialReport {
     /// Connections folded in neither layer.
     pub unconnected: usize,
     /// Share of connections folded in at least one layer.
-    pub coverage: Mm,
+    pub coverage: Rounded,
     /// Share of strips that are chains.
-    pub chains: Mm,
+    pub chains: Rounded,
 }
 
 impl TrialReport {
@@ -522,8 +523,8 @@ impl TrialReport {
             strips: PerLayer { a: figures.strips[0], b: figures.strips[1] },
             longest_strip: PerLayer { a: figures.longest[0], b: figures.longest[1] },
             unconnected: figures.unconnected,
-            coverage: Mm(figures.coverage),
-            chains: Mm(figures.chains),
+            coverage: Rounded(figures.coverage),
+            chains: Rounded(figures.chains),
         }
     }
 }
@@ -547,17 +548,17 @@ pub struct BuildReport {
     /// Sheets per layer.
     pub sheets_per_layer: PerLayer<usize>,
     /// Sheet size, mm.
-    pub sheet_size: [Mm; 2],
+    pub sheet_size: [Rounded; 2],
     /// Sheets against what the face area needs, per layer and in all, and how well the pieces'
     /// shapes fill their rectangles (see [`crate::stage::material`]).
     pub material_use: MaterialUseReport,
     /// Total length of cut lines, mm.
-    pub cut_length: Mm,
+    pub cut_length: Rounded,
     /// Total length of fold lines, mm.
-    pub fold_length: Mm,
+    pub fold_length: Rounded,
     /// Placed face area over total sheet area, margins included (the card used of the card
     /// bought; `material_use` measures against the printable area inside the margins).
-    pub utilisation: Mm,
+    pub utilisation: Rounded,
     /// How the sheets were nested, and each sheet's figures.
     pub nesting: NestingReport,
     /// Mating marks drawn and left off for want of room.
@@ -602,30 +603,30 @@ pub struct SheetCutting {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CuttingFigures {
     /// Cut lines, mm.
-    pub cut: Mm,
+    pub cut: Rounded,
     /// Scored folds, mm.
-    pub score: Mm,
+    pub score: Rounded,
     /// Perforated folds, mm (the cuts only, where a knife draws them as dashes).
-    pub perforate: Mm,
+    pub perforate: Rounded,
     /// Engraved lines, mm.
-    pub engrave: Mm,
+    pub engrave: Rounded,
     /// Separate paths.
     pub paths: usize,
     /// Estimated time, s (length over speed per operation, plus the profile's overhead per
     /// path).
-    pub seconds: Mm,
+    pub seconds: Rounded,
 }
 
 impl CuttingFigures {
     /// The figures of an estimate.
     pub fn of(estimate: &crate::stage::render::cutting::Estimate) -> Self {
         CuttingFigures {
-            cut: Mm(estimate.cut),
-            score: Mm(estimate.score),
-            perforate: Mm(estimate.perforate),
-            engrave: Mm(estimate.engrave),
+            cut: Rounded(estimate.cut),
+            score: Rounded(estimate.score),
+            perforate: Rounded(estimate.perforate),
+            engrave: Rounded(estimate.engrave),
             paths: estimate.paths,
-            seconds: Mm(estimate.seconds),
+            seconds: Rounded(estimate.seconds),
         }
     }
 }
@@ -641,7 +642,7 @@ pub struct NestingReport {
     /// Face area of all sheets over the sum of the areas of each sheet's pieces' joint
     /// axis-aligned bounding box: how tightly the pieces are nested, even where the sheet count
     /// cannot change (not the printable density of `material_use`).
-    pub density: Mm,
+    pub density: Rounded,
     /// Every sheet's figures, in sheet order.
     pub sheets: Vec<SheetReport>,
 }
@@ -660,7 +661,7 @@ impl NestingReport {
                 (sheet.face_area(), if sheet.pieces.is_empty() { 0.0 } else { used.x * used.y })
             })
             .collect();
-        let ratio = |a: f64, b: f64| Mm(if b > 0.0 { a / b } else { 0.0 });
+        let ratio = |a: f64, b: f64| Rounded(if b > 0.0 { a / b } else { 0.0 });
         let (area, used) = figures.iter().fold((0.0, 0.0), |(a, u), f| (a + f.0, u + f.1));
         NestingReport {
             packer: PerLayer { a: a.to_owned(), b: b.to_owned() },
@@ -677,7 +678,7 @@ impl NestingReport {
                     material: None,
                     utilisation: ratio(area, sheet.width * sheet.height),
                     density: ratio(area, used),
-                    printable_density: Mm(crate::stage::material::printable_density(sheet)),
+                    printable_density: Rounded(crate::stage::material::printable_density(sheet)),
                 })
                 .collect(),
         }
@@ -697,13 +698,13 @@ pub struct SheetReport {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<LayoutMaterial>,
     /// Its pieces' face area over the sheet's area, margins included.
-    pub utilisation: Mm,
+    pub utilisation: Rounded,
     /// Its pieces' face area over the area of their joint axis-aligned bounding box: how tightly
     /// they are nested, whatever the sheet's size (the rest of the sheet is one free offcut).
-    pub density: Mm,
+    pub density: Rounded,
     /// Its pieces' face area over the sheet's printable area (inside the margins): the density
     /// the area bounds of `material_use` speak of.
-    pub printable_density: Mm,
+    pub printable_density: Rounded,
 }
 
 /// JSON text of a value: compact for the layout (large), pretty for the report (read by

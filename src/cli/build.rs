@@ -152,7 +152,7 @@ fn run_with(
         }
     }
     let line = super::progress::Line::start(progress);
-    let result = pipeline::build_cached(&project, files, cache, &line);
+    let result = pipeline::build(&project, files, cache, &line);
     line.finish();
     match result {
         Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
@@ -197,10 +197,9 @@ pub(super) fn run(
         }
         BuildOutcome::Failed(code) => return code,
     };
-    if let Err(code) = write(&project, &build) {
+    if let Err(code) = keep(&project, &run.files, &run.cache, &build) {
         return code;
     }
-    pipeline::fresh::remember(&project, &run.files, &run.cache, &build);
     if !quiet {
         summary(&project, &build.warnings, &build.report, started);
     }
@@ -284,11 +283,20 @@ fn summary(
 }
 
 /// Writes a finished build's outputs, printing the problem if that fails.
-pub(super) fn write(project: &Project, build: &Build) -> Result<(), u8> {
+/// Writes a finished build's outputs and remembers what it read, so that the next run with
+/// nothing changed can stop at "up to date"; says why it could not write.
+pub(super) fn keep(
+    project: &Project,
+    files: &Files,
+    cache: &Cache,
+    build: &Build,
+) -> Result<(), u8> {
     pipeline::write::write_outputs(&project.out_dir, &build.outputs).map_err(|e| {
         eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
         super::EXIT_USAGE_OR_IO
-    })
+    })?;
+    pipeline::fresh::remember(project, files, cache, build);
+    Ok(())
 }
 
 /// `--explain`: one line per stage run, and for a built one what changed since it last ran.

@@ -31,49 +31,57 @@ struct Cli {
     command: Command,
 }
 
+/// What `build` and `watch` build, where, and with which cache.
+#[derive(Debug, clap::Args)]
+struct Target {
+    /// The project manifest, or a folder holding a `twofold.toml`.
+    #[arg(default_value = crate::manifest::FILE_NAME)]
+    manifest: PathBuf,
+    /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Stage cache directory (default: `.twofold/cache/` beside the manifest).
+    #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
+    cache: Option<PathBuf>,
+    /// Build every stage, reading and writing no cache.
+    #[arg(long)]
+    no_cache: bool,
+}
+
+impl Target {
+    /// The stage cache that `--cache DIR` and `--no-cache` ask for.
+    fn cache(&self) -> build::CacheChoice<'_> {
+        match (&self.cache, self.no_cache) {
+            (_, true) => build::CacheChoice::Off,
+            (Some(dir), false) => build::CacheChoice::In(dir),
+            (None, false) => build::CacheChoice::Default,
+        }
+    }
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Build the cut files (sheets, assembly sheet, report.json, layout.json).
     Build {
-        /// The project manifest, or a folder holding a `twofold.toml`.
-        #[arg(default_value = crate::manifest::FILE_NAME)]
-        manifest: PathBuf,
-        /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        target: Target,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
         /// Also select each model's strips with every algorithm and print their figures.
         #[arg(long)]
         compare_algorithms: bool,
-        /// Stage cache directory (default: `.twofold/cache/` beside the manifest).
-        #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
-        cache: Option<PathBuf>,
-        /// Build every stage, reading and writing no cache.
-        #[arg(long)]
-        no_cache: bool,
         /// Print every stage, cached or built, and why each built one was not cached.
         #[arg(long)]
         explain: bool,
     },
     /// Build, then rebuild whenever the manifest or a file it names changes, until Ctrl-C.
     Watch {
-        /// The project manifest, or a folder holding a `twofold.toml`.
-        #[arg(default_value = crate::manifest::FILE_NAME)]
-        manifest: PathBuf,
-        /// Output directory (default: `[project] out` of the manifest, `out/` beside it).
-        #[arg(long)]
-        out: Option<PathBuf>,
+        #[command(flatten)]
+        target: Target,
         /// Print only the summary line of each build and errors.
         #[arg(long, short)]
         quiet: bool,
-        /// Stage cache directory (default: `.twofold/cache/` beside the manifest).
-        #[arg(long, value_name = "DIR", conflicts_with = "no_cache")]
-        cache: Option<PathBuf>,
-        /// Build every stage, reading and writing no cache.
-        #[arg(long)]
-        no_cache: bool,
         /// Look at the files twice a second instead of waiting for change events (network
         /// drives, some containers).
         #[arg(long)]
@@ -105,15 +113,6 @@ enum Command {
     },
     /// Print the manifest's JSON schema.
     Schema,
-}
-
-/// The stage cache that `--cache DIR` and `--no-cache` ask for.
-fn cache_choice(cache: Option<&std::path::Path>, no_cache: bool) -> build::CacheChoice<'_> {
-    match (cache, no_cache) {
-        (_, true) => build::CacheChoice::Off,
-        (Some(dir), false) => build::CacheChoice::In(dir),
-        (None, false) => build::CacheChoice::Default,
-    }
 }
 
 /// `twofold clean`: removes the stage cache, only a directory that is one (has a
@@ -154,20 +153,17 @@ pub fn main() -> ExitCode {
         }
     };
     let code = match cli.command {
-        Command::Build { manifest, out, quiet, compare_algorithms, cache, no_cache, explain } => {
-            let cache = cache_choice(cache.as_deref(), no_cache);
+        Command::Build { target, quiet, compare_algorithms, explain } => {
             let options = build::RunOptions { quiet, compare: compare_algorithms, explain };
-            build::run(&manifest, out.as_deref(), cache, options)
+            build::run(&target.manifest, target.out.as_deref(), target.cache(), options)
         }
-        Command::Watch { manifest, out, quiet, cache, no_cache, poll } => {
-            watch::run(&watch::Settings {
-                manifest: &manifest,
-                out: out.as_deref(),
-                cache: cache_choice(cache.as_deref(), no_cache),
-                poll,
-                quiet,
-            })
-        }
+        Command::Watch { target, quiet, poll } => watch::run(&watch::Settings {
+            manifest: &target.manifest,
+            out: target.out.as_deref(),
+            cache: target.cache(),
+            poll,
+            quiet,
+        }),
         Command::Clean { manifest, cache } => {
             let choice =
                 cache.as_deref().map_or(build::CacheChoice::Default, build::CacheChoice::In);

@@ -249,10 +249,9 @@ fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
             }
             BuildOutcome::Failed(_) => return Attempt::Failed { inputs: run.inputs },
         };
-        if build::write(&project, &build).is_err() {
+        if build::keep(&project, &run.files, &run.cache, &build).is_err() {
             return Attempt::Failed { inputs: run.inputs };
         }
-        crate::pipeline::fresh::remember(&project, &run.files, &run.cache, &build);
         if !settings.quiet {
             for w in &build.warnings {
                 super::report::eprint(w);

@@ -111,7 +111,7 @@ pub fn confirm(project: &Project, remembered: &Remembered) -> std::io::Result<Op
         .ok_or_else(|| std::io::Error::other("the remembered report does not read back"))?;
     for stage in &mut report.stages {
         stage.status = crate::output::StageStatus::Cached;
-        stage.ms = crate::output::Mm(0.0);
+        stage.ms = crate::output::Rounded(0.0);
         stage.because.clear();
     }
     let file = super::OutputFile {

@@ -4,6 +4,9 @@
 
 pub mod files;
 pub mod fresh;
+mod layout;
+mod report;
+mod sheets;
 pub mod write;
 
 use std::path::PathBuf;
@@ -14,9 +17,9 @@ use std::time::Instant;
 
 use crate::cache::{Cache, Key, KeyBuilder, StageKey};
 use crate::diagnostic::Diagnostic;
-use crate::manifest::{Material, ModelSpec, Project, RepairMode, StripAlgorithm, StripChoice};
+use crate::manifest::{ModelSpec, Project, RepairMode, StripAlgorithm, StripChoice};
 use crate::mesh::{FaceId, Mesh};
-use crate::output::{self, Layout, Mm, Report, StageRun, StageStatus};
+use crate::output::{self, Layout, Report, StageRun, StageStatus};
 use crate::stage::assembly::{self, AssemblyPlan};
 use crate::stage::dual::{self, DualGraph};
 use crate::stage::load::{self, LoadOptions};
@@ -131,21 +134,12 @@ impl<F: Fn(&str) + Sync> Progress for F {
     }
 }
 
-/// Runs the whole pipeline for a project, without a cache.
-pub fn build(
-    project: &Project,
-    files: &Files,
-    progress: &dyn Progress,
-) -> Result<Build, BuildError> {
-    build_cached(project, files, &Cache::disabled(), progress)
-}
-
 /// Runs the whole pipeline for a project, reading and storing stage results in `cache`.
 ///
 /// Every stage is keyed by the options it reads and the content hashes of its inputs' results
 /// (not their keys), so a change that leaves a result as it was stops there: a mesh re-saved
 /// with the same geometry loads again and rebuilds nothing after.
-pub fn build_cached(
+pub fn build(
     project: &Project,
     files: &Files,
     cache: &Cache,
@@ -174,7 +168,7 @@ pub fn build_cached(
         warnings.extend(model_warnings);
         models.push(model);
     }
-    finish_cached(project, models, warnings, cache, progress)
+    finish(project, models, warnings, cache, progress)
 }
 
 /// One model through the cache, from its mesh file to its nets, with its load warnings
@@ -616,247 +610,49 @@ pub fn nest_options(project: &Project) -> NestOptions {
 }
 
 /// One sheet's area inside the margins, mm².
-fn printable_area(project: &Project) -> f64 {
+pub(super) fn printable_area(project: &Project) -> f64 {
     let paper = &project.paper;
     (paper.sheet.width - 2.0 * paper.margin) * (paper.sheet.height - 2.0 * paper.margin)
 }
 
-/// The stages over all models: nesting, the assembly plan, rendering, the layout check.
+/// The stages over all models, reading and storing their results in `cache`: nesting, the
+/// layout and its check, the report, the sheets' and the assembly plan's drawings.
 pub fn finish(
-    project: &Project,
-    models: Vec<ModelBuild>,
-    warnings: Vec<Diagnostic>,
-    progress: &dyn Progress,
-) -> Result<Build, BuildError> {
-    finish_cached(project, models, warnings, &Cache::disabled(), progress)
-}
-
-/// [`finish`], each sheet's drawing through `cache`, keyed by the sheet's own content (so a
-/// build whose nesting did not change renders nothing).
-pub fn finish_cached(
     project: &Project,
     models: Vec<ModelBuild>,
     warnings: Vec<Diagnostic>,
     cache: &Cache,
     progress: &dyn Progress,
 ) -> Result<Build, BuildError> {
-    let paper = &project.paper;
-    let mut warnings = warnings;
-    let guidance = stage::guidance::project_warnings(paper, &project.cutter, &project.tags);
-    warnings.splice(0..0, guidance.into_iter().map(|d| d.in_file(&project.manifest_path)));
-    progress.stage("nesting");
+    let warnings = with_guidance(project, warnings);
     let mut stages: Vec<StageRun> = models.iter().flat_map(|m| m.stages.iter().cloned()).collect();
     let mut runner = Runner::new(cache, None);
-    let items: Vec<NestItem<'_>> = models
-        .iter()
-        .enumerate()
-        .flat_map(|(m, model)| nest_items(m, &model.nets, &model.labels))
-        .collect();
-    let nest_options = nest_options(project);
-    // Nesting reads every model's nets and labels, in order; the assembly plan also reads the
-    // meshes (the dual graphs are functions of them) and the final strips.
-    let mut nest_key = StageKey::new("nest", nest::VERSION);
-    let mut plan_key = StageKey::new("assembly", assembly::VERSION)
-        .option("[project] name", &project.name)
-        .option("[assembly] order", &project.assembly.name());
-    for m in &models {
-        nest_key = nest_key
-            .input(format!("nets of {}", m.name), m.hashes.unfolded)
-            .option(format!("labels of {}", m.name), &m.labels);
-        plan_key = plan_key
-            .input(format!("mesh of {}", m.name), m.hashes.mesh)
-            .input(format!("strips of {}", m.name), m.hashes.strips)
-            .option(format!("labels of {}", m.name), &m.labels);
-    }
-    let nest_key = nest_key
-        .option("[paper] sheet, margin and spacing, [nesting]", &nest_options)
-        .option("[paper] side_up", &paper.side_up.name());
-    let (nesting, nesting_hash) = runner.stage("nest", nest_key, || {
-        let mut nesting =
-            nest::nest_reporting(&items, &nest_options, &|placed| progress.placed(placed))?;
-        // Turned over here, so layout.json, the sheets and the tags see the pieces as cut.
-        stage::sides::orient(&mut nesting, paper.side_up);
-        Ok::<_, Diagnostic>(nesting)
-    })?;
+    progress.stage("nesting");
+    let (nesting, nesting_hash) = nest_stage(&mut runner, project, &models, progress)?;
+    let letters = layout::letterings(project, &nesting);
+    let layout_text =
+        layout::stage(&mut runner, project, &models, (&nesting, nesting_hash), &letters)?;
     stages.append(&mut runner.runs);
-
-    // `layout.json`, checked as written (not the values before they were rounded and
-    // serialised): a function of the models' meshes, offsets and final strips, the nesting and
-    // the spacing it is checked against.
-    let mut layout_key = StageKey::new("layout", output::LAYOUT_VERSION)
-        .option("twofold's checks", &crate::verify::VERSION);
-    for m in &models {
-        layout_key = layout_key
-            .input(format!("mesh of {}", m.name), m.hashes.mesh)
-            .input(format!("offsets of {}", m.name), m.hashes.offsets)
-            .input(format!("strips of {}", m.name), m.hashes.strips);
-    }
-    let layout_key = layout_key
-        .input("nesting", nesting_hash)
-        .option("[paper] spacing", &paper.spacing)
-        .option("[output]", &project.output)
-        .option("[tags]", &project.tags)
-        .option("[paper.a] and [paper.b]", &project.materials);
-    let (layout_text, _) = runner.stage("layout", layout_key, || {
-        let text = output::to_json(
-            &layout(&models, &nesting, &project.output, &project.tags, &project.materials),
-            false,
-        );
-        let problems = match serde_json::from_str::<Layout>(&text) {
-            Ok(written) => crate::verify::check_layout(&written, paper.spacing),
-            Err(e) => vec![format!("layout.json does not read back: {e}")],
-        };
-        if problems.is_empty() {
-            Ok(text)
-        } else {
-            Err(BuildError::Internal(format!(
-                "the finished layout failed twofold's own check (a bug, please report it):\n  {}",
-                problems.join("\n  ")
-            )))
-        }
-    })?;
-    stages.append(&mut runner.runs);
-    let material = material_use(project, &models, &nesting);
-    let mut report = report(project, &models, &nesting, &material, &warnings);
+    let material = report::material_use(project, &models, &nesting);
+    let mut report = report::report(project, &models, &nesting, &material, &letters, &warnings);
 
     progress.stage("rendering");
-    let begun = Instant::now();
-    let mut outputs = Vec::new();
-    // Each sheet's drawing is keyed by the sheet's own content, so a nesting that moved some
-    // pieces draws only their sheets again; the list of those keys is itself cached under the
-    // nesting's hash, so an unchanged nesting need not serialise its sheets to find them.
-    let sheets_key = StageKey::new("sheets", render::VERSION)
-        .input("nesting", nesting_hash)
-        .option("[cutter]", &project.cutter)
-        .option("[tags]", &project.tags)
-        .option("[output]", &project.output)
-        .option("[bridges]", &project.bridges)
-        .option("[paper.a] and [paper.b]", &project.materials);
-    let known_keys =
-        cache.get::<Vec<Key>>(sheets_key.key()).filter(|k| k.len() == nesting.sheets.len());
-    let render_sheets = || -> (Vec<RenderedSheet>, Vec<Key>) {
-        nesting
-            .sheets
-            .par_iter()
-            .enumerate()
-            .map(|(k, sheet)| {
-                // Everything the drawing reads, once: the key and the drawing cannot disagree.
-                let inputs = (
-                    sheet,
-                    &project.cutter,
-                    &project.tags,
-                    &project.bridges,
-                    &project.materials[sheet.layer.index()],
-                    &project.output,
-                );
-                let key = match &known_keys {
-                    Some(keys) => keys[k],
-                    None if !cache.is_enabled() => Key::NONE,
-                    None => KeyBuilder::new("sheet", render::VERSION).serialized(&inputs).finish(),
-                };
-                let (drawing, cached) = match cache.get::<render::Drawing>(key) {
-                    Some(drawing) => (drawing, true),
-                    None => {
-                        let (sheet, cutter, tags, bridges, material, output) = inputs;
-                        let drawing = render::sheet(sheet, cutter, tags, bridges, material, output);
-                        cache.put(key, &drawing);
-                        (drawing, false)
-                    }
-                };
-                let mut files = vec![
-                    OutputFile { path: sheet.svg_path().into(), bytes: drawing.svg.into_bytes() },
-                    OutputFile { path: sheet.pdf_path().into(), bytes: drawing.pdf },
-                ];
-                files.extend(drawing.dxf.map(|dxf| OutputFile {
-                    path: sheet.dxf_path().into(),
-                    bytes: dxf.into_bytes(),
-                }));
-                ((files, cached, drawing.estimate), key)
-            })
-            .unzip()
-    };
-    let render_assembly = || {
-        let mut runner = Runner::new(cache, None);
-        let inputs: Vec<assembly::ModelInput<'_>> = models
-            .iter()
-            .map(|m| assembly::ModelInput {
-                name: &m.name,
-                mesh: &m.mesh,
-                dual: &m.dual,
-                strips: &m.strips,
-                labels: [&m.labels[0], &m.labels[1]],
-            })
-            .collect();
-        let (plan, plan_hash) = runner.pure("assembly", plan_key, || {
-            assembly::plan(&project.name, &inputs, project.assembly)
-        });
-        (plan, plan_hash, runner.runs)
-    };
-    let (((sheets, keys), sheets_ms), (plan, plan_hash, mut assembly_runs)) =
-        rayon::join(|| (render_sheets(), begun.elapsed()), render_assembly);
+    let (sheets, (plan, plan_hash)) = rayon::join(
+        || sheets::render(project, (&nesting, nesting_hash), &letters, cache),
+        || plan_stage(&mut runner, project, &models),
+    );
     // The assembly sheet shows the sheets' estimates, so it is drawn once they are known.
-    report.build.cutting = output::CuttingReport {
-        profile: project.cutter.name.clone(),
-        total: output::CuttingFigures::of(
-            &sheets
-                .iter()
-                .fold(render::cutting::Estimate::default(), |sum, (_, _, e)| sum.plus(*e)),
-        ),
-        sheets: nesting
-            .sheets
-            .iter()
-            .zip(&sheets)
-            .map(|(sheet, (_, _, e))| output::SheetCutting {
-                id: sheet.id(),
-                figures: output::CuttingFigures::of(e),
-            })
-            .collect(),
-    };
-    let summary = render::SheetsSummary {
-        sheets: nesting
-            .sheets
-            .iter()
-            .zip(&sheets)
-            .map(|(sheet, (_, _, e))| render::SheetLine {
-                id: sheet.id(),
-                layer: sheet.layer,
-                estimate: *e,
-                printable_density: material::printable_density(sheet),
-            })
-            .collect(),
-        utilisation: report.build.utilisation.0,
-        layers: material.layers,
-    };
-    let assembly = {
-        let mut runner = Runner::new(cache, None);
-        // Early cut-off: a plan and sheets that came out as before are not drawn again.
-        let drawing_key = StageKey::new("assembly sheet", render::VERSION)
-            .input("plan", plan_hash)
-            .option("sheets", &summary)
-            .option("[paper.a] and [paper.b]", &project.materials);
-        let (drawing, _) = runner.pure("assembly sheet", drawing_key, || {
-            render::assembly(&plan, &summary, &project.materials)
-        });
-        assembly_runs.append(&mut runner.runs);
-        drawing
-    };
-    let all_cached = sheets.iter().all(|(_, cached, _)| *cached);
-    let built = sheets.iter().filter(|(_, cached, _)| !cached).count();
-    if known_keys.is_none() {
-        cache.put(sheets_key.key(), &keys);
-    }
-    let mut because = cache.explain("sheets", &sheets_key, !all_cached);
-    if built > 0 && cache.is_enabled() {
-        because.push(format!("{built} of {} sheets drawn again", sheets.len()));
-    }
-    let sheets_run = StageRun::new(None, "sheets", status(all_cached), sheets_ms).because(because);
-    outputs.extend(sheets.into_iter().flat_map(|(files, _, _)| files));
+    report.build.cutting = report::cutting(project, &nesting, &sheets.sheets);
+    let summary = report::sheets_summary(&nesting, &sheets.sheets, &report, material);
+    let assembly = assembly_sheet_stage(&mut runner, project, (&plan, plan_hash), &summary);
+    stages.push(sheets.run);
+    stages.append(&mut runner.runs);
+    report.stages = stages;
+
+    let mut outputs: Vec<OutputFile> = sheets.sheets.into_iter().flat_map(|s| s.files).collect();
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
-    stages.push(sheets_run);
-    stages.append(&mut assembly_runs);
-    report.stages = stages;
     outputs.push(OutputFile {
         path: "report.json".into(),
         bytes: output::to_json(&report, true).into_bytes(),
@@ -864,226 +660,92 @@ pub fn finish_cached(
     Ok(Build { models, nesting, plan, report, outputs, warnings })
 }
 
-fn mm3(p: crate::geom::DVec3) -> [Mm; 3] {
-    [Mm(p.x), Mm(p.y), Mm(p.z)]
+/// The build's warnings after the project's own (paper, cutter and tags that will not work
+/// well together), which come first and name the manifest.
+fn with_guidance(project: &Project, warnings: Vec<Diagnostic>) -> Vec<Diagnostic> {
+    let guidance =
+        stage::guidance::project_warnings(&project.paper, &project.cutter, &project.tags);
+    let mut all: Vec<Diagnostic> =
+        guidance.into_iter().map(|d| d.in_file(&project.manifest_path)).collect();
+    all.extend(warnings);
+    all
 }
 
-/// A sheet's two files, whether they came from the cache, and its cutting estimate.
-type RenderedSheet = (Vec<OutputFile>, bool, render::cutting::Estimate);
-
-/// `layout.json` from the build.
-fn layout(
-    models: &[ModelBuild],
-    nesting: &Nesting,
-    formats: &crate::manifest::Output,
-    tags: &crate::manifest::Tags,
-    materials: &[Material; 2],
-) -> Layout {
-    use output::{
-        LayoutFace, LayoutLayer, LayoutLayers, LayoutModel, LayoutPiece, LayoutSheet, LayoutStrip,
-    };
-    let mm2 = |q: &crate::geom::DVec2| [Mm(q.x), Mm(q.y)];
-    let layer_of = |m: &ModelBuild, layer: Layer| LayoutLayer {
-        vertices: m.offsets.layers[layer.index()].iter().map(|&p| mm3(p)).collect(),
-        strips: m
-            .strips
-            .layer(layer)
-            .iter()
-            .enumerate()
-            .map(|(k, s)| LayoutStrip {
-                id: layer.strip_id(k),
-                faces: s.faces.iter().map(|f| f.0).collect(),
-                folds: s.folds.iter().map(|&c| m.dual.connection(c).faces.map(|f| f.0)).collect(),
-            })
-            .collect(),
-    };
-    Layout {
-        format: "twofold-layout".into(),
-        version: 1,
-        units: "mm".into(),
-        models: models
-            .iter()
-            .map(|m| LayoutModel {
-                name: m.name.clone(),
-                compensation: Mm(m.offsets.compensation),
-                vertices: m.mesh.vertices().iter().map(|&p| mm3(p)).collect(),
-                faces: m.mesh.face_lists(),
-                layers: LayoutLayers { a: layer_of(m, Layer::A), b: layer_of(m, Layer::B) },
-                unconnected: m
-                    .strips
-                    .unconnected
-                    .iter()
-                    .map(|&c| m.dual.connection(c).faces.map(|f| f.0))
-                    .collect(),
-            })
-            .collect(),
-        sheets: nesting
-            .sheets
-            .iter()
-            .map(|sheet| LayoutSheet {
-                id: sheet.id(),
-                layer: sheet.layer.letter().into(),
-                width: Mm(sheet.width),
-                height: Mm(sheet.height),
-                margin: Mm(sheet.margin),
-                svg: sheet.svg_path(),
-                pdf: sheet.pdf_path(),
-                dxf: formats.has(crate::manifest::OutputFormat::Dxf).then(|| sheet.dxf_path()),
-                material: Some((&materials[sheet.layer.index()]).into()),
-                pieces: sheet
-                    .pieces
-                    .iter()
-                    .map(|p| {
-                        let letters = render::lettering(p, tags);
-                        let text = |t: &render::Text| output::LayoutText {
-                            face: p.faces[t.face].face.0,
-                            text: t.text.clone(),
-                            position: mm2(&t.position),
-                            direction: mm2(&t.direction),
-                            height: Mm(t.height),
-                            width: Mm(t.width),
-                        };
-                        LayoutPiece {
-                            model: models[p.model].name.clone(),
-                            strip: sheet.layer.strip_id(p.strip),
-                            placed: p
-                                .faces
-                                .iter()
-                                .map(|f| LayoutFace {
-                                    face: f.face.0,
-                                    points: f.points.iter().map(mm2).collect(),
-                                    openings: f
-                                        .opening
-                                        .iter()
-                                        .map(|o| o.iter().map(mm2).collect())
-                                        .collect(),
-                                })
-                                .collect(),
-                            tag: letters.tag.as_ref().map(text),
-                            marks: letters.marks.iter().map(text).collect(),
-                        }
-                    })
-                    .collect(),
-            })
-            .collect(),
-    }
-}
-
-/// The material figures of a nesting of `models`' final strips (not cached: measuring is a
-/// small part of writing the report, and a no-op rebuild reuses the report).
-fn material_use(project: &Project, models: &[ModelBuild], nesting: &Nesting) -> MaterialUse {
-    let strips: Vec<material::ModelStrips<'_>> = models
-        .iter()
-        .map(|m| material::ModelStrips { mesh: &m.mesh, dual: &m.dual, strips: &m.strips })
-        .collect();
-    material::measure(&strips, nesting, printable_area(project))
-}
-
-/// `report.json` from the build.
-fn report(
+/// Every model's nets nested on sheets, turned over for the side that is cut face up.
+/// Nesting reads every model's nets and labels, in order.
+fn nest_stage(
+    runner: &mut Runner<'_>,
     project: &Project,
     models: &[ModelBuild],
-    nesting: &Nesting,
-    material: &MaterialUse,
-    warnings: &[Diagnostic],
-) -> Report {
-    use output::{BuildReport, ModelReport, PerLayer, PieceReport, TrialReport};
-    let length = |segments: &mut dyn Iterator<Item = &[crate::geom::DVec2; 2]>| -> f64 {
-        segments.map(|s| s[0].distance(s[1])).sum()
-    };
-    let pieces = || nesting.sheets.iter().flat_map(|s| &s.pieces);
-    let cut_length = length(&mut pieces().flat_map(|p| &p.cuts));
-    let fold_length = length(&mut pieces().flat_map(|p| p.folds.iter().map(|f| &f.segment)));
-    let face_area: f64 =
-        pieces().flat_map(|p| &p.faces).map(|f| crate::geom::signed_area(&f.points).abs()).sum();
-    let sheet_area: f64 = nesting.sheets.iter().map(|s| s.width * s.height).sum();
-    let count = |layer: Layer| nesting.sheets.iter().filter(|s| s.layer == layer).count();
-    Report {
-        format: "twofold-report".into(),
-        version: output::REPORT_VERSION,
-        project: project.name.clone(),
-        models: models
-            .iter()
-            .zip(&material.pieces)
-            .map(|(m, pieces)| {
-                let figures = m.strips.figures(&m.dual);
-                let optimum = strips::optimum(&m.dual);
-                let edge = m.mesh.average_edge_length();
-                ModelReport {
-                    name: m.name.clone(),
-                    faces: m.mesh.face_count(),
-                    vertices: m.mesh.vertex_count(),
-                    connections: m.dual.connections.len(),
-                    average_edge_length: Mm(edge),
-                    thickness_ratio: Mm(if edge > 0.0 {
-                        project.paper.thickness / edge
-                    } else {
-                        0.0
-                    }),
-                    strips: PerLayer { a: figures.strips[0], b: figures.strips[1] },
-                    longest_strip: PerLayer { a: figures.longest[0], b: figures.longest[1] },
-                    unconnected: figures.unconnected,
-                    coverage: Mm(figures.coverage),
-                    chains: Mm(figures.chains),
-                    algorithm: m.strips.algorithm.name().into(),
-                    algorithms_tried: m
-                        .strips
-                        .trials
-                        .iter()
-                        .map(|t| TrialReport::new(t.algorithm.name(), &t.figures))
-                        .collect(),
-                    unconnected_optimum: optimum.unconnected,
-                    unconnected_optimum_proven: optimum.proven,
-                    pieces: {
-                        let of = |layer: Layer| {
-                            pieces[layer.index()]
-                                .iter()
-                                .map(|p| PieceReport::of(layer, p))
-                                .collect()
-                        };
-                        PerLayer { a: of(Layer::A), b: of(Layer::B) }
-                    },
-                    repairs: output::RepairReport::new(&m.repairs),
-                }
-            })
-            .collect(),
-        build: BuildReport {
-            sheets: nesting.sheets.len(),
-            sheets_per_layer: PerLayer { a: count(Layer::A), b: count(Layer::B) },
-            sheet_size: [Mm(project.paper.sheet.width), Mm(project.paper.sheet.height)],
-            material_use: output::MaterialUseReport::of(material),
-            cut_length: Mm(cut_length),
-            fold_length: Mm(fold_length),
-            utilisation: Mm(if sheet_area > 0.0 { face_area / sheet_area } else { 0.0 }),
-            nesting: {
-                let mut figures = output::NestingReport::new(nesting);
-                for (sheet, report) in nesting.sheets.iter().zip(&mut figures.sheets) {
-                    report.material = Some((&project.materials[sheet.layer.index()]).into());
-                }
-                figures
-            },
-            marks: pieces().fold(output::MarksReport::default(), |mut counts, piece| {
-                let letters = render::lettering(piece, &project.tags);
-                counts.placed += letters.marks.len();
-                counts.skipped += letters.skipped;
-                counts
-            }),
-            cutting: output::CuttingReport::default(),
-        },
-        // Paths relative to the manifest, so the report does not depend on where twofold ran.
-        warnings: warnings
-            .iter()
-            .map(|w| {
-                let base = project.manifest_path.parent().unwrap_or(std::path::Path::new(""));
-                let mut w = w.clone();
-                if let Some(file) = &w.file
-                    && let Ok(relative) = file.strip_prefix(base)
-                {
-                    w.file = Some(relative.to_path_buf());
-                }
-                w.to_string()
-            })
-            .collect(),
-        stages: Vec::new(),
+    progress: &dyn Progress,
+) -> Result<(Nesting, Key), Diagnostic> {
+    let paper = &project.paper;
+    let options = nest_options(project);
+    let mut key = StageKey::new("nest", nest::VERSION);
+    for m in models {
+        key = key
+            .input(format!("nets of {}", m.name), m.hashes.unfolded)
+            .option(format!("labels of {}", m.name), &m.labels);
     }
+    let key = key
+        .option("[paper] sheet, margin and spacing, [nesting]", &options)
+        .option("[paper] side_up", &paper.side_up.name());
+    runner.stage("nest", key, || {
+        let items: Vec<NestItem<'_>> = models
+            .iter()
+            .enumerate()
+            .flat_map(|(m, model)| nest_items(m, &model.nets, &model.labels))
+            .collect();
+        let mut nesting =
+            nest::nest_reporting(&items, &options, &|placed| progress.placed(placed))?;
+        // Turned over here, so layout.json, the sheets and the tags see the pieces as cut.
+        stage::sides::orient(&mut nesting, paper.side_up);
+        Ok::<_, Diagnostic>(nesting)
+    })
+}
+
+/// The assembly plan: it reads the meshes (the dual graphs are functions of them), the final
+/// strips and their labels.
+fn plan_stage(
+    runner: &mut Runner<'_>,
+    project: &Project,
+    models: &[ModelBuild],
+) -> (AssemblyPlan, Key) {
+    let mut key = StageKey::new("assembly", assembly::VERSION)
+        .option("[project] name", &project.name)
+        .option("[assembly] order", &project.assembly.name());
+    for m in models {
+        key = key
+            .input(format!("mesh of {}", m.name), m.hashes.mesh)
+            .input(format!("strips of {}", m.name), m.hashes.strips)
+            .option(format!("labels of {}", m.name), &m.labels);
+    }
+    let inputs: Vec<assembly::ModelInput<'_>> = models
+        .iter()
+        .map(|m| assembly::ModelInput {
+            name: &m.name,
+            mesh: &m.mesh,
+            dual: &m.dual,
+            strips: &m.strips,
+            labels: [&m.labels[0], &m.labels[1]],
+        })
+        .collect();
+    runner.pure("assembly", key, || assembly::plan(&project.name, &inputs, project.assembly))
+}
+
+/// The assembly sheet's drawing; early cut-off: a plan and sheets that came out as before are
+/// not drawn again.
+fn assembly_sheet_stage(
+    runner: &mut Runner<'_>,
+    project: &Project,
+    (plan, plan_hash): (&AssemblyPlan, Key),
+    summary: &render::SheetsSummary,
+) -> render::Drawing {
+    let key = StageKey::new("assembly sheet", render::VERSION)
+        .input("plan", plan_hash)
+        .option("sheets", summary)
+        .option("[paper.a] and [paper.b]", &project.materials);
+    let (drawing, _) =
+        runner.pure("assembly sheet", key, || render::assembly(plan, summary, &project.materials));
+    drawing
 }

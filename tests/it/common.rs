@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use twofold::cache::Cache;
 use twofold::manifest::{
     AssemblyOrder, Bridges, Material, MeshFormat, ModelSpec, NestStrategy, Output, Paper, Project,
     SheetSize, SideUp, StripChoice, TagStyle, Tags,
@@ -68,7 +69,8 @@ pub fn build_shapes_with(
         models.push(model);
         warnings.extend(w);
     }
-    pipeline::finish(&project, models, warnings, &quiet).unwrap_or_else(|e| panic!("{e:?}"))
+    pipeline::finish(&project, models, warnings, &Cache::disabled(), &quiet)
+        .unwrap_or_else(|e| panic!("{e:?}"))
 }
 
 /// The example projects' manifests, sorted.

@@ -103,12 +103,19 @@ fn true_shape_nesting_beats_the_shelves_on_every_example() {
         let project = twofold::manifest::load_manifest(&manifest, &text).unwrap();
         assert_eq!(project.nesting.packer, NestPacker::TrueShape, "{name}: the default");
         let files = twofold::pipeline::Files::new();
-        let nested = twofold::pipeline::build(&project, &files, &quiet).unwrap();
+        let nested =
+            twofold::pipeline::build(&project, &files, &twofold::cache::Cache::disabled(), &quiet)
+                .unwrap();
         let mut shelf_project = project.clone();
         shelf_project.nesting.packer = NestPacker::Shelf;
-        let shelves =
-            twofold::pipeline::finish(&shelf_project, nested.models.clone(), Vec::new(), &quiet)
-                .unwrap();
+        let shelves = twofold::pipeline::finish(
+            &shelf_project,
+            nested.models.clone(),
+            Vec::new(),
+            &twofold::cache::Cache::disabled(),
+            &quiet,
+        )
+        .unwrap();
         let (t, s) = (&nested.report.build, &shelves.report.build);
         let per_layer =
             |b: &twofold::output::BuildReport| [b.sheets_per_layer.a, b.sheets_per_layer.b];

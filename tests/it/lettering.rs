@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use twofold::geom::{DVec2, DVec3, signed_area};
 use twofold::manifest::SideUp;
-use twofold::output::{Layout, Mm};
+use twofold::output::{Layout, Rounded};
 use twofold::pipeline::Build;
 use twofold::shapes;
 
@@ -19,7 +19,7 @@ fn build(up: SideUp) -> Build {
     build_shapes(project, &models)
 }
 
-fn v3(p: &[Mm; 3]) -> DVec3 {
+fn v3(p: &[Rounded; 3]) -> DVec3 {
     DVec3::new(p[0].0, p[1].0, p[2].0)
 }
 

@@ -39,7 +39,7 @@ fn config(cases: u32) -> Config {
 // ---------------------------------------------------------------------------------------------
 // Recomputing the figures from layout.json.
 
-fn point(p: &[twofold::output::Mm; 2]) -> DVec2 {
+fn point(p: &[twofold::output::Rounded; 2]) -> DVec2 {
     DVec2::new(p[0].0, p[1].0)
 }
 

@@ -5,7 +5,7 @@
 use twofold::geom::{DVec2, DVec3};
 use twofold::manifest::{Openings, Project};
 use twofold::mesh::FaceId;
-use twofold::output::{Layout, Mm};
+use twofold::output::{Layout, Rounded};
 use twofold::pipeline::Build;
 use twofold::shapes::{self, Shape};
 use twofold::stage::openings::{self, OpeningCounts};
@@ -28,7 +28,7 @@ fn shapes() -> Vec<(&'static str, Shape)> {
 type Placed = Vec<((String, String, u32), Vec<DVec2>, Vec<DVec2>)>;
 
 fn placed_openings(layout: &Layout) -> Placed {
-    let point = |p: &[Mm; 2]| DVec2::new(p[0].0, p[1].0);
+    let point = |p: &[Rounded; 2]| DVec2::new(p[0].0, p[1].0);
     let mut out = Vec::new();
     for sheet in &layout.sheets {
         for piece in &sheet.pieces {
@@ -209,7 +209,7 @@ fn verify_rejects_an_opening_that_leaves_its_face() {
         let corner = face.points[0];
         let target = &mut face.openings[0][0];
         let (dx, dy) = (target[0].0 - corner[0].0, target[1].0 - corner[1].0);
-        *target = [Mm(corner[0].0 - shift * dx), Mm(corner[1].0 - shift * dy)];
+        *target = [Rounded(corner[0].0 - shift * dx), Rounded(corner[1].0 - shift * dy)];
         twofold::verify::check_layout(&broken, 2.0)
     };
     for shift in [0.0, 0.5] {

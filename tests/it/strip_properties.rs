@@ -11,6 +11,7 @@
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 
+use twofold::cache::Cache;
 use twofold::geom::{Bounds, DVec2, DVec3, convex_hull, fit_rotation_any_angle, net_faces_overlap};
 use twofold::manifest::{MeshFormat, ModelSpec, Project, StripChoice};
 use twofold::mesh::Mesh;
@@ -473,7 +474,7 @@ fn check_build(
         pipeline::model_stages(&project, &project.models[0], mesh.clone(), &quiet)
             .map_err(|e| TestCaseError::fail(format!("{what}: model stages failed: {e:?}")))?;
     check_strip_sets(&model.mesh, &model.dual, &model.strips, &format!("{what}, after the nets"))?;
-    let build = pipeline::finish(&project, vec![model], warnings, &quiet)
+    let build = pipeline::finish(&project, vec![model], warnings, &Cache::disabled(), &quiet)
         .map_err(|e| TestCaseError::fail(format!("{what}: build failed: {e:?}")))?;
     let problems = twofold::verify::check_layout(&build.layout(), project.paper.spacing);
     prop_assert!(problems.is_empty(), "{what}: layout problems: {problems:?}");

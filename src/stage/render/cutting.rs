@@ -3,7 +3,8 @@
 //! and the sheet's cutting estimate measured from the very lines drawn.
 
 use super::{
-    Bridges, Group, GroupKind, Node, Path, Pen, Polyline, cut_loops, parse_color, shrink_fold,
+    Bridges, Group, GroupKind, Lettering, Node, Path, Pen, Polyline, cut_loops, parse_color,
+    shrink_fold,
 };
 use crate::geom::DVec2;
 use crate::manifest::{
@@ -114,9 +115,11 @@ pub fn perforation([a, b]: [DVec2; 2], Perforation { cut, gap }: Perforation) ->
 ///
 /// In the cut layer each piece's face openings come first, each its own closed path, then its
 /// outline with its bridges left out: a laser cuts the holes while the piece is still held by
-/// the sheet. Engraving is the tag and the mating marks, as [`super::lettering`] places them.
+/// the sheet. Engraving is the tag and the mating marks, as [`super::lettering`] placed them
+/// (`letters`, one per piece).
 pub(super) fn layers(
     sheet: &Sheet,
+    letters: &[Lettering],
     cutter: &CutterProfile,
     tags: &Tags,
     bridges: &Bridges,
@@ -133,7 +136,7 @@ pub(super) fn layers(
     let mut folds: [Vec<Path>; 2] = [Vec::new(), Vec::new()];
     let mut engraves = Vec::new();
     let cut_pen = pen(&cut.color, cut.width, &[], false);
-    for piece in &sheet.pieces {
+    for (k, piece) in sheet.pieces.iter().enumerate() {
         for opening in piece.faces.iter().filter_map(|f| f.opening.as_ref()) {
             let line = Polyline { points: opening.clone(), closed: true };
             cuts.push(Path { pen: cut_pen.clone(), lines: vec![line] });
@@ -163,7 +166,7 @@ pub(super) fn layers(
             }
         }
         if let Some(engrave) = engrave {
-            let letters = super::lettering(piece, tags);
+            let letters = &letters[k];
             let lines: Vec<Polyline> = letters
                 .tag
                 .iter()

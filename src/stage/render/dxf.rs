@@ -73,7 +73,7 @@ impl Dxf {
 }
 
 /// An operation layer: its name and the pen it is drawn with (its first path's), if any.
-struct Layer<'a> {
+struct DxfLayer<'a> {
     /// The operation group's name as the page gives it (`cut`, `fold`, `engrave`, … whatever
     /// the render stage names its groups; nothing here lists them).
     name: &'a str,
@@ -82,13 +82,13 @@ struct Layer<'a> {
 }
 
 /// The operation groups of `nodes`, depth first, each name once.
-fn collect_layers<'a>(nodes: &'a [Node], layers: &mut Vec<Layer<'a>>) {
+fn collect_layers<'a>(nodes: &'a [Node], layers: &mut Vec<DxfLayer<'a>>) {
     for node in nodes {
         let Node::Group(group) = node else { continue };
         if let GroupKind::Layer(name) = &group.kind
             && !layers.iter().any(|l| l.name == *name)
         {
-            layers.push(Layer { name, pen: first_pen(&group.nodes).cloned() });
+            layers.push(DxfLayer { name, pen: first_pen(&group.nodes).cloned() });
         }
         collect_layers(&group.nodes, layers);
     }
@@ -104,7 +104,7 @@ fn first_pen(nodes: &[Node]) -> Option<&Pen> {
 }
 
 /// The distinct dash patterns of the layers' pens, in layer order.
-fn dash_patterns(layers: &[Layer<'_>]) -> Vec<Vec<f64>> {
+fn dash_patterns(layers: &[DxfLayer<'_>]) -> Vec<Vec<f64>> {
     let mut dashes: Vec<Vec<f64>> = Vec::new();
     for dash in layers.iter().filter_map(|l| l.pen.as_ref()).map(|p| &p.dash) {
         if !dash.is_empty() && !dashes.contains(dash) {
@@ -144,7 +144,7 @@ fn write_header(out: &mut Dxf, page: &Page) {
 
 /// `TABLES`: the linetypes (`CONTINUOUS` and each dash pattern) and the layers (`0` and one
 /// per operation).
-fn write_tables(out: &mut Dxf, layers: &[Layer<'_>], dashes: &[Vec<f64>]) {
+fn write_tables(out: &mut Dxf, layers: &[DxfLayer<'_>], dashes: &[Vec<f64>]) {
     out.section("TABLES");
 
     out.pair(0, "TABLE");

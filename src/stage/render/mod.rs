@@ -59,18 +59,29 @@ impl Drawing {
     }
 }
 
-/// A sheet as SVG and PDF, and as DXF when `output` asks for it (the page is laid out once for
-/// all of them), with its outlines' bridges, the name of its layer's card and its cutting
-/// estimate.
-pub fn sheet(
-    sheet: &Sheet,
-    cutter: &CutterProfile,
-    tags: &Tags,
-    bridges: &Bridges,
-    material: &Material,
-    output: &Output,
-) -> Drawing {
-    let (page, estimate) = sheet_page_and_estimate(sheet, cutter, tags, bridges, Some(material));
+/// Everything a sheet's drawing reads besides the sheet: the argument of [`sheet`] and, with
+/// the sheet, the key its drawing is cached under.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct SheetOptions<'a> {
+    /// The cutter profile: operations, pens, fold method.
+    pub cutter: &'a CutterProfile,
+    /// `[tags]`: whether tags are engraved or drawn.
+    pub tags: &'a Tags,
+    /// `[bridges]` of the outlines.
+    pub bridges: &'a Bridges,
+    /// The sheet's layer's card (named in the title).
+    pub material: &'a Material,
+    /// `[output]`: whether a DXF is made.
+    pub output: &'a Output,
+}
+
+/// A sheet as SVG and PDF, and as DXF when `options.output` asks for it (the page is laid out
+/// once for all of them), with its outlines' bridges, the name of its layer's card and its
+/// cutting estimate; `letters` is each piece's [`lettering`], in order.
+pub fn sheet(sheet: &Sheet, letters: &[Lettering], options: &SheetOptions<'_>) -> Drawing {
+    let SheetOptions { cutter, tags, bridges, material, output } = *options;
+    let (page, estimate) =
+        sheet_page_and_estimate(sheet, letters, cutter, tags, bridges, Some(material));
     let dxf = output.has(OutputFormat::Dxf).then(|| dxf::write(&page));
     Drawing { dxf, estimate, ..Drawing::of(&page) }
 }
@@ -236,18 +247,20 @@ fn parse_color(text: &str) -> [u8; 3] {
 
 /// The drawing of one sheet, without bridges or a card name.
 fn sheet_page(sheet: &Sheet, cutter: &CutterProfile, tags: &Tags) -> Page {
-    sheet_page_and_estimate(sheet, cutter, tags, &Bridges::NONE, None).0
+    let letters: Vec<Lettering> = sheet.pieces.iter().map(|p| lettering(p, tags)).collect();
+    sheet_page_and_estimate(sheet, &letters, cutter, tags, &Bridges::NONE, None).0
 }
 
 /// The drawing of one sheet and its cutting estimate, measured from the page's own lines.
 fn sheet_page_and_estimate(
     sheet: &Sheet,
+    letters: &[Lettering],
     cutter: &CutterProfile,
     tags: &Tags,
     bridges: &Bridges,
     material: Option<&Material>,
 ) -> (Page, cutting::Estimate) {
-    let (nodes, estimate) = cutting::layers(sheet, cutter, tags, bridges);
+    let (nodes, estimate) = cutting::layers(sheet, letters, cutter, tags, bridges);
     let labels: Vec<&str> = sheet.pieces.iter().map(|p: &Piece| p.label.as_str()).collect();
     let page = Page {
         width: sheet.width,
@@ -363,6 +376,18 @@ mod tests {
     use crate::stage::Layer;
     use crate::stage::folds::FoldKind;
     use crate::stage::unfold::{Fold, NetFace};
+
+    /// A sheet's page and estimate, its pieces lettered as a build letters them.
+    fn drawn(
+        sheet: &Sheet,
+        cutter: &CutterProfile,
+        tags: &Tags,
+        bridges: &Bridges,
+        material: Option<&Material>,
+    ) -> (Page, cutting::Estimate) {
+        let letters: Vec<Lettering> = sheet.pieces.iter().map(|p| lettering(p, tags)).collect();
+        sheet_page_and_estimate(sheet, &letters, cutter, tags, bridges, material)
+    }
 
     const INKSCAPE: &str = "http://www.inkscape.org/namespaces/inkscape";
 
@@ -666,10 +691,8 @@ mod tests {
         let card = Material::default_card();
         let plain = Bridges::NONE;
         let bridges = Bridges { width: 1.0, spacing: 60.0 };
-        let without =
-            sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &plain, Some(&card)).0;
-        let with =
-            sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &bridges, Some(&card)).0;
+        let without = drawn(&sheet, &laser(), &engrave(5.0), &plain, Some(&card)).0;
+        let with = drawn(&sheet, &laser(), &engrave(5.0), &bridges, Some(&card)).0;
         let (without, with) = (cut_lines(&svg::write(&without)), cut_lines(&svg::write(&with)));
         assert_eq!(without.len(), 2);
         assert_eq!(with.len(), 2, "one path per piece outline");
@@ -718,7 +741,7 @@ mod tests {
         let hole = vec![v(30.0, 25.0), v(45.0, 25.0), v(30.0, 40.0)];
         sheet.pieces[0].faces[0].opening = Some(hole.clone());
         let bridges = Bridges { width: 1.0, spacing: 60.0 };
-        let page = sheet_page_and_estimate(&sheet, &laser(), &engrave(5.0), &bridges, None).0;
+        let page = drawn(&sheet, &laser(), &engrave(5.0), &bridges, None).0;
         let paths = cut_lines(&svg::write(&page));
         // The hole, then the first piece's outline (in gaps), then the second piece's.
         assert_eq!(paths.len(), 3);
@@ -732,9 +755,7 @@ mod tests {
     #[test]
     fn the_sheet_names_its_card() {
         let card = Material { name: "black 300 g card".to_owned(), color: "#000000".to_owned() };
-        let page =
-            sheet_page_and_estimate(&sheet(), &laser(), &engrave(5.0), &Bridges::NONE, Some(&card))
-                .0;
+        let page = drawn(&sheet(), &laser(), &engrave(5.0), &Bridges::NONE, Some(&card)).0;
         let svg = svg::write(&page);
         let document = roxmltree::Document::parse(&svg).unwrap();
         let root = document.root_element();
