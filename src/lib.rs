@@ -37,4 +37,5 @@ pub mod output;
 pub mod pipeline;
 pub mod shapes;
 pub mod stage;
+pub mod union_find;
 pub mod verify;

@@ -69,7 +69,7 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
             }
             offsets.insert((name.clone(), letter.to_string()), points);
             let mut seen = vec![0u32; nf];
-            let mut dsu = crate::stage::strips::Dsu::new(nf);
+            let mut dsu = crate::union_find::UnionFind::new(nf);
             for strip in &layer.strips {
                 if !ids.insert(strip.id.clone()) {
                     errors.push(format!("{name}: strip id {} is used twice", strip.id));

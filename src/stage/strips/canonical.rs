@@ -1,6 +1,6 @@
 //! The mesh as strip selection sees it: a copy with its vertices and faces in an order fixed by
 //! their positions, not by the mesh file, so the same surface saved with its faces (or vertices)
-//! listed in another order gets the same strips (issue 4, stable strip ids).
+//! listed in another order gets the same strips (and so the same strip ids).
 //!
 //! Every algorithm breaks ties by face and connection index (Kruskal's order, the first face of
 //! a part, the start of a walk), so on the file's order a shuffled face list gave other strips

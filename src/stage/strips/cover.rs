@@ -28,11 +28,14 @@ use crate::geom::DVec3;
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
-use super::layer::{Chains, Layer, share_ends};
+use crate::union_find::UnionFind;
+
+use super::folding::{Chains, Folding, share_ends};
 use super::patch::Patches;
-use super::{
-    Algorithm, StripOptions, StripSets, TooLarge, face_rings, finish, patch_rules, singletons,
-};
+use super::peel::face_rings;
+use super::sets::finish;
+use super::sheet::{TooLarge, patch_rules, singletons};
+use super::{Algorithm, StripOptions, StripSets};
 
 /// Moves the topological repair may make per violating face before it gives up (the face's
 /// connections then reach the geometry step as they are, and the checks there decide).
@@ -202,9 +205,9 @@ fn fold_layers<'m>(
     split: &[bool],
     first: &[ConnectionId],
     order: &[ConnectionId],
-) -> (Layer<'m>, Layer<'m>) {
-    let mut a = Layer::new(singles.clone(), dual);
-    let mut b = Layer::new(singles.clone(), dual);
+) -> (Folding<'m>, Folding<'m>) {
+    let mut a = Folding::new(singles.clone(), dual);
+    let mut b = Folding::new(singles.clone(), dual);
     for &c in first.iter().chain(order) {
         if split[c.index()] {
             a.try_fold(c);
@@ -230,7 +233,7 @@ fn split(dual: &DualGraph, order: &[ConnectionId]) -> Vec<bool> {
     let faces = dual.face_count();
     let mut a = Chains::new(faces);
     let mut in_a = vec![false; dual.connections.len()];
-    let mut dsu = super::Dsu::new(faces);
+    let mut dsu = UnionFind::new(faces);
     for &c in order {
         let [f, g] = dual.connection(c).faces;
         if a.degree(f) < 2 && a.degree(g) < 2 && dsu.union(f.index(), g.index()) {
@@ -292,7 +295,7 @@ fn split(dual: &DualGraph, order: &[ConnectionId]) -> Vec<bool> {
     }
 
     // Cycles of B: give one of their connections to A.
-    let mut b_dsu = super::Dsu::new(faces);
+    let mut b_dsu = UnionFind::new(faces);
     for (id, connection) in dual.connections.iter().enumerate() {
         if in_a[id] {
             continue;
@@ -441,7 +444,7 @@ mod tests {
         ];
         for (name, shape) in closed {
             let (cover, paper) = check(name, shape, 410.0, 287.0);
-            // The bound; measured 0.83-0.96 (see the table in the test output).
+            // The bound asked of `cover`; measured 0.83-0.96 (see the table in the test output).
             assert!(2 * cover <= 3 * paper, "{name}: {cover} strips against the paper's {paper}");
         }
     }

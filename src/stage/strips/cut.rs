@@ -23,13 +23,12 @@ use crate::geom::{DVec2, convex_hull};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
-use super::layer::Layer;
+use super::folding::Folding;
 use super::merge;
 use super::patch::{PatchRules, Patches};
-use super::{
-    Algorithm, Strip, StripSets, TooLarge, assemble, invariants, outward, singletons,
-    strips_of_folds,
-};
+use super::sets::{assemble, outward, strips_of_folds};
+use super::sheet::{TooLarge, singletons};
+use super::{Algorithm, Strip, StripSets, invariants};
 
 /// The share of a sheet's printable area that the nester fills with the pieces' rectangles
 /// (measured 0.7 to 1.0 on the examples: true shapes nest closer than their rectangles).
@@ -70,7 +69,7 @@ pub(super) fn for_sheet(
         let footprint = measure(dual, &singles, &sets, &rules);
         return Ok(StripSets { footprint, ..sets });
     }
-    let mut layers = [Layer::new(singles.clone(), dual), Layer::new(singles.clone(), dual)];
+    let mut layers = [Folding::new(singles.clone(), dual), Folding::new(singles.clone(), dual)];
     for (layer, strips) in layers.iter_mut().zip(&sets.layers) {
         for strip in strips {
             for c in outward(dual, strip) {
@@ -96,7 +95,7 @@ pub(super) fn for_sheet(
     drop((a, b));
     let (folded, footprint) = if sets.algorithm == Algorithm::Paper {
         let [a, b] = folded.map(|folded| {
-            let mut layer = Layer::new(singles.clone(), dual);
+            let mut layer = Folding::new(singles.clone(), dual);
             for strip in strips_of_folds(mesh, dual, &folded) {
                 for c in outward(dual, &strip) {
                     layer.try_fold(c);
@@ -324,7 +323,7 @@ struct Plan {
 /// says which connections the other layer folds. Returns the connections cut that the other
 /// layer does not fold (lost unless someone folds them again), and the piece cost chosen.
 fn cut(
-    layer: &mut Layer<'_>,
+    layer: &mut Folding<'_>,
     other: &[bool],
     rules: &CutRules,
     piece_costs: &[Option<f64>],

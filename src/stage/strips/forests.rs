@@ -131,10 +131,11 @@ mod tests {
     use super::*;
     use crate::shapes;
     use crate::stage::dual::dual_graph;
-    use crate::stage::strips::{Dsu, unconnected_lower_bound};
+    use crate::stage::strips::unconnected_lower_bound;
+    use crate::union_find::UnionFind;
 
     fn is_forest(dual: &DualGraph, forest: &[bool]) -> bool {
-        let mut dsu = Dsu::new(dual.face_count());
+        let mut dsu = UnionFind::new(dual.face_count());
         dual.connections
             .iter()
             .zip(forest)

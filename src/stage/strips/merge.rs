@@ -392,7 +392,7 @@ mod tests {
     use super::*;
     use crate::shapes::{self, Shape};
     use crate::stage::dual::dual_graph;
-    use crate::stage::strips::layer::Layer;
+    use crate::stage::strips::folding::Folding;
     use crate::stage::strips::patch::Patches;
 
     /// Joins and splices `pieces` (chains of `shape`'s faces, in order) on a sheet of
@@ -411,7 +411,7 @@ mod tests {
         let fit =
             PatchRules { width: f64::INFINITY, height: f64::INFINITY, clearance: 0.05, cell: 10.0 };
         let singles = Patches::singletons(&mesh, &dual, fit).expect("faces fit");
-        let mut layer = Layer::new(singles, &dual);
+        let mut layer = Folding::new(singles, &dual);
         for piece in pieces {
             for pair in piece.windows(2) {
                 let c = dual.between(FaceId(pair[0]), FaceId(pair[1])).expect("neighbours");

@@ -1,7 +1,7 @@
 //! Strip numbering, the last step of strip selection: each layer's strips put in the order that
 //! gives them their ids (`A1`, `A2`, … by [`crate::stage::Layer::strip_id`]). The order is a
 //! function of where the strips lie, so the strips a small edit of the mesh does not touch keep
-//! their ids, and the tags on sheets already cut stay valid (issue 4).
+//! their ids, and the tags on sheets already cut stay valid.
 //!
 //! A strip's *centre* is the mean of its faces' centroids weighted by their areas. The layer's
 //! strips are then read like text over a grid of cubic *cells*:

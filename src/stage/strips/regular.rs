@@ -44,11 +44,11 @@ use rayon::prelude::*;
 use crate::mesh::{FaceId, Mesh, VertexId};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
-use super::layer::{Layer, share_ends};
+use super::folding::{Folding, share_ends};
 use super::patch::Patches;
-use super::{
-    Algorithm, Direction, StripOptions, StripSets, TooLarge, finish, patch_rules, singletons,
-};
+use super::sets::finish;
+use super::sheet::{TooLarge, patch_rules, singletons};
+use super::{Algorithm, Direction, StripOptions, StripSets};
 
 /// The share of faces where a family's spreading rules may disagree, or two families agree,
 /// for the mesh to count as a grid.
@@ -311,8 +311,35 @@ fn walks(dual: &DualGraph, crossed: &[bool], shared: &[bool]) -> Vec<Vec<Connect
     walks
 }
 
-/// A pair of families tried: its score, the families (A's, and B's if any) and both layers.
-type Candidate<'m> = ((usize, usize, usize, usize), (usize, Option<usize>), Layer<'m>, Layer<'m>);
+/// A pair of families tried, with both layers it folds.
+struct Candidate<'m> {
+    score: Score,
+    /// The families: A's, and B's if any (else B's least).
+    pair: (usize, Option<usize>),
+    a: Folding<'m>,
+    b: Folding<'m>,
+}
+
+/// How good a pair of families is: the less the better, field by field in this order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct Score {
+    /// Connections folded in neither layer.
+    unconnected: usize,
+    /// Strips in both layers.
+    strips: usize,
+    /// Strips in the layer with more of them.
+    larger_layer: usize,
+    /// Strips in layer A.
+    strips_a: usize,
+}
+
+/// What [`select_regular`] finds.
+pub(super) enum GridRows {
+    /// The mesh is a grid: both layers as its rows.
+    Rows(StripSets),
+    /// Why the mesh is not a grid.
+    NotAGrid(NotAGrid),
+}
 
 /// Both layers for a family in A and, in B, another family or (`None`) B's least: everything
 /// A does not fold, joined end to end along A's strips.
@@ -321,7 +348,7 @@ fn fold_pair<'m>(
     singles: &Patches<'m>,
     crossed_a: &[bool],
     crossed_b: Option<&[bool]>,
-) -> (Layer<'m>, Layer<'m>) {
+) -> (Folding<'m>, Folding<'m>) {
     let n = dual.connections.len();
     let shared: Vec<bool> = match crossed_b {
         Some(crossed_b) => (0..n).map(|c| crossed_a[c] && crossed_b[c]).collect(),
@@ -332,7 +359,7 @@ fn fold_pair<'m>(
 
     // A: what only A crosses first (B cannot fold it), then the shared connections in order
     // along each strip, so a strip stops exactly where the next piece would not fit.
-    let mut a = Layer::new(singles.clone(), dual);
+    let mut a = Folding::new(singles.clone(), dual);
     for only_a in [true, false] {
         for &c in walks_a.iter().flatten() {
             if shared[c.index()] != only_a {
@@ -342,7 +369,7 @@ fn fold_pair<'m>(
     }
     // B: everything A does not fold, along B's strips, then whatever is left; then the
     // shared connections in order along B's strips.
-    let mut b = Layer::new(singles.clone(), dual);
+    let mut b = Folding::new(singles.clone(), dual);
     for &c in walks_b.iter().flatten() {
         if !a.folded[c.index()] {
             b.try_fold(c);
@@ -364,15 +391,15 @@ fn fold_pair<'m>(
     (a, b)
 }
 
-/// The two layers as rows of the mesh's grid, or (inner `Err`) why the mesh is not a grid.
+/// The two layers as rows of the mesh's grid, or why the mesh is not a grid.
 pub(super) fn select_regular(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
-) -> Result<Result<StripSets, NotAGrid>, TooLarge> {
+) -> Result<GridRows, TooLarge> {
     let edges = match FaceEdges::new(mesh, dual) {
         Ok(edges) => edges,
-        Err(why) => return Ok(Err(why)),
+        Err(why) => return Ok(GridRows::NotAGrid(why)),
     };
     let turns = turns(mesh, dual);
     let sides: &[u8] = if edges.corners == 3 { &[0, 1, 2] } else { &[0, 1] };
@@ -397,7 +424,7 @@ pub(super) fn select_regular(
     }
     if pairs.is_empty() {
         let best = families.iter().min_by_key(|f| f.disagreements.len()).expect("a family");
-        return Ok(Err(NotAGrid::Disagree {
+        return Ok(GridRows::NotAGrid(NotAGrid::Disagree {
             at: best.disagreements.clone(),
             of: mesh.face_count(),
         }));
@@ -415,21 +442,22 @@ pub(super) fn select_regular(
         .map(|&pair| {
             let (a, b) = fold(pair);
             let strips =
-                |l: &Layer<'_>| dual.face_count() - l.folded.iter().filter(|&&f| f).count();
+                |l: &Folding<'_>| dual.face_count() - l.folded.iter().filter(|&&f| f).count();
             let (sa, sb) = (strips(&a), strips(&b));
             let unconnected = a.folded.iter().zip(&b.folded).filter(|(x, y)| !**x && !**y).count();
-            ((unconnected, sa + sb, sa.max(sb), sa), pair, a, b)
+            let score =
+                Score { unconnected, strips: sa + sb, larger_layer: sa.max(sb), strips_a: sa };
+            Candidate { score, pair, a, b }
         })
-        .reduce_with(
-            |x: Candidate<'_>, y: Candidate<'_>| {
-                if (x.0, x.1) <= (y.0, y.1) { x } else { y }
-            },
-        );
-    let ((_, total, _, strips_a), _, a, b) = best.expect("at least one pair");
+        .reduce_with(|x, y| if (x.score, x.pair) <= (y.score, y.pair) { x } else { y });
+    let Candidate { score: Score { strips: total, strips_a, .. }, a, b, .. } =
+        best.expect("at least one pair");
     // `u`: layer A takes the direction with fewer strips; `v` the other.
     let a_has_fewer = 2 * strips_a <= total;
     let [a, b] = if a_has_fewer == (options.direction == Direction::U) { [a, b] } else { [b, a] };
-    Ok(Ok(finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded], Algorithm::Regular)))
+    let sets =
+        finish(mesh, dual, [&a.patches, &b.patches], [a.folded, b.folded], Algorithm::Regular);
+    Ok(GridRows::Rows(sets))
 }
 
 #[cfg(test)]

@@ -33,13 +33,12 @@ use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
 use super::field::{self, LineField};
-use super::layer::Layer;
+use super::folding::Folding;
 use super::matching::heavy_matching;
 use super::patch::{PatchRules, Patches};
-use super::{
-    Algorithm, StripOptions, StripSets, TooLarge, assemble, patch_rules, singletons,
-    strips_of_folds,
-};
+use super::sets::{assemble, strips_of_folds};
+use super::sheet::{TooLarge, patch_rules, singletons};
+use super::{Algorithm, StripOptions, StripSets};
 
 /// Rounds of laying a layer flat again with its cuts moved to shared connections.
 const RETRY_ROUNDS: usize = 4;
@@ -263,11 +262,11 @@ fn lay_rows<'m>(
     dual: &'m DualGraph,
     want: &[bool],
     shared: &[bool],
-) -> Layer<'m> {
+) -> Folding<'m> {
     let rows = rows_of(dual, want);
     let mut avoid = vec![false; want.len()];
     for round in 0..RETRY_ROUNDS {
-        let mut layer = Layer::new(singles.clone(), dual);
+        let mut layer = Folding::new(singles.clone(), dual);
         let mut moved = false;
         for row in &rows {
             // A ring opens at its first shared connection: lay it from just after that.
@@ -331,7 +330,12 @@ fn rows(
 }
 
 /// Repairs what neither layer folds and makes the strip sets (still to be cut for the sheet).
-fn finish_layers(mesh: &Mesh, dual: &DualGraph, a: &mut Layer<'_>, b: &mut Layer<'_>) -> StripSets {
+fn finish_layers(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    a: &mut Folding<'_>,
+    b: &mut Folding<'_>,
+) -> StripSets {
     let n = dual.connections.len();
     for c in (0..n as u32).map(ConnectionId) {
         if !a.folded[c.index()] && !b.folded[c.index()] && !b.try_fold(c) {
@@ -359,11 +363,11 @@ fn greedy(
 ) -> StripSets {
     let order_a = by_weight(&crossing(mesh, dual, along));
     let order_b = by_weight(&crossing(mesh, dual, across));
-    let mut a = Layer::new(singles.clone(), dual);
+    let mut a = Folding::new(singles.clone(), dual);
     for &c in &order_a {
         a.try_fold(c);
     }
-    let mut b = Layer::new(singles.clone(), dual);
+    let mut b = Folding::new(singles.clone(), dual);
     for &c in &order_b {
         if !a.folded[c.index()] {
             b.try_fold(c);

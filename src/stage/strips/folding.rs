@@ -1,5 +1,6 @@
-//! Chain layers under construction, shared by the `cover` and `regular` algorithms: rigid
-//! patches (overlap and sheet fit) plus the degree limit that keeps every strip a chain.
+//! A layer of chains while it is folded and cut ([`Folding`]), shared by the `cover`, `regular`
+//! and `straight` algorithms and by the cuts for the sheet: rigid patches (overlap and sheet
+//! fit) plus the degree limit that keeps every strip a chain.
 
 use crate::mesh::FaceId;
 use crate::stage::dual::{ConnectionId, DualGraph};
@@ -59,18 +60,18 @@ impl Chains {
     }
 }
 
-/// One layer under construction: its rigid patches, its folds, and its chain structure (the
-/// degree limit the patches do not know about).
-pub(super) struct Layer<'m> {
+/// One layer's fold state while its strips are folded and cut: its rigid patches, its folds,
+/// and its chain structure (the degree limit the patches do not know about).
+pub(super) struct Folding<'m> {
     pub(super) patches: Patches<'m>,
     dual: &'m DualGraph,
     pub(super) folded: Vec<bool>,
     pub(super) chains: Chains,
 }
 
-impl<'m> Layer<'m> {
+impl<'m> Folding<'m> {
     pub(super) fn new(patches: Patches<'m>, dual: &'m DualGraph) -> Self {
-        Layer {
+        Folding {
             patches,
             dual,
             folded: vec![false; dual.connections.len()],
@@ -139,9 +140,9 @@ impl<'m> Layer<'m> {
 }
 
 /// Folds, in each layer, the other's connections where two of its strip ends meet
-/// ([`Layer::share_along`]), alternating layers until neither changes (each round only adds
+/// ([`Folding::share_along`]), alternating layers until neither changes (each round only adds
 /// folds, so this ends).
-pub(super) fn share_ends(a: &mut Layer<'_>, b: &mut Layer<'_>) {
+pub(super) fn share_ends(a: &mut Folding<'_>, b: &mut Folding<'_>) {
     loop {
         let shared_b = b.share_along(&a.chains);
         let shared_a = a.share_along(&b.chains);

@@ -1,0 +1,118 @@
+//! Tests of strip selection as a whole: the algorithms against each other, `auto`'s choice and
+//! the lower bound on what two layers leave unfolded.
+
+use super::*;
+use crate::shapes;
+use crate::stage::dual::dual_graph;
+
+fn run(shape: &shapes::Shape, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
+    run_for(shape, algorithm, shape_of_strips, Economy::Balanced)
+}
+
+fn run_for(
+    shape: &shapes::Shape,
+    algorithm: Algorithm,
+    shape_of_strips: Shape,
+    economy: Economy,
+) -> StripSets {
+    let mesh = shape.to_mesh();
+    let dual = dual_graph(&mesh);
+    let mut options = StripOptions::new(410.0, 287.0, algorithm);
+    options.shape = shape_of_strips;
+    options.economy = economy;
+    let sets = select(&mesh, &dual, &options).expect("selects");
+    assert!(invariants::hold(&mesh, &dual, &sets));
+    sets
+}
+
+fn total(sets: &StripSets) -> usize {
+    sets.layers[0].len() + sets.layers[1].len()
+}
+
+#[test]
+fn trees_take_fewer_strips_than_the_paper_on_closed_meshes() {
+    for (name, shape) in [
+        ("icosphere 1280", shapes::icosphere(3, 80.0)),
+        ("torus", shapes::torus(48, 16, 90.0, 30.0)),
+        ("jittered sphere", shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 2)),
+    ] {
+        let paper = run(&shape, Algorithm::Paper, Shape::Chain);
+        let trees = run(&shape, Algorithm::Auto, Shape::Tree);
+        // Chains cut only to fit the sheet, as the trees are grown from.
+        let chains = run_for(&shape, Algorithm::Auto, Shape::Chain, Economy::Strips);
+        assert!(trees.unconnected.is_empty(), "{name}");
+        assert!(total(&trees) < total(&paper), "{name}: {} vs {}", total(&trees), total(&paper));
+        // Trees only add folds to the chains they grow from.
+        assert!(total(&trees) <= total(&chains), "{name}");
+    }
+}
+
+#[test]
+fn trees_fold_more_of_a_quad_mesh_than_chains() {
+    // Chains fold at most four of a quad's connections in both layers together; two forests
+    // can fold all but two of a closed quad mesh's (the bound), geometry permitting.
+    // Measured: 16 unconnected against the chains' 22.
+    let shape = shapes::quad_sphere(8, 200.0);
+    let chains = run(&shape, Algorithm::Auto, Shape::Chain);
+    let trees = run(&shape, Algorithm::Auto, Shape::Tree);
+    assert!(
+        trees.unconnected.len() <= 16 && trees.unconnected.len() < chains.unconnected.len(),
+        "{} against {}",
+        trees.unconnected.len(),
+        chains.unconnected.len()
+    );
+    assert!(total(&trees) < total(&chains));
+}
+
+#[test]
+fn the_paper_algorithm_ignores_the_shape() {
+    let shape = shapes::icosphere(2, 60.0);
+    assert_eq!(
+        run(&shape, Algorithm::Paper, Shape::Tree).layers,
+        run(&shape, Algorithm::Paper, Shape::Chain).layers
+    );
+}
+
+#[test]
+fn auto_reports_every_candidate_and_keeps_the_best() {
+    let sets = run(&shapes::hypar_triangular(10), Algorithm::Auto, Shape::Chain);
+    let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
+    assert_eq!(tried, [Algorithm::Regular, Algorithm::Cover, Algorithm::Straight]);
+    let chosen = sets.trials.iter().find(|t| t.algorithm == sets.algorithm).expect("chosen");
+    let options = StripOptions::new(410.0, 287.0, Algorithm::Auto);
+    let (width, height) = fit_size(&options);
+    let sheet = width * height;
+    for t in &sets.trials {
+        let key = |f: &Figures| {
+            let sheets: usize = f.footprint.iter().map(|&a| cut::predicted_sheets(a, sheet)).sum();
+            (f.unconnected, sheets, f.strips[0] + f.strips[1])
+        };
+        assert!(key(&chosen.figures) <= key(&t.figures), "{:?}", sets.trials);
+    }
+    // Not a grid: regular is not among them.
+    let sets = run(&shapes::icosphere(2, 60.0), Algorithm::Auto, Shape::Chain);
+    let tried: Vec<Algorithm> = sets.trials.iter().map(|t| t.algorithm).collect();
+    assert_eq!(tried, [Algorithm::Cover, Algorithm::Straight]);
+}
+
+#[test]
+fn the_lower_bound_counts_what_two_forests_can_fold() {
+    let bound = |shape: shapes::Shape| unconnected_lower_bound(&dual_graph(&shape.to_mesh()));
+    // 12 connections, 6 faces: each layer folds at most 5 (Figure 7).
+    assert_eq!(bound(shapes::cube(40.0)), 2);
+    assert_eq!(bound(shapes::icosphere(2, 60.0)), 0);
+    assert_eq!(bound(shapes::quad_grid(5, 4, 10.0)), 0);
+    // A torus of quads: 2 connections per face, 2 (faces − 1) foldable.
+    let torus_quads = {
+        let t = shapes::torus(8, 6, 50.0, 20.0);
+        // Merge each pair of triangles (a, b, c), (a, c, d) back into its quad.
+        let faces = t.faces.chunks(2).map(|p| vec![p[0][0], p[0][1], p[0][2], p[1][2]]).collect();
+        shapes::Shape { vertices: t.vertices, faces }
+    };
+    assert_eq!(bound(torus_quads.clone()), 2);
+    // The union of two forests proves these exactly.
+    let exact = |shape: shapes::Shape| optimum(&dual_graph(&shape.to_mesh()));
+    assert_eq!(exact(shapes::cube(40.0)), Optimum { unconnected: 2, proven: true });
+    assert_eq!(exact(torus_quads), Optimum { unconnected: 2, proven: true });
+    assert_eq!(exact(shapes::icosphere(2, 60.0)), Optimum { unconnected: 0, proven: true });
+}
