@@ -18,7 +18,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use crate::geom::{
     Bounds, DVec2, DVec3, boundary_distance, convex_separated_by, net_faces_overlap, signed_area,
 };
-use crate::output::Layout;
+use crate::output::{Layout, LayoutFace, LayoutLayer, LayoutModel, LayoutPiece, LayoutSheet};
+use crate::union_find::UnionFind;
 
 /// A strip's faces and folds, by (model, strip id).
 type StripFaces = (Vec<u32>, Vec<[u32; 2]>);
@@ -40,223 +41,15 @@ const TOL_REL: f64 = 1e-6;
 /// Checks a layout; returns every violation found (empty: the layout is right).
 pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
     let mut errors = Vec::new();
-    let mut strip_layer: BTreeMap<(String, String), String> = BTreeMap::new();
-    let mut offsets: BTreeMap<(String, String), Vec<DVec3>> = BTreeMap::new();
-    let mut strip_faces: BTreeMap<(String, String), StripFaces> = BTreeMap::new();
-    let mut faces_of: BTreeMap<String, Vec<Vec<u32>>> = BTreeMap::new();
-
+    let mut models = Models::default();
     for model in &layout.models {
-        let name = &model.name;
-        let nf = model.faces.len();
-        let nv = model.vertices.len();
-        if model.faces.iter().any(|f| f.len() < 3 || f.iter().any(|&v| v as usize >= nv)) {
-            errors.push(format!("{name}: a face has bad vertex indices"));
-            continue;
-        }
-        faces_of.insert(name.clone(), model.faces.clone());
-        let edges = dual_edges(&model.faces);
-        let mut covered = BTreeSet::new();
-        let mut ids = BTreeSet::new();
-        for (letter, layer) in [("A", &model.layers.a), ("B", &model.layers.b)] {
-            let points: Vec<DVec3> =
-                layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
-            if points.len() != nv || points.iter().any(|p| !p.is_finite()) {
-                errors.push(format!(
-                    "{name}/{letter}: offset mesh has {} vertices, model has {nv}",
-                    points.len()
-                ));
-                continue;
-            }
-            offsets.insert((name.clone(), letter.to_string()), points);
-            let mut seen = vec![0u32; nf];
-            let mut dsu = crate::union_find::UnionFind::new(nf);
-            for strip in &layer.strips {
-                if !ids.insert(strip.id.clone()) {
-                    errors.push(format!("{name}: strip id {} is used twice", strip.id));
-                }
-                strip_layer.insert((name.clone(), strip.id.clone()), letter.to_string());
-                strip_faces.insert(
-                    (name.clone(), strip.id.clone()),
-                    (strip.faces.clone(), strip.folds.clone()),
-                );
-                let inside: BTreeSet<u32> = strip.faces.iter().copied().collect();
-                for &f in &strip.faces {
-                    match seen.get_mut(f as usize) {
-                        Some(s) => *s += 1,
-                        None => errors.push(format!("{name}/{}: face {f} out of range", strip.id)),
-                    }
-                }
-                for &[a, b] in &strip.folds {
-                    let e = (a.min(b), a.max(b));
-                    if !edges.contains(&e) {
-                        errors
-                            .push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
-                        continue;
-                    }
-                    if !inside.contains(&a) || !inside.contains(&b) {
-                        errors.push(format!("{name}/{}: fold {a}-{b} leaves the strip", strip.id));
-                    }
-                    if !dsu.union(a as usize, b as usize) {
-                        errors.push(format!("{name}/{}: folds form a cycle at {a}-{b}", strip.id));
-                    }
-                    covered.insert(e);
-                }
-                if strip.folds.len() + 1 != strip.faces.len() {
-                    errors.push(format!(
-                        "{name}/{}: {} folds do not connect {} faces",
-                        strip.id,
-                        strip.folds.len(),
-                        strip.faces.len()
-                    ));
-                }
-            }
-            if let Some(f) = seen.iter().position(|&k| k != 1) {
-                errors.push(format!("{name}/{letter}: face {f} appears in {} strips", seen[f]));
-            }
-        }
-        let unconnected: BTreeSet<(u32, u32)> =
-            model.unconnected.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
-        if unconnected.intersection(&covered).next().is_some() {
-            errors.push(format!("{name}: an edge reported unconnected is folded"));
-        }
-        let missing =
-            edges.iter().filter(|e| !covered.contains(e) && !unconnected.contains(e)).count();
-        if missing > 0 {
-            errors.push(format!(
-                "{name}: {missing} dual edges neither folded nor reported unconnected"
-            ));
-        }
-        if let (Some(a), Some(b)) =
-            (offsets.get(&(name.clone(), "A".into())), offsets.get(&(name.clone(), "B".into())))
-        {
-            let mean = a.iter().zip(b).map(|(p, q)| p.distance(*q)).sum::<f64>() / nv.max(1) as f64;
-            let c = model.compensation.0;
-            if (c > 0.0 && !(0.5 * c..=2.0 * c).contains(&mean)) || (c == 0.0 && mean > 1e-6) {
-                errors.push(format!(
-                    "{name}: layers are {mean:.4} mm apart on average, compensation is {c} mm"
-                ));
-            }
-        }
+        check_model(model, &mut models, &mut errors);
     }
-
     let mut placed: BTreeMap<(String, String), usize> = BTreeMap::new();
     for sheet in &layout.sheets {
-        let (w, h, m) = (sheet.width.0, sheet.height.0, sheet.margin.0);
-        let mut polygons: Vec<SheetFace> = Vec::new();
-        for (pi, piece) in sheet.pieces.iter().enumerate() {
-            let key = (piece.model.clone(), piece.strip.clone());
-            *placed.entry(key.clone()).or_default() += 1;
-            if strip_layer.get(&key) != Some(&sheet.layer) {
-                errors.push(format!(
-                    "sheet {}: strip {}/{} is not of layer {}",
-                    sheet.id, piece.model, piece.strip, sheet.layer
-                ));
-                continue;
-            }
-            let (Some(points3), Some(faces)) = (
-                offsets.get(&(piece.model.clone(), sheet.layer.clone())),
-                faces_of.get(&piece.model),
-            ) else {
-                continue;
-            };
-            let mut handedness = None;
-            let mut at: BTreeMap<(u32, u32), DVec2> = BTreeMap::new();
-            for pf in &piece.placed {
-                let Some(fv) = faces.get(pf.face as usize) else {
-                    errors.push(format!(
-                        "{}/{}: face {} out of range",
-                        piece.model, piece.strip, pf.face
-                    ));
-                    continue;
-                };
-                let pts: Vec<DVec2> =
-                    pf.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
-                if pts.len() != fv.len() || pts.iter().any(|p| !p.is_finite()) {
-                    errors.push(format!(
-                        "{}/{}: face {} has bad points",
-                        piece.model, piece.strip, pf.face
-                    ));
-                    continue;
-                }
-                for i in 0..fv.len() {
-                    for j in i + 1..fv.len() {
-                        let d3 = points3[fv[i] as usize].distance(points3[fv[j] as usize]);
-                        let d2 = pts[i].distance(pts[j]);
-                        if (d3 - d2).abs() > TOL_ABS + TOL_REL * d3 {
-                            errors.push(format!(
-                                "{}/{}: face {} is not isometric ({d2:.6} vs {d3:.6} mm)",
-                                piece.model, piece.strip, pf.face
-                            ));
-                        }
-                    }
-                }
-                let sign = signed_area(&pts) > 0.0;
-                if *handedness.get_or_insert(sign) != sign {
-                    errors.push(format!(
-                        "{}/{}: face {} is mirrored against its piece",
-                        piece.model, piece.strip, pf.face
-                    ));
-                }
-                if pts.iter().any(|p| {
-                    p.x < m - TOL_ABS
-                        || p.y < m - TOL_ABS
-                        || p.x > w - m + TOL_ABS
-                        || p.y > h - m + TOL_ABS
-                }) {
-                    errors.push(format!(
-                        "sheet {}: {}/{} face {} leaves the printable area",
-                        sheet.id, piece.model, piece.strip, pf.face
-                    ));
-                }
-                for opening in &pf.openings {
-                    let hole: Vec<DVec2> =
-                        opening.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
-                    let clearance = crate::stage::openings::clearance(&pts, &hole);
-                    if hole.len() < 3
-                        || hole.iter().any(|p| !p.is_finite())
-                        || clearance.is_nan()
-                        || clearance < OPENING_CLEARANCE
-                    {
-                        errors.push(format!(
-                            "{}/{}: an opening of face {} is not inside the face ({clearance:.4} \
-                             mm from its edges, at least {OPENING_CLEARANCE} mm needed)",
-                            piece.model, piece.strip, pf.face
-                        ));
-                    }
-                }
-                for (i, &v) in fv.iter().enumerate() {
-                    at.insert((pf.face, v), pts[i]);
-                }
-                polygons.push((pi, fv.clone(), pts));
-            }
-            check_texts(piece, &mut errors);
-            if let Some((sfaces, folds)) = strip_faces.get(&key) {
-                let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
-                if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(sfaces.iter())
-                {
-                    errors.push(format!(
-                        "{}/{}: placed faces differ from the strip's faces",
-                        piece.model, piece.strip
-                    ));
-                }
-                for &[a, b] in folds {
-                    // A fold naming a face out of range was reported above.
-                    for &v in faces.get(a as usize).map(Vec::as_slice).unwrap_or_default() {
-                        if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
-                            && p.distance(*q) > TOL_ABS * 10.0
-                        {
-                            errors.push(format!(
-                                "{}/{}: fold {a}-{b} is torn apart",
-                                piece.model, piece.strip
-                            ));
-                        }
-                    }
-                }
-            }
-        }
-        check_sheet_overlaps(&sheet.id, &polygons, spacing, &mut errors);
+        check_sheet(sheet, &models, spacing, &mut placed, &mut errors);
     }
-    for (key, _) in strip_layer {
+    for (key, _) in models.strip_layer {
         let n = placed.get(&key).copied().unwrap_or(0);
         if n != 1 {
             errors.push(format!("strip {}/{} placed {n} times", key.0, key.1));
@@ -265,9 +58,319 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
     errors
 }
 
+/// What the models' checks learn that the sheets' checks need, from the models that pass the
+/// first checks.
+#[derive(Default)]
+struct Models {
+    /// Each strip's layer (`A` or `B`), by (model, strip id).
+    strip_layer: BTreeMap<(String, String), String>,
+    /// Each layer's offset vertices, by (model, layer).
+    offsets: BTreeMap<(String, String), Vec<DVec3>>,
+    /// Each strip's faces and folds, by (model, strip id).
+    strip_faces: BTreeMap<(String, String), StripFaces>,
+    /// Each model's faces, by model.
+    faces_of: BTreeMap<String, Vec<Vec<u32>>>,
+}
+
+/// What one model's strip checks gather across both of its layers.
+struct Folds {
+    /// The model's dual edges, recomputed from its faces.
+    edges: BTreeSet<(u32, u32)>,
+    /// The dual edges folded in either layer.
+    covered: BTreeSet<(u32, u32)>,
+    /// The strip ids met so far, in either layer.
+    ids: BTreeSet<String>,
+}
+
+/// One model: its faces, each layer's offset mesh and strips, its coverage and the layers'
+/// distance. A model whose faces are unreadable is checked no further.
+fn check_model(model: &LayoutModel, models: &mut Models, errors: &mut Vec<String>) {
+    let name = &model.name;
+    let nv = model.vertices.len();
+    if model.faces.iter().any(|f| f.len() < 3 || f.iter().any(|&v| v as usize >= nv)) {
+        errors.push(format!("{name}: a face has bad vertex indices"));
+        return;
+    }
+    models.faces_of.insert(name.clone(), model.faces.clone());
+    let mut folds =
+        Folds { edges: dual_edges(&model.faces), covered: BTreeSet::new(), ids: BTreeSet::new() };
+    for (letter, layer) in [("A", &model.layers.a), ("B", &model.layers.b)] {
+        let points: Vec<DVec3> =
+            layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
+        if points.len() != nv || points.iter().any(|p| !p.is_finite()) {
+            errors.push(format!(
+                "{name}/{letter}: offset mesh has {} vertices, model has {nv}",
+                points.len()
+            ));
+            continue;
+        }
+        models.offsets.insert((name.clone(), letter.to_string()), points);
+        check_layer_strips(model, letter, layer, &mut folds, models, errors);
+    }
+    check_coverage(model, &folds, errors);
+    check_compensation(model, models, errors);
+}
+
+/// One layer's strips: unique ids, faces in range and each in exactly one strip, folds that are
+/// dual edges inside their strip forming a tree of its faces.
+fn check_layer_strips(
+    model: &LayoutModel,
+    letter: &str,
+    layer: &LayoutLayer,
+    folds: &mut Folds,
+    models: &mut Models,
+    errors: &mut Vec<String>,
+) {
+    let name = &model.name;
+    let nf = model.faces.len();
+    let mut seen = vec![0u32; nf];
+    let mut trees = UnionFind::new(nf);
+    for strip in &layer.strips {
+        if !folds.ids.insert(strip.id.clone()) {
+            errors.push(format!("{name}: strip id {} is used twice", strip.id));
+        }
+        models.strip_layer.insert((name.clone(), strip.id.clone()), letter.to_string());
+        models
+            .strip_faces
+            .insert((name.clone(), strip.id.clone()), (strip.faces.clone(), strip.folds.clone()));
+        let inside: BTreeSet<u32> = strip.faces.iter().copied().collect();
+        for &f in &strip.faces {
+            match seen.get_mut(f as usize) {
+                Some(s) => *s += 1,
+                None => errors.push(format!("{name}/{}: face {f} out of range", strip.id)),
+            }
+        }
+        for &[a, b] in &strip.folds {
+            let e = (a.min(b), a.max(b));
+            if !folds.edges.contains(&e) {
+                errors.push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
+                continue;
+            }
+            if !inside.contains(&a) || !inside.contains(&b) {
+                errors.push(format!("{name}/{}: fold {a}-{b} leaves the strip", strip.id));
+            }
+            if !trees.union(a as usize, b as usize) {
+                errors.push(format!("{name}/{}: folds form a cycle at {a}-{b}", strip.id));
+            }
+            folds.covered.insert(e);
+        }
+        if strip.folds.len() + 1 != strip.faces.len() {
+            errors.push(format!(
+                "{name}/{}: {} folds do not connect {} faces",
+                strip.id,
+                strip.folds.len(),
+                strip.faces.len()
+            ));
+        }
+    }
+    if let Some(f) = seen.iter().position(|&k| k != 1) {
+        errors.push(format!("{name}/{letter}: face {f} appears in {} strips", seen[f]));
+    }
+}
+
+/// Every dual edge is folded in a layer or reported unconnected, never both.
+fn check_coverage(model: &LayoutModel, folds: &Folds, errors: &mut Vec<String>) {
+    let name = &model.name;
+    let unconnected: BTreeSet<(u32, u32)> =
+        model.unconnected.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
+    if unconnected.intersection(&folds.covered).next().is_some() {
+        errors.push(format!("{name}: an edge reported unconnected is folded"));
+    }
+    let missing = folds
+        .edges
+        .iter()
+        .filter(|e| !folds.covered.contains(e) && !unconnected.contains(e))
+        .count();
+    if missing > 0 {
+        errors
+            .push(format!("{name}: {missing} dual edges neither folded nor reported unconnected"));
+    }
+}
+
+/// The two layers' offset meshes lie about `compensation` apart (on average over the vertices).
+fn check_compensation(model: &LayoutModel, models: &Models, errors: &mut Vec<String>) {
+    let name = &model.name;
+    let nv = model.vertices.len();
+    let offsets = &models.offsets;
+    if let (Some(a), Some(b)) =
+        (offsets.get(&(name.clone(), "A".into())), offsets.get(&(name.clone(), "B".into())))
+    {
+        let mean = a.iter().zip(b).map(|(p, q)| p.distance(*q)).sum::<f64>() / nv.max(1) as f64;
+        let c = model.compensation.0;
+        if (c > 0.0 && !(0.5 * c..=2.0 * c).contains(&mean)) || (c == 0.0 && mean > 1e-6) {
+            errors.push(format!(
+                "{name}: layers are {mean:.4} mm apart on average, compensation is {c} mm"
+            ));
+        }
+    }
+}
+
+/// One sheet: every piece a strip of the sheet's layer, checked as placed
+/// ([`check_piece`]), counted in `placed`; then its faces' overlaps and spacing.
+fn check_sheet(
+    sheet: &LayoutSheet,
+    models: &Models,
+    spacing: f64,
+    placed: &mut BTreeMap<(String, String), usize>,
+    errors: &mut Vec<String>,
+) {
+    let mut polygons: Vec<SheetFace> = Vec::new();
+    for (pi, piece) in sheet.pieces.iter().enumerate() {
+        let key = (piece.model.clone(), piece.strip.clone());
+        *placed.entry(key.clone()).or_default() += 1;
+        if models.strip_layer.get(&key) != Some(&sheet.layer) {
+            errors.push(format!(
+                "sheet {}: strip {}/{} is not of layer {}",
+                sheet.id, piece.model, piece.strip, sheet.layer
+            ));
+            continue;
+        }
+        check_piece(sheet, pi, piece, models, &mut polygons, errors);
+    }
+    check_sheet_overlaps(&sheet.id, &polygons, spacing, errors);
+}
+
+/// One piece (the `pi`-th of its sheet): each placed face checked ([`check_isometric`], [`check_face_on_sheet`]) and
+/// added to `polygons`, its texts inside their faces, its faces its strip's, its folds unbroken.
+fn check_piece(
+    sheet: &LayoutSheet,
+    pi: usize,
+    piece: &LayoutPiece,
+    models: &Models,
+    polygons: &mut Vec<SheetFace>,
+    errors: &mut Vec<String>,
+) {
+    let (Some(points3), Some(faces)) = (
+        models.offsets.get(&(piece.model.clone(), sheet.layer.clone())),
+        models.faces_of.get(&piece.model),
+    ) else {
+        return;
+    };
+    let mut handedness = None;
+    let mut at: BTreeMap<(u32, u32), DVec2> = BTreeMap::new();
+    for pf in &piece.placed {
+        let Some(fv) = faces.get(pf.face as usize) else {
+            errors.push(format!("{}/{}: face {} out of range", piece.model, piece.strip, pf.face));
+            continue;
+        };
+        let pts: Vec<DVec2> = pf.points.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+        if pts.len() != fv.len() || pts.iter().any(|p| !p.is_finite()) {
+            errors
+                .push(format!("{}/{}: face {} has bad points", piece.model, piece.strip, pf.face));
+            continue;
+        }
+        check_isometric(piece, pf, fv, &pts, points3, errors);
+        let sign = signed_area(&pts) > 0.0;
+        if *handedness.get_or_insert(sign) != sign {
+            errors.push(format!(
+                "{}/{}: face {} is mirrored against its piece",
+                piece.model, piece.strip, pf.face
+            ));
+        }
+        check_face_on_sheet(sheet, piece, pf, &pts, errors);
+        for (i, &v) in fv.iter().enumerate() {
+            at.insert((pf.face, v), pts[i]);
+        }
+        polygons.push((pi, fv.clone(), pts));
+    }
+    check_texts(piece, errors);
+    let key = (piece.model.clone(), piece.strip.clone());
+    if let Some((strip_faces, folds)) = models.strip_faces.get(&key) {
+        check_piece_is_its_strip(piece, faces, strip_faces, folds, &at, errors);
+    }
+}
+
+/// A placed face (its mesh vertices `fv`, its points `pts`) is isometric to its face on the
+/// layer's offset mesh (`points3`).
+fn check_isometric(
+    piece: &LayoutPiece,
+    pf: &LayoutFace,
+    fv: &[u32],
+    pts: &[DVec2],
+    points3: &[DVec3],
+    errors: &mut Vec<String>,
+) {
+    for i in 0..fv.len() {
+        for j in i + 1..fv.len() {
+            let d3 = points3[fv[i] as usize].distance(points3[fv[j] as usize]);
+            let d2 = pts[i].distance(pts[j]);
+            if (d3 - d2).abs() > TOL_ABS + TOL_REL * d3 {
+                errors.push(format!(
+                    "{}/{}: face {} is not isometric ({d2:.6} vs {d3:.6} mm)",
+                    piece.model, piece.strip, pf.face
+                ));
+            }
+        }
+    }
+}
+
+/// A placed face (its points `pts`) lies inside the sheet's margins, and each of its openings
+/// inside it, at least [`OPENING_CLEARANCE`] from its edges.
+fn check_face_on_sheet(
+    sheet: &LayoutSheet,
+    piece: &LayoutPiece,
+    pf: &LayoutFace,
+    pts: &[DVec2],
+    errors: &mut Vec<String>,
+) {
+    let (w, h, m) = (sheet.width.0, sheet.height.0, sheet.margin.0);
+    if pts.iter().any(|p| {
+        p.x < m - TOL_ABS || p.y < m - TOL_ABS || p.x > w - m + TOL_ABS || p.y > h - m + TOL_ABS
+    }) {
+        errors.push(format!(
+            "sheet {}: {}/{} face {} leaves the printable area",
+            sheet.id, piece.model, piece.strip, pf.face
+        ));
+    }
+    for opening in &pf.openings {
+        let hole: Vec<DVec2> = opening.iter().map(|p| DVec2::new(p[0].0, p[1].0)).collect();
+        let clearance = crate::stage::openings::clearance(pts, &hole);
+        if hole.len() < 3
+            || hole.iter().any(|p| !p.is_finite())
+            || clearance.is_nan()
+            || clearance < OPENING_CLEARANCE
+        {
+            errors.push(format!(
+                "{}/{}: an opening of face {} is not inside the face ({clearance:.4} \
+                 mm from its edges, at least {OPENING_CLEARANCE} mm needed)",
+                piece.model, piece.strip, pf.face
+            ));
+        }
+    }
+}
+
+/// A piece places exactly its strip's faces, each once, and every fold's two faces meet along
+/// it (`at`: each placed face's points by (face, mesh vertex)).
+fn check_piece_is_its_strip(
+    piece: &LayoutPiece,
+    faces: &[Vec<u32>],
+    strip_faces: &[u32],
+    folds: &[[u32; 2]],
+    at: &BTreeMap<(u32, u32), DVec2>,
+    errors: &mut Vec<String>,
+) {
+    let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
+    if placed_faces.len() != piece.placed.len() || placed_faces.iter().ne(strip_faces.iter()) {
+        errors.push(format!(
+            "{}/{}: placed faces differ from the strip's faces",
+            piece.model, piece.strip
+        ));
+    }
+    for &[a, b] in folds {
+        // A fold naming a face out of range was reported with the strip.
+        for &v in faces.get(a as usize).map(Vec::as_slice).unwrap_or_default() {
+            if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
+                && p.distance(*q) > TOL_ABS * 10.0
+            {
+                errors.push(format!("{}/{}: fold {a}-{b} is torn apart", piece.model, piece.strip));
+            }
+        }
+    }
+}
+
 /// Every tag's and mark's text box (`height` × `width` around `position`, the baseline along
 /// a unit `direction`) lies inside the placed face it names.
-fn check_texts(piece: &crate::output::LayoutPiece, errors: &mut Vec<String>) {
+fn check_texts(piece: &LayoutPiece, errors: &mut Vec<String>) {
     let what = |i: usize| if i == 0 { "tag" } else { "mark" };
     let texts = piece.tag.iter().map(|t| (0, t)).chain(piece.marks.iter().map(|t| (1, t)));
     for (kind, t) in texts {
@@ -329,6 +432,8 @@ fn convex_overlap(p: &[DVec2], q: &[DVec2]) -> bool {
     })
 }
 
+/// The dual edges of a list of faces: each pair of faces that share a mesh edge (and only
+/// they), smaller face first.
 fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
     let mut owners: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
     for (f, fv) in faces.iter().enumerate() {
