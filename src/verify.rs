@@ -432,8 +432,8 @@ fn convex_overlap(p: &[DVec2], q: &[DVec2]) -> bool {
     })
 }
 
-/// The dual edges of a list of faces: each pair of faces that share a mesh edge (and only
-/// they), smaller face first.
+/// The dual edges of a list of faces: for every mesh edge of exactly two different faces,
+/// that pair, smaller face first.
 fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
     let mut owners: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
     for (f, fv) in faces.iter().enumerate() {
