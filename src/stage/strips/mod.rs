@@ -360,9 +360,10 @@ enum Attempt {
 
 /// One algorithm on the canonical copy of the mesh, grown into trees where asked (the paper's
 /// strips are trees already, as the paper makes them), in the mesh's own ids (`dual` is the
-/// mesh's dual graph). `cover` gives one result per peeling; the first best ([`first_best`])
-/// is kept, after growing each into trees when trees were asked for (the best chains do not
-/// always grow into the best trees). Fails only on a face too large for the sheet.
+/// mesh's dual graph). `cover` gives one result per peeling; the one with the fewest strips
+/// ([`fewest_strips`]) is kept, after growing each into trees when trees were asked for (the
+/// best chains do not always grow into the best trees). Fails only on a face too large for the
+/// sheet.
 fn attempt(
     copy: &Canonical,
     dual: &DualGraph,
