@@ -175,6 +175,122 @@ fn line(text: &mut String, code: &str, comment: &str) {
     text.push_str(&format!("{code:<24} # {comment}\n"));
 }
 
+/// The tables between `[project]` and `[[model]]`, which do not depend on the project: each
+/// table's header line (`# [openings]` is optional, shown commented out) and its keys as
+/// `(code, comment)` lines.
+const SETTINGS: &[(&str, &[(&str, &str)])] = &[
+    (
+        "[paper]",
+        &[
+            ("thickness = 0.38", "required: mm; printer paper about 0.1, card 0.2 to 0.4"),
+            ("# compensation = 0.38", "mm between the two layers; default: thickness; 0 = off"),
+            ("sheet = \"A3\"", "required: A4, A3, A2, A1, letter, tabloid, or [width, height]"),
+            ("margin = 5.0", "mm kept free along every sheet edge"),
+            ("spacing = 2.0", "smallest gap in mm between two pieces"),
+            ("# side_up = \"gluing\"", "side facing the cutter: \"gluing\", \"exposed\", \"same\""),
+        ],
+    ),
+    (
+        "[paper.a]",
+        &[
+            ("name = \"white card\"", "the card layer A is cut from, e.g. \"white 300 g card\""),
+            (
+                "color = \"#ffffff\"",
+                "what it looks like, \"#rrggbb\" (the assembly sheet shows it)",
+            ),
+        ],
+    ),
+    (
+        "[paper.b]",
+        &[
+            ("name = \"white card\"", "the card layer B is cut from, e.g. \"black 300 g card\""),
+            ("color = \"#ffffff\"", "what it looks like, \"#rrggbb\""),
+        ],
+    ),
+    (
+        "[cutter]",
+        &[
+            (
+                "profile = \"laser\"",
+                "\"laser\", \"epilog\", \"drag-knife\", \"print\"; or file = \"my.toml\"",
+            ),
+            ("# flat_fold = 2.0", "degrees: flatter folds are not scored"),
+            ("# kerf = 0.1", "any profile key can be changed here (docs/cutters.md)"),
+        ],
+    ),
+    (
+        "[tags]",
+        &[
+            ("style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\""),
+            ("size = 4.0", "mm, the tallest letters"),
+            ("# marks = true", "mating marks: beside each edge, the id of the strip across"),
+            ("# mark_size = 2.0", "mm, the tallest letters of mating marks"),
+        ],
+    ),
+    (
+        "[bridges]",
+        &[
+            (
+                "width = 0.0",
+                "mm of each uncut gap holding a strip in the sheet; 0 = none, 1 is typical",
+            ),
+            ("spacing = 60.0", "mm between gaps along an outline (at least one per strip)"),
+        ],
+    ),
+    (
+        "# [openings]",
+        &[
+            ("# inset = 4.0", "windows in large faces: mm of paper frame left around each"),
+            ("# min_size = 10.0", "mm, the narrowest window worth cutting; smaller faces get none"),
+        ],
+    ),
+    (
+        "[strips]",
+        &[
+            (
+                "algorithm = \"auto\"",
+                "\"auto\", \"regular\" (grids), \"cover\", \"straight\" or \"paper\"",
+            ),
+            ("shape = \"chain\"", "\"chain\" (no branches) or \"tree\" (fewer strips)"),
+            ("direction = \"u\"", "grids: \"u\" gives layer A fewer strips, \"v\" swaps"),
+            (
+                "economy = \"balanced\"",
+                "\"balanced\" cuts where it saves a sheet; \"sheets\" or \"strips\" favour one",
+            ),
+        ],
+    ),
+    (
+        "[nesting]",
+        &[
+            ("packer = \"true-shape\"", "\"true-shape\" (outlines nested) or \"shelf\" (boxes)"),
+            ("rotations = 4", "turns allowed: multiples of 360° / rotations"),
+            ("seed = 0", "another seed gives another, equally valid nest"),
+            ("effort = 4", "whole nests tried, the best kept; same on every machine"),
+        ],
+    ),
+    (
+        "[assembly]",
+        &[("order = \"zigzag\"", "\"zigzag\" (strip by strip) or \"pairs\" (A+B pairs first)")],
+    ),
+    ("[output]", &[("formats = [\"svg\", \"pdf\"]", "add \"dxf\" for a DXF of each sheet too")]),
+];
+
+/// The `[[model]]` keys after `name` and `mesh`, which the starter writes the same for every
+/// model.
+const MODEL_KEYS: &[(&str, &str)] = &[
+    ("scale = 1.0", "mm per mesh unit: 10 for cm, 1000 for m, 25.4 for inches"),
+    (
+        "# format = \"obj\"",
+        "\"obj\", \"stl\", \"gltf\", \"ply\", \"off\"; default: from the extension",
+    ),
+    ("repair = \"auto\"", "mend what modellers export (reported) or \"strict\": refuse it"),
+    ("min_part_faces = 3", "loose parts with fewer faces are dropped (auto)"),
+    ("# seed_face = 0", "closed meshes: where unfolding starts; default: chosen by position"),
+    ("# algorithm = \"auto\"", "this model's own [strips] keys; default: [strips]"),
+    ("# shape = \"chain\"", "see [strips]"),
+    ("# direction = \"u\"", "see [strips]"),
+];
+
 /// The starter manifest for a project called `name` (deterministic: no dates, no machine
 /// details beyond the paths given).
 fn starter(name: &str, model: Option<&StarterModel>) -> String {
@@ -192,108 +308,24 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
         "required: on the assembly sheet, in reports",
     );
     line(&mut t, "out = \"out\"", "where the cut files go, relative to this file");
-
-    t.push_str("\n[paper]\n");
-    line(&mut t, "thickness = 0.38", "required: mm; printer paper about 0.1, card 0.2 to 0.4");
-    line(&mut t, "# compensation = 0.38", "mm between the two layers; default: thickness; 0 = off");
-    line(&mut t, "sheet = \"A3\"", "required: A4, A3, A2, A1, letter, tabloid, or [width, height]");
-    line(&mut t, "margin = 5.0", "mm kept free along every sheet edge");
-    line(&mut t, "spacing = 2.0", "smallest gap in mm between two pieces");
-    line(
-        &mut t,
-        "# side_up = \"gluing\"",
-        "side facing the cutter: \"gluing\", \"exposed\", \"same\"",
-    );
-    t.push_str("\n[paper.a]\n");
-    line(
-        &mut t,
-        "name = \"white card\"",
-        "the card layer A is cut from, e.g. \"white 300 g card\"",
-    );
-    line(
-        &mut t,
-        "color = \"#ffffff\"",
-        "what it looks like, \"#rrggbb\" (the assembly sheet shows it)",
-    );
-    t.push_str("\n[paper.b]\n");
-    line(
-        &mut t,
-        "name = \"white card\"",
-        "the card layer B is cut from, e.g. \"black 300 g card\"",
-    );
-    line(&mut t, "color = \"#ffffff\"", "what it looks like, \"#rrggbb\"");
-
-    t.push_str("\n[cutter]\n");
-    line(
-        &mut t,
-        "profile = \"laser\"",
-        "\"laser\", \"epilog\", \"drag-knife\", \"print\"; or file = \"my.toml\"",
-    );
-    line(&mut t, "# flat_fold = 2.0", "degrees: flatter folds are not scored");
-    line(&mut t, "# kerf = 0.1", "any profile key can be changed here (docs/cutters.md)");
-
-    t.push_str("\n[tags]\n");
-    line(&mut t, "style = \"engrave\"", "\"engrave\" (each strip marked with its tag) or \"none\"");
-    line(&mut t, "size = 4.0", "mm, the tallest letters");
-    line(&mut t, "# marks = true", "mating marks: beside each edge, the id of the strip across");
-    line(&mut t, "# mark_size = 2.0", "mm, the tallest letters of mating marks");
-
-    t.push_str("\n[bridges]\n");
-    line(
-        &mut t,
-        "width = 0.0",
-        "mm of each uncut gap holding a strip in the sheet; 0 = none, 1 is typical",
-    );
-    line(&mut t, "spacing = 60.0", "mm between gaps along an outline (at least one per strip)");
-
-    t.push_str("\n# [openings]\n");
-    line(&mut t, "# inset = 4.0", "windows in large faces: mm of paper frame left around each");
-    line(
-        &mut t,
-        "# min_size = 10.0",
-        "mm, the narrowest window worth cutting; smaller faces get none",
-    );
-
-    t.push_str("\n[strips]\n");
-    line(
-        &mut t,
-        "algorithm = \"auto\"",
-        "\"auto\", \"regular\" (grids), \"cover\", \"straight\" or \"paper\"",
-    );
-    line(&mut t, "shape = \"chain\"", "\"chain\" (no branches) or \"tree\" (fewer strips)");
-    line(&mut t, "direction = \"u\"", "grids: \"u\" gives layer A fewer strips, \"v\" swaps");
-    line(
-        &mut t,
-        "economy = \"balanced\"",
-        "\"balanced\" cuts where it saves a sheet; \"sheets\" or \"strips\" favour one",
-    );
-
-    t.push_str("\n[nesting]\n");
-    line(
-        &mut t,
-        "packer = \"true-shape\"",
-        "\"true-shape\" (outlines nested) or \"shelf\" (boxes)",
-    );
-    line(&mut t, "rotations = 4", "turns allowed: multiples of 360° / rotations");
-    line(&mut t, "seed = 0", "another seed gives another, equally valid nest");
-    line(&mut t, "effort = 4", "whole nests tried, the best kept; same on every machine");
-
-    t.push_str("\n[assembly]\n");
-    line(
-        &mut t,
-        "order = \"zigzag\"",
-        "\"zigzag\" (strip by strip) or \"pairs\" (A+B pairs first)",
-    );
-
-    t.push_str("\n[output]\n");
-    line(&mut t, "formats = [\"svg\", \"pdf\"]", "add \"dxf\" for a DXF of each sheet too");
-
+    for (header, keys) in SETTINGS {
+        t.push_str(&format!("\n{header}\n"));
+        lines(&mut t, keys);
+    }
     t.push_str("\n[[model]]\n");
+    model_lines(&mut t, model);
+    lines(&mut t, MODEL_KEYS);
+    t.push_str("# Add one more [[model]] table for each further mesh; they share the sheets.\n");
+    t
+}
+
+/// The `[[model]]` table's `name` and `mesh`: the model's own, or placeholders to replace.
+fn model_lines(t: &mut String, model: Option<&StarterModel>) {
     match model {
         Some(model) => {
-            line(&mut t, &format!("name = {}", quoted(&model.name)), "unique in the project");
+            line(t, &format!("name = {}", quoted(&model.name)), "unique in the project");
             line(
-                &mut t,
+                t,
                 &format!("mesh = {}", quoted(&model.mesh)),
                 if Path::new(&model.mesh).is_absolute() {
                     "required: OBJ, STL, glTF/GLB, PLY or OFF (outside this folder)"
@@ -303,36 +335,21 @@ fn starter(name: &str, model: Option<&StarterModel>) -> String {
             );
         }
         None => {
-            line(&mut t, "name = \"model\"", "unique; default: the mesh file's name");
+            line(t, "name = \"model\"", "unique; default: the mesh file's name");
             line(
-                &mut t,
+                t,
                 "mesh = \"model.obj\"",
                 "required: replace with your OBJ, STL, glTF/GLB, PLY or OFF",
             );
         }
     }
-    line(&mut t, "scale = 1.0", "mm per mesh unit: 10 for cm, 1000 for m, 25.4 for inches");
-    line(
-        &mut t,
-        "# format = \"obj\"",
-        "\"obj\", \"stl\", \"gltf\", \"ply\", \"off\"; default: from the extension",
-    );
-    line(
-        &mut t,
-        "repair = \"auto\"",
-        "mend what modellers export (reported) or \"strict\": refuse it",
-    );
-    line(&mut t, "min_part_faces = 3", "loose parts with fewer faces are dropped (auto)");
-    line(
-        &mut t,
-        "# seed_face = 0",
-        "closed meshes: where unfolding starts; default: chosen by position",
-    );
-    line(&mut t, "# algorithm = \"auto\"", "this model's own [strips] keys; default: [strips]");
-    line(&mut t, "# shape = \"chain\"", "see [strips]");
-    line(&mut t, "# direction = \"u\"", "see [strips]");
-    t.push_str("# Add one more [[model]] table for each further mesh; they share the sheets.\n");
-    t
+}
+
+/// Manifest lines, their comments aligned.
+fn lines(text: &mut String, rows: &[(&str, &str)]) {
+    for &(code, comment) in rows {
+        line(text, code, comment);
+    }
 }
 
 #[cfg(test)]
