@@ -169,6 +169,25 @@ impl RawMesh {
     }
 }
 
+/// The message for a face naming a vertex past the last one, worded once for the readers that
+/// number vertices from 0 (OFF, PLY) so that both say it alike.
+pub(super) fn vertex_out_of_range(
+    face: usize,
+    index: impl std::fmt::Display,
+    vertices: usize,
+) -> String {
+    format!(
+        "face {face} refers to vertex {index} but only {vertices} vertices are defined (numbered \
+         from 0)"
+    )
+}
+
+/// The message for a face of fewer than three corners (a point or an edge, not part of a
+/// surface), worded once for the OFF and PLY readers.
+pub(super) fn too_few_corners(face: usize, corners: usize) -> String {
+    format!("face {face} has {corners} corners; a face needs at least 3")
+}
+
 /// What validation produced: the mesh and, per face, the file's face it came from.
 pub(super) struct Validated {
     /// The mesh.
