@@ -613,76 +613,134 @@ fn orient(
     warnings: &mut Vec<Diagnostic>,
 ) -> Result<Oriented, Diagnostic> {
     let Faces { mut faces, sources } = faces;
-    let source = |f: usize| sources.get(f).copied().unwrap_or(f);
-    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
-    let uses = edge_uses(&faces);
-    let mut links: Vec<Link> = Vec::new();
-    let mut boundary_edges = vec![0usize; faces.len()];
-    for group in uses.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
-        match group {
-            [single] => {
-                if let Some(count) = boundary_edges.get_mut(single.face as usize) {
-                    *count += 1;
+    let neighbours = Neighbours::of(raw, positions, &faces, &sources)?;
+    let parts = orient_parts(raw, &neighbours, &sources)?;
+    let reoriented = apply_flips(raw, &mut faces, &parts.flip, &sources, warnings);
+    let turned_parts = turn_outwards(positions, &mut faces, &parts, warnings);
+    Ok(Oriented { faces: Faces { faces, sources }, reoriented, turned_parts })
+}
+
+/// The file's face that face `f` came from.
+fn source_of(sources: &[usize], f: usize) -> usize {
+    sources.get(f).copied().unwrap_or(f)
+}
+
+/// Which faces meet at manifold edges, as an adjacency list, and how many boundary edges each
+/// face has.
+struct Neighbours {
+    /// Sorted by `from`: `starts[f]..starts[f + 1]` are face f's links.
+    links: Vec<Link>,
+    starts: Vec<usize>,
+    /// Per face, its edges used by no other face.
+    boundary_edges: Vec<usize>,
+}
+
+impl Neighbours {
+    /// The links of `faces`; an error at an edge of three or more faces, or at two faces that
+    /// share more than one edge.
+    fn of(
+        raw: &RawMesh,
+        positions: &[DVec3],
+        faces: &[Vec<u32>],
+        sources: &[usize],
+    ) -> Result<Neighbours, Diagnostic> {
+        let source = |f: usize| source_of(sources, f);
+        let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+        let uses = edge_uses(faces);
+        let mut links: Vec<Link> = Vec::new();
+        let mut boundary_edges = vec![0usize; faces.len()];
+        for group in uses.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
+            match group {
+                [single] => {
+                    if let Some(count) = boundary_edges.get_mut(single.face as usize) {
+                        *count += 1;
+                    }
                 }
+                [x, y] => {
+                    let same_direction = x.forward == y.forward;
+                    links.push(Link { from: x.face, to: y.face, same_direction });
+                    links.push(Link { from: y.face, to: x.face, same_direction });
+                }
+                [first, ..] => {
+                    let sharing: Vec<usize> =
+                        group.iter().map(|u| source(u.face as usize)).collect();
+                    let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
+                    return Err(raw.faces_error(
+                        &sharing,
+                        format!(
+                            "edge between vertices {} and {} is shared by {} faces \
+                             (non-manifold): {}",
+                            point(at(first.a)),
+                            point(at(first.b)),
+                            group.len(),
+                            labels.join(", ")
+                        ),
+                        Some(
+                            "an edge can join at most two faces of a paper model; separate the \
+                             parts or delete the extra faces",
+                        ),
+                    ));
+                }
+                [] => {}
             }
-            [x, y] => {
-                let same_direction = x.forward == y.forward;
-                links.push(Link { from: x.face, to: y.face, same_direction });
-                links.push(Link { from: y.face, to: x.face, same_direction });
-            }
-            [first, ..] => {
-                let sharing: Vec<usize> = group.iter().map(|u| source(u.face as usize)).collect();
-                let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
-                return Err(raw.faces_error(
-                    &sharing,
-                    format!(
-                        "edge between vertices {} and {} is shared by {} faces (non-manifold): {}",
-                        point(at(first.a)),
-                        point(at(first.b)),
-                        group.len(),
-                        labels.join(", ")
-                    ),
-                    Some(
-                        "an edge can join at most two faces of a paper model; separate the parts \
-                         or delete the extra faces",
-                    ),
-                ));
-            }
-            [] => {}
         }
-    }
-    links.sort_unstable();
-    // `links` holds each face pair once per shared edge and direction, so a repeated
-    // (from, to) means two faces share more than one edge.
-    if let Some(pair) = links.windows(2).find(|p| (p[0].from, p[0].to) == (p[1].from, p[1].to)) {
-        let (f, g) = (source(pair[0].from as usize), source(pair[0].to as usize));
-        return Err(raw.faces_error(
-            &[f, g],
-            format!(
-                "{} and {} share more than one edge, which twofold does not support",
-                raw.face_label(f),
-                raw.face_label(g)
-            ),
-            Some("merge the two faces or split one of them in your modeller"),
-        ));
-    }
-    // Links sorted by `from` are an adjacency list; `starts[f]..starts[f + 1]` are f's links.
-    let mut starts = vec![0usize; faces.len() + 1];
-    for link in &links {
-        if let Some(s) = starts.get_mut(link.from as usize + 1) {
-            *s += 1;
+        links.sort_unstable();
+        // `links` holds each face pair once per shared edge and direction, so a repeated
+        // (from, to) means two faces share more than one edge.
+        if let Some(pair) = links.windows(2).find(|p| (p[0].from, p[0].to) == (p[1].from, p[1].to))
+        {
+            let (f, g) = (source(pair[0].from as usize), source(pair[0].to as usize));
+            return Err(raw.faces_error(
+                &[f, g],
+                format!(
+                    "{} and {} share more than one edge, which twofold does not support",
+                    raw.face_label(f),
+                    raw.face_label(g)
+                ),
+                Some("merge the two faces or split one of them in your modeller"),
+            ));
         }
-    }
-    for i in 1..starts.len() {
-        starts[i] += starts[i - 1];
+        let mut starts = vec![0usize; faces.len() + 1];
+        for link in &links {
+            if let Some(s) = starts.get_mut(link.from as usize + 1) {
+                *s += 1;
+            }
+        }
+        for i in 1..starts.len() {
+            starts[i] += starts[i - 1];
+        }
+        Ok(Neighbours { links, starts, boundary_edges })
     }
 
-    // Breadth-first per part from its lowest face, which keeps its orientation.
-    let mut flip: Vec<Option<bool>> = vec![None; faces.len()];
-    let mut part_of = vec![0usize; faces.len()];
+    /// Face f's links.
+    fn of_face(&self, f: usize) -> &[Link] {
+        self.links.get(self.starts[f]..self.starts[f + 1]).unwrap_or(&[])
+    }
+}
+
+/// The connected parts and how to orient each face consistently with its part.
+struct Parts {
+    /// Per face, whether it must be reversed to match its part's lowest face.
+    flip: Vec<Option<bool>>,
+    /// Per face, its part.
+    part_of: Vec<usize>,
+    parts: Vec<Part>,
+}
+
+/// Walks each part breadth-first from its lowest face, which keeps its orientation, and
+/// decides every other face's from its neighbours'; an error where they disagree (a Möbius
+/// strip).
+fn orient_parts(
+    raw: &RawMesh,
+    neighbours: &Neighbours,
+    sources: &[usize],
+) -> Result<Parts, Diagnostic> {
+    let count = neighbours.boundary_edges.len();
+    let mut flip: Vec<Option<bool>> = vec![None; count];
+    let mut part_of = vec![0usize; count];
     let mut parts: Vec<Part> = Vec::new();
     let mut queue = std::collections::VecDeque::new();
-    for seed in 0..faces.len() {
+    for seed in 0..count {
         if flip[seed].is_some() {
             continue;
         }
@@ -692,11 +750,11 @@ fn orient(
         queue.push_back(seed);
         while let Some(f) = queue.pop_front() {
             part_of[f] = part;
-            if boundary_edges[f] > 0 {
+            if neighbours.boundary_edges[f] > 0 {
                 parts[part].closed = false;
             }
             let flipped = flip[f].unwrap_or(false);
-            for link in links.get(starts[f]..starts[f + 1]).unwrap_or(&[]) {
+            for link in neighbours.of_face(f) {
                 let g = link.to as usize;
                 let wanted = flipped ^ link.same_direction;
                 match flip[g] {
@@ -705,7 +763,7 @@ fn orient(
                         queue.push_back(g);
                     }
                     Some(actual) if actual != wanted => {
-                        let g = source(g);
+                        let g = source_of(sources, g);
                         return Err(raw.face_error(
                             g,
                             format!(
@@ -722,13 +780,24 @@ fn orient(
             }
         }
     }
+    Ok(Parts { flip, part_of, parts })
+}
+
+/// Reverses the faces `flip` marks, with a warning naming the first; returns how many.
+fn apply_flips(
+    raw: &RawMesh,
+    faces: &mut [Vec<u32>],
+    flip: &[Option<bool>],
+    sources: &[usize],
+    warnings: &mut Vec<Diagnostic>,
+) -> usize {
     let mut reoriented = 0usize;
     let mut first_reoriented = None;
-    for (f, (face, flipped)) in faces.iter_mut().zip(&flip).enumerate() {
+    for (f, (face, flipped)) in faces.iter_mut().zip(flip).enumerate() {
         if *flipped == Some(true) {
             reverse(face);
             reoriented += 1;
-            first_reoriented.get_or_insert(source(f));
+            first_reoriented.get_or_insert(source_of(sources, f));
         }
     }
     if let Some(first) = first_reoriented {
@@ -742,12 +811,23 @@ fn orient(
         }
         warnings.push(warning);
     }
+    reoriented
+}
 
+/// Turns the closed parts whose faces point inwards the other way round, with a warning;
+/// returns how many.
+fn turn_outwards(
+    positions: &[DVec3],
+    faces: &mut [Vec<u32>],
+    parts: &Parts,
+    warnings: &mut Vec<Diagnostic>,
+) -> usize {
+    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
     // Closed parts enclose a volume; a negative one means their faces point inwards. The
     // origin at the centre of the bounding box keeps the sum's terms small.
     let origin = bounding_centre(positions);
-    let mut volume = vec![0.0f64; parts.len()];
-    for (face, &part) in faces.iter().zip(&part_of) {
+    let mut volume = vec![0.0f64; parts.parts.len()];
+    for (face, &part) in faces.iter().zip(&parts.part_of) {
         if let (Some(&first), Some(v)) = (face.first(), volume.get_mut(part)) {
             let p0 = at(first) - origin;
             for pair in face.get(1..).unwrap_or(&[]).windows(2) {
@@ -756,11 +836,11 @@ fn orient(
         }
     }
     let inside_out: Vec<bool> =
-        parts.iter().zip(&volume).map(|(part, &v)| part.closed && v < 0.0).collect();
+        parts.parts.iter().zip(&volume).map(|(part, &v)| part.closed && v < 0.0).collect();
     let turned_parts = inside_out.iter().filter(|&&x| x).count();
     if turned_parts > 0 {
         let mut turned_faces = 0usize;
-        for (face, &part) in faces.iter_mut().zip(&part_of) {
+        for (face, &part) in faces.iter_mut().zip(&parts.part_of) {
             if inside_out.get(part) == Some(&true) {
                 reverse(face);
                 turned_faces += 1;
@@ -771,7 +851,7 @@ fn orient(
              that their faces point outwards"
         )));
     }
-    Ok(Oriented { faces: Faces { faces, sources }, reoriented, turned_parts })
+    turned_parts
 }
 
 /// A connected part of the mesh (faces connected through manifold edges).
