@@ -406,131 +406,253 @@ pub(super) fn split_fans(
     warnings: &mut Vec<Diagnostic>,
 ) -> Result<Faces, Diagnostic> {
     let Faces { faces: mut lists, sources } = faces;
-    let at =
-        |positions: &[DVec3], v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
-    let unit_normal = |positions: &[DVec3], face: &[u32]| {
-        newell_normal(face.iter().map(|&v| at(positions, v))).normalize_or_zero()
-    };
-    let mut start = Vec::with_capacity(lists.len() + 1);
-    start.push(0u32);
-    for face in &lists {
-        start.push(start.last().copied().unwrap_or(0) + face.len() as u32);
+    let corners = Corners::of(&lists);
+    let mut fans = UnionFind::new(corners.count());
+    let all = halves(&lists);
+    // Faces joined through edges of exactly two faces form the fans around each vertex.
+    for group in all.chunk_by(same_edge) {
+        if let [x, y] = group {
+            corners.join(&mut fans, x, y, &lists);
+        }
     }
-    let corner = |half: &Half, vertex: u32, lists: &[Vec<u32>]| -> u32 {
+    let cuts = cut_shared_edges(raw, &lists, &sources, positions, &corners, &mut fans, &all)?;
+    let copies =
+        copy_vertex_per_fan(&mut lists, &sources, &corners, &mut fans, positions, &cuts.ends)?;
+    check_edges_separated(raw, positions, &lists, &sources)?;
+    repairs.non_manifold_edges_cut = cuts.edges.count;
+    repairs.faces_cut_loose = cuts.loose.len();
+    repairs.bow_tie_vertices_split = copies.bow_ties.count;
+    repairs.vertices_added = copies.added;
+    warnings.extend(cuts.edges.warning(
+        raw,
+        format!(
+            "cut {} edges shared by three or more faces (non-manifold): at each, the two faces \
+             that meet most naturally stay joined and the other {} faces are cut loose",
+            cuts.edges.count,
+            cuts.loose.len()
+        ),
+    ));
+    warnings.extend(copies.bow_ties.warning(
+        raw,
+        format!(
+            "split {} bow-tie vertices (separate fans of faces meeting at one point), one copy \
+             per fan",
+            copies.bow_ties.count
+        ),
+    ));
+    Ok(Faces { faces: lists, sources })
+}
+
+/// Whether two edge uses are of the same edge, for `chunk_by` over sorted [`halves`].
+fn same_edge(x: &Half, y: &Half) -> bool {
+    (x.a, x.b) == (y.a, y.b)
+}
+
+/// Vertex `v`'s position; a vertex past the end (never made by the steps) at the origin.
+fn position_of(positions: &[DVec3], v: u32) -> DVec3 {
+    positions.get(v as usize).copied().unwrap_or(DVec3::ZERO)
+}
+
+/// Every corner of a face list, numbered in face order: face `f`'s corners are
+/// `start[f]..start[f + 1]`. The fans around a vertex are classes of its corners.
+struct Corners {
+    start: Vec<u32>,
+}
+
+impl Corners {
+    fn of(lists: &[Vec<u32>]) -> Self {
+        let mut start = Vec::with_capacity(lists.len() + 1);
+        start.push(0u32);
+        for face in lists {
+            start.push(start.last().copied().unwrap_or(0) + face.len() as u32);
+        }
+        Corners { start }
+    }
+
+    fn count(&self) -> usize {
+        self.start.last().copied().unwrap_or(0) as usize
+    }
+
+    /// The corner of `half`'s face at `vertex`, one of the edge's two ends.
+    fn at(&self, half: &Half, vertex: u32, lists: &[Vec<u32>]) -> u32 {
         let face = &lists[half.face as usize];
         let here = half.at as usize;
         let i = if face[here] == vertex { here } else { (here + 1) % face.len() };
-        start[half.face as usize] + i as u32
-    };
-    let corners = start.last().copied().unwrap_or(0) as usize;
-    let mut fans = UnionFind::new(corners);
-    let all = halves(&lists);
-    // Faces joined through edges of exactly two faces form the fans around each vertex.
-    for group in all.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)) {
-        if let [x, y] = group {
-            for vertex in [x.a, x.b] {
-                fans.union(corner(x, vertex, &lists), corner(y, vertex, &lists));
-            }
+        self.start[half.face as usize] + i as u32
+    }
+
+    /// The fans of `half`'s face at the edge's two ends.
+    fn fans_at(&self, fans: &mut UnionFind, half: &Half, lists: &[Vec<u32>]) -> (u32, u32) {
+        (fans.find(self.at(half, half.a, lists)), fans.find(self.at(half, half.b, lists)))
+    }
+
+    /// Joins the fans of the faces of `x` and `y` (uses of one edge) at both of its ends.
+    fn join(&self, fans: &mut UnionFind, x: &Half, y: &Half, lists: &[Vec<u32>]) {
+        for vertex in [x.a, x.b] {
+            fans.union(self.at(x, vertex, lists), self.at(y, vertex, lists));
         }
     }
-    let mut cut_edge_ends: Vec<u32> = Vec::new();
-    let mut edges = Tally::default();
-    let mut cut_loose: Vec<u32> = Vec::new();
-    for group in all.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)).filter(|g| g.len() > 2) {
-        // Each face's fans at the two ends. Faces in the same fan at both ends are joined
-        // around the edge through the rest of the surface: they keep sharing it whatever is
-        // cut (a fin on a surface is cut off the surface, never the surface off the fin).
-        let fan_of = |fans: &mut UnionFind, h: &Half| {
-            (fans.find(corner(h, h.a, &lists)), fans.find(corner(h, h.b, &lists)))
-        };
-        let mut classes: Vec<((u32, u32), usize)> =
-            group.iter().enumerate().map(|(k, h)| (fan_of(&mut fans, h), k)).collect();
-        classes.sort_unstable();
+}
+
+/// The edges of three or more faces, once the faces that stay joined at each are chosen.
+struct Cuts {
+    /// The edges, for the warning.
+    edges: Tally,
+    /// Their ends, sorted: vertices split there are not also bow-ties.
+    ends: Vec<u32>,
+    /// The faces cut loose at some edge, sorted.
+    loose: Vec<u32>,
+}
+
+/// Chooses at every edge of three or more faces which of them stay joined (joining their fans
+/// in `fans`); the rest are cut loose when vertices are copied per fan.
+fn cut_shared_edges(
+    raw: &RawMesh,
+    lists: &[Vec<u32>],
+    sources: &[usize],
+    positions: &[DVec3],
+    corners: &Corners,
+    fans: &mut UnionFind,
+    all: &[Half],
+) -> Result<Cuts, Diagnostic> {
+    let mut cuts = Cuts { edges: Tally::default(), ends: Vec::new(), loose: Vec::new() };
+    for group in all.chunk_by(same_edge).filter(|g| g.len() > 2) {
+        let kept = pairs_kept(raw, group, lists, sources, positions, corners, fans)?;
         let labels: Vec<String> =
             group.iter().map(|h| raw.face_label(sources[h.face as usize])).collect();
-        let sharing: Vec<usize> = group.iter().map(|h| sources[h.face as usize]).collect();
         // Triangles split from one face of the file name it once.
         let mut named = labels.clone();
         named.dedup();
-        let mut kept: Vec<(usize, usize)> = Vec::new();
-        for class in classes.chunk_by(|x, y| x.0 == y.0) {
-            match class {
-                [_] => {}
-                [x, y] => kept.push((x.1.min(y.1), x.1.max(y.1))),
-                _ => return Err(inseparable(raw, positions, group, &sharing, &labels)),
-            }
-        }
-        if kept.is_empty() {
-            // The pair meeting most naturally: opposite directions first, then the flattest
-            // angle (normals closest, one of them turned if they run the same way), then the
-            // lowest faces (the group is sorted by face); joining it must not bring a third
-            // face into the fans of both.
-            let normals: Vec<DVec3> =
-                group.iter().map(|h| unit_normal(positions, &lists[h.face as usize])).collect();
-            let fans_at: Vec<(u32, u32)> = group.iter().map(|h| fan_of(&mut fans, h)).collect();
-            let mut best: Option<(bool, f64, usize, usize)> = None;
-            for i in 0..group.len() {
-                for j in i + 1..group.len() {
-                    let (fi, fj) = (fans_at[i], fans_at[j]);
-                    let third = (0..group.len()).any(|k| {
-                        k != i
-                            && k != j
-                            && (fans_at[k].0 == fi.0 || fans_at[k].0 == fj.0)
-                            && (fans_at[k].1 == fi.1 || fans_at[k].1 == fj.1)
-                    });
-                    if third {
-                        continue;
-                    }
-                    let opposite = group[i].forward != group[j].forward;
-                    let cos = normals[i].dot(normals[j]);
-                    let flatness = if opposite { cos } else { -cos };
-                    if best.is_none_or(|(o, c, ..)| (opposite, flatness) > (o, c)) {
-                        best = Some((opposite, flatness, i, j));
-                    }
-                }
-            }
-            if let Some((_, _, i, j)) = best {
-                let (x, y) = (group[i], group[j]);
-                for vertex in [x.a, x.b] {
-                    fans.union(corner(&x, vertex, &lists), corner(&y, vertex, &lists));
-                }
-                kept.push((i, j));
-            }
-        }
         let kept_faces: Vec<usize> = kept.iter().flat_map(|&(i, j)| [i, j]).collect();
         let kept_text: Vec<String> =
             kept.iter().map(|&(i, j)| format!("{} and {}", labels[i], labels[j])).collect();
-        edges.add_named(
+        cuts.edges.add_named(
             format!(
                 "the edge {}–{} of {} (kept: {})",
-                point(at(positions, group[0].a)),
-                point(at(positions, group[0].b)),
+                point(position_of(positions, group[0].a)),
+                point(position_of(positions, group[0].b)),
                 named.join(", "),
                 if kept_text.is_empty() { "none".to_owned() } else { kept_text.join("; ") }
             ),
-            sharing[0],
+            sources[group[0].face as usize],
         );
-        cut_edge_ends.extend([group[0].a, group[0].b]);
-        cut_loose
+        cuts.ends.extend([group[0].a, group[0].b]);
+        cuts.loose
             .extend((0..group.len()).filter(|k| !kept_faces.contains(k)).map(|k| group[k].face));
     }
-    cut_edge_ends.sort_unstable();
-    cut_edge_ends.dedup();
-    cut_loose.sort_unstable();
-    cut_loose.dedup();
+    cuts.ends.sort_unstable();
+    cuts.ends.dedup();
+    cuts.loose.sort_unstable();
+    cuts.loose.dedup();
+    Ok(cuts)
+}
 
-    // Each vertex's corners, by vertex then corner: the fan of the lowest corner (the lowest
-    // face) keeps the vertex, every other fan gets a copy, in order of its lowest corner.
-    let mut by_vertex: Vec<(u32, u32)> = Vec::with_capacity(corners);
+/// The pairs of `group` (uses of one edge of three or more faces, by index in `group`) that
+/// stay joined at the edge. Faces in the same fan at both ends are joined around the edge
+/// through the rest of the surface: they keep sharing it whatever is cut (a fin on a surface is
+/// cut off the surface, never the surface off the fin); three such faces are an error. Where
+/// no pair is joined so, the pair meeting most naturally is joined.
+fn pairs_kept(
+    raw: &RawMesh,
+    group: &[Half],
+    lists: &[Vec<u32>],
+    sources: &[usize],
+    positions: &[DVec3],
+    corners: &Corners,
+    fans: &mut UnionFind,
+) -> Result<Vec<(usize, usize)>, Diagnostic> {
+    let mut classes: Vec<((u32, u32), usize)> =
+        group.iter().enumerate().map(|(k, h)| (corners.fans_at(fans, h, lists), k)).collect();
+    classes.sort_unstable();
+    let mut kept: Vec<(usize, usize)> = Vec::new();
+    for class in classes.chunk_by(|x, y| x.0 == y.0) {
+        match class {
+            [_] => {}
+            [x, y] => kept.push((x.1.min(y.1), x.1.max(y.1))),
+            _ => return Err(inseparable(raw, positions, group, sources)),
+        }
+    }
+    if kept.is_empty()
+        && let Some((i, j)) = most_natural_pair(group, lists, positions, corners, fans)
+    {
+        corners.join(fans, &group[i], &group[j], lists);
+        kept.push((i, j));
+    }
+    Ok(kept)
+}
+
+/// The pair of `group` meeting most naturally: opposite directions first, then the flattest
+/// angle (normals closest, one of them turned if they run the same way), then the lowest faces
+/// (the group is sorted by face). Joining it must not bring a third face into the fans of both;
+/// `None` when every pair would.
+fn most_natural_pair(
+    group: &[Half],
+    lists: &[Vec<u32>],
+    positions: &[DVec3],
+    corners: &Corners,
+    fans: &mut UnionFind,
+) -> Option<(usize, usize)> {
+    let normals: Vec<DVec3> = group
+        .iter()
+        .map(|h| {
+            let face = &lists[h.face as usize];
+            newell_normal(face.iter().map(|&v| position_of(positions, v))).normalize_or_zero()
+        })
+        .collect();
+    let fans_at: Vec<(u32, u32)> = group.iter().map(|h| corners.fans_at(fans, h, lists)).collect();
+    let mut best: Option<(bool, f64, usize, usize)> = None;
+    for i in 0..group.len() {
+        for j in i + 1..group.len() {
+            let (fi, fj) = (fans_at[i], fans_at[j]);
+            let third = (0..group.len()).any(|k| {
+                k != i
+                    && k != j
+                    && (fans_at[k].0 == fi.0 || fans_at[k].0 == fj.0)
+                    && (fans_at[k].1 == fi.1 || fans_at[k].1 == fj.1)
+            });
+            if third {
+                continue;
+            }
+            let opposite = group[i].forward != group[j].forward;
+            let cos = normals[i].dot(normals[j]);
+            let flatness = if opposite { cos } else { -cos };
+            if best.is_none_or(|(o, c, ..)| (opposite, flatness) > (o, c)) {
+                best = Some((opposite, flatness, i, j));
+            }
+        }
+    }
+    best.map(|(_, _, i, j)| (i, j))
+}
+
+/// What copying vertices per fan did.
+struct VertexCopies {
+    /// Vertices split that are not the end of a cut edge, for the warning.
+    bow_ties: Tally,
+    /// Copies made.
+    added: usize,
+}
+
+/// Gives every fan around a vertex its own copy of it and renumbers `lists` to match. By
+/// vertex then corner: the fan of the lowest corner (the lowest face) keeps the vertex, every
+/// other fan gets a copy, in order of its lowest corner. A vertex split that is not an end of a
+/// cut edge (`cut_edge_ends`) is a bow-tie.
+fn copy_vertex_per_fan(
+    lists: &mut [Vec<u32>],
+    sources: &[usize],
+    corners: &Corners,
+    fans: &mut UnionFind,
+    positions: &mut Vec<DVec3>,
+    cut_edge_ends: &[u32],
+) -> Result<VertexCopies, Diagnostic> {
+    let mut by_vertex: Vec<(u32, u32)> = Vec::with_capacity(corners.count());
     for (f, face) in lists.iter().enumerate() {
         for (i, &v) in face.iter().enumerate() {
-            by_vertex.push((v, start[f] + i as u32));
+            by_vertex.push((v, corners.start[f] + i as u32));
         }
     }
     by_vertex.sort_unstable();
-    let mut new_vertex = vec![0u32; corners];
-    let mut bow_ties = Tally::default();
-    let mut added = 0usize;
+    let mut new_vertex = vec![0u32; corners.count()];
+    let mut copies = VertexCopies { bow_ties: Tally::default(), added: 0 };
     for group in by_vertex.chunk_by(|x, y| x.0 == y.0) {
         let v = group[0].0;
         let mut roots: Vec<(u32, u32)> = Vec::new();
@@ -547,8 +669,8 @@ pub(super) fn split_fans(
                                 "the mesh has more than 4294967295 vertices, too many",
                             )
                         })?;
-                        positions.push(at(positions, v));
-                        added += 1;
+                        positions.push(position_of(positions, v));
+                        copies.added += 1;
                         id
                     };
                     roots.push((root, id));
@@ -559,66 +681,58 @@ pub(super) fn split_fans(
         }
         if roots.len() > 1 && cut_edge_ends.binary_search(&v).is_err() {
             // The face of the corner group[0] is the lowest face at the vertex.
-            let face = face_of_corner(&start, group[0].1);
-            bow_ties.add_named(
-                format!("the vertex at {} ({} fans)", point(at(positions, v)), roots.len()),
+            let face = face_of_corner(&corners.start, group[0].1);
+            copies.bow_ties.add_named(
+                format!(
+                    "the vertex at {} ({} fans)",
+                    point(position_of(positions, v)),
+                    roots.len()
+                ),
                 sources[face],
             );
         }
     }
     for (f, face) in lists.iter_mut().enumerate() {
         for (i, v) in face.iter_mut().enumerate() {
-            *v = new_vertex[start[f] as usize + i];
+            *v = new_vertex[corners.start[f] as usize + i];
         }
     }
-    // Cutting faces loose fails only where a third face is joined to a pair around both ends
-    // through other edges (checked above per edge; a later join can still bring one in).
-    let after = halves(&lists);
-    if let Some(group) = after.chunk_by(|x, y| (x.a, x.b) == (y.a, y.b)).find(|g| g.len() > 2) {
-        let sharing: Vec<usize> = group.iter().map(|h| sources[h.face as usize]).collect();
-        let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
-        return Err(inseparable(raw, positions, group, &sharing, &labels));
-    }
-    repairs.non_manifold_edges_cut = edges.count;
-    repairs.faces_cut_loose = cut_loose.len();
-    repairs.bow_tie_vertices_split = bow_ties.count;
-    repairs.vertices_added = added;
-    warnings.extend(edges.warning(
-        raw,
-        format!(
-            "cut {} edges shared by three or more faces (non-manifold): at each, the two faces \
-             that meet most naturally stay joined and the other {} faces are cut loose",
-            edges.count,
-            cut_loose.len()
-        ),
-    ));
-    warnings.extend(bow_ties.warning(
-        raw,
-        format!(
-            "split {} bow-tie vertices (separate fans of faces meeting at one point), one copy \
-             per fan",
-            bow_ties.count
-        ),
-    ));
-    Ok(Faces { faces: lists, sources })
+    Ok(copies)
 }
 
-/// The error for an edge of three or more faces that splitting vertices cannot cut apart.
+/// Checks that no edge is left with three or more faces. Cutting faces loose fails only where
+/// a third face is joined to a pair around both ends through other edges (checked per edge
+/// while cutting; a later join can still bring one in).
+fn check_edges_separated(
+    raw: &RawMesh,
+    positions: &[DVec3],
+    lists: &[Vec<u32>],
+    sources: &[usize],
+) -> Result<(), Diagnostic> {
+    let after = halves(lists);
+    match after.chunk_by(same_edge).find(|g| g.len() > 2) {
+        Some(group) => Err(inseparable(raw, positions, group, sources)),
+        None => Ok(()),
+    }
+}
+
+/// The error for an edge of three or more faces (`group`, its uses) that splitting vertices
+/// cannot cut apart.
 fn inseparable(
     raw: &RawMesh,
     positions: &[DVec3],
     group: &[Half],
-    sharing: &[usize],
-    labels: &[String],
+    sources: &[usize],
 ) -> Diagnostic {
-    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
+    let sharing: Vec<usize> = group.iter().map(|h| sources[h.face as usize]).collect();
+    let labels: Vec<String> = sharing.iter().map(|&f| raw.face_label(f)).collect();
     raw.faces_error(
-        sharing,
+        &sharing,
         format!(
             "edge between vertices {} and {} is shared by {} faces (non-manifold), and they \
              cannot be cut apart there (three of them are joined around it by other edges): {}",
-            point(at(group[0].a)),
-            point(at(group[0].b)),
+            point(position_of(positions, group[0].a)),
+            point(position_of(positions, group[0].b)),
             group.len(),
             labels.join(", ")
         ),
