@@ -151,10 +151,7 @@ pub(super) fn clean_faces(
     repairs: &mut Repairs,
     warnings: &mut Vec<Diagnostic>,
 ) -> Result<Faces, Diagnostic> {
-    let at = |v: u32| positions.get(v as usize).copied().unwrap_or(DVec3::ZERO);
-    let [mut non_planar, mut concave, mut bridged, mut collapsed, mut zero_area] =
-        std::array::from_fn(|_| Tally::default());
-    let mut triangles_made = [0usize; 3];
+    let mut tallies = CleanTallies::default();
     let mut out = Faces::default();
     for (f, raw_face) in raw.faces.iter().enumerate() {
         let mut face = super::validate::welded_face(raw_face, welded_of_raw);
@@ -163,95 +160,157 @@ pub(super) fn clean_faces(
         distinct.sort_unstable();
         distinct.dedup();
         if distinct.len() < 3 {
-            collapsed.add(raw, f);
+            tallies.collapsed.add(raw, f);
             continue;
         }
-        let points: Vec<DVec3> = face.iter().map(|&v| at(v)).collect();
+        let points: Vec<DVec3> = face.iter().map(|&v| position_of(positions, v)).collect();
         let normal = newell_normal(points.iter().copied());
         if normal.length() / 2.0 < tolerances.min_area || normal.length() == 0.0 {
             if spread_area(&points) < tolerances.min_area {
-                zero_area.add(raw, f);
+                tallies.zero_area.add(raw, f);
                 continue;
             }
             return Err(winds_round(raw, f));
         }
         let unit = normal / normal.length();
-        let reason = if distinct.len() < face.len() {
-            Some(2)
-        } else if face.len() > 3 && !super::validate::is_planar(&points, unit) {
-            Some(0)
-        } else if face.len() > 3 && !super::validate::is_convex(&points, unit) {
-            Some(1)
-        } else {
-            None
-        };
-        let Some(reason) = reason else {
+        let Some(reason) = split_reason(&face, distinct.len(), &points, unit) else {
             out.push(face, f);
             continue;
         };
-        let Some(triangles) = triangulate(&points, &face, normal) else {
-            return Err(winds_round(raw, f));
-        };
-        let mut made = Vec::with_capacity(triangles.len());
-        for [a, b, c] in triangles {
-            let triangle = vec![face[a], face[b], face[c]];
-            let corners = [at(face[a]), at(face[b]), at(face[c])];
-            if newell_normal(corners.into_iter()).length() / 2.0 < tolerances.min_area {
-                return Err(winds_round(raw, f));
-            }
-            made.push(triangle);
-        }
-        triangles_made[reason] += made.len();
-        [&mut non_planar, &mut concave, &mut bridged][reason].add(raw, f);
-        for triangle in made {
+        let triangles = triangles_of(raw, f, &face, &points, normal, positions, tolerances)?;
+        tallies.triangles[reason as usize] += triangles.len();
+        tallies.split[reason as usize].add(raw, f);
+        for triangle in triangles {
             out.push(triangle, f);
         }
     }
-    repairs.non_planar_faces_split = non_planar.count;
-    repairs.concave_faces_split = concave.count;
-    repairs.bridged_faces_split = bridged.count;
-    repairs.triangles_from_splits = triangles_made.iter().sum();
-    repairs.collapsed_faces_dropped = collapsed.count;
-    repairs.zero_area_faces_dropped = zero_area.count;
-    let fold_note = "(the new edges fold; those flatter than the cutter's `flat_fold` are not \
-                     scored)";
-    warnings.extend(
-        [
-            non_planar.warning(
-                raw,
-                format!(
-                    "split {} faces that were not planar into {} triangles {fold_note}",
-                    non_planar.count, triangles_made[0]
-                ),
-            ),
-            concave.warning(
-                raw,
-                format!(
-                    "split {} concave faces into {} triangles {fold_note}",
-                    concave.count, triangles_made[1]
-                ),
-            ),
-            bridged.warning(
-                raw,
-                format!(
-                    "split {} faces whose outline runs round a hole (along a bridge edge) into \
-                     {} triangles {fold_note}",
-                    bridged.count, triangles_made[2]
-                ),
-            ),
-            collapsed.warning(
-                raw,
-                format!("dropped {} faces with fewer than three distinct corners", collapsed.count),
-            ),
-            zero_area.warning(
-                raw,
-                format!("dropped {} faces of zero area (their corners on a line)", zero_area.count),
-            ),
-        ]
-        .into_iter()
-        .flatten(),
-    );
+    tallies.report(raw, repairs, warnings);
     Ok(out)
+}
+
+/// Why step 1 splits a face into triangles; the index of its tallies in [`CleanTallies`].
+#[derive(Clone, Copy)]
+enum SplitReason {
+    NonPlanar = 0,
+    Concave = 1,
+    Bridged = 2,
+}
+
+/// Why `face` (with `distinct` distinct corners, at `points`, its unit normal `unit`) must be
+/// split, or `None` when later stages can unfold it whole. A corner visited twice means the
+/// outline runs out to a hole and back along a bridge edge.
+fn split_reason(
+    face: &[u32],
+    distinct: usize,
+    points: &[DVec3],
+    unit: DVec3,
+) -> Option<SplitReason> {
+    if distinct < face.len() {
+        Some(SplitReason::Bridged)
+    } else if face.len() > 3 && !super::validate::is_planar(points, unit) {
+        Some(SplitReason::NonPlanar)
+    } else if face.len() > 3 && !super::validate::is_convex(points, unit) {
+        Some(SplitReason::Concave)
+    } else {
+        None
+    }
+}
+
+/// `face` (the file's face `f`, corners at `points`, Newell normal `normal`) split into
+/// triangles by ear clipping, winding as the face does. An error when the face overlaps
+/// itself, or a triangle comes out degenerate (which only a self-touching outline gives).
+fn triangles_of(
+    raw: &RawMesh,
+    f: usize,
+    face: &[u32],
+    points: &[DVec3],
+    normal: DVec3,
+    positions: &[DVec3],
+    tolerances: Tolerances,
+) -> Result<Vec<Vec<u32>>, Diagnostic> {
+    let Some(triangles) = triangulate(points, face, normal) else {
+        return Err(winds_round(raw, f));
+    };
+    let mut made = Vec::with_capacity(triangles.len());
+    for [a, b, c] in triangles {
+        let triangle = vec![face[a], face[b], face[c]];
+        let corners = triangle.iter().map(|&v| position_of(positions, v));
+        if newell_normal(corners).length() / 2.0 < tolerances.min_area {
+            return Err(winds_round(raw, f));
+        }
+        made.push(triangle);
+    }
+    Ok(made)
+}
+
+/// What step 1 changed, by kind, for [`Repairs`] and the warnings.
+#[derive(Default)]
+struct CleanTallies {
+    /// Faces split, by [`SplitReason`].
+    split: [Tally; 3],
+    /// Triangles they became, by [`SplitReason`].
+    triangles: [usize; 3],
+    collapsed: Tally,
+    zero_area: Tally,
+}
+
+impl CleanTallies {
+    /// Counts the changes into `repairs` and adds one warning per kind that happened.
+    fn report(self, raw: &RawMesh, repairs: &mut Repairs, warnings: &mut Vec<Diagnostic>) {
+        let [non_planar, concave, bridged] = &self.split;
+        let (collapsed, zero_area, triangles_made) =
+            (&self.collapsed, &self.zero_area, self.triangles);
+        repairs.non_planar_faces_split = non_planar.count;
+        repairs.concave_faces_split = concave.count;
+        repairs.bridged_faces_split = bridged.count;
+        repairs.triangles_from_splits = triangles_made.iter().sum();
+        repairs.collapsed_faces_dropped = collapsed.count;
+        repairs.zero_area_faces_dropped = zero_area.count;
+        let fold_note = "(the new edges fold; those flatter than the cutter's `flat_fold` are not \
+                         scored)";
+        warnings.extend(
+            [
+                non_planar.warning(
+                    raw,
+                    format!(
+                        "split {} faces that were not planar into {} triangles {fold_note}",
+                        non_planar.count, triangles_made[0]
+                    ),
+                ),
+                concave.warning(
+                    raw,
+                    format!(
+                        "split {} concave faces into {} triangles {fold_note}",
+                        concave.count, triangles_made[1]
+                    ),
+                ),
+                bridged.warning(
+                    raw,
+                    format!(
+                        "split {} faces whose outline runs round a hole (along a bridge edge) \
+                         into {} triangles {fold_note}",
+                        bridged.count, triangles_made[2]
+                    ),
+                ),
+                collapsed.warning(
+                    raw,
+                    format!(
+                        "dropped {} faces with fewer than three distinct corners",
+                        collapsed.count
+                    ),
+                ),
+                zero_area.warning(
+                    raw,
+                    format!(
+                        "dropped {} faces of zero area (their corners on a line)",
+                        zero_area.count
+                    ),
+                ),
+            ]
+            .into_iter()
+            .flatten(),
+        );
+    }
 }
 
 /// The error for a face that crosses or touches itself, which no split can mend.
