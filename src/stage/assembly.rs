@@ -137,7 +137,7 @@ use std::cmp::Reverse;
 use std::collections::{BTreeMap, BTreeSet, BinaryHeap};
 
 use crate::geom::DVec3;
-use crate::mesh::{FaceId, Mesh};
+use crate::mesh::{FaceId, Mesh, VertexId};
 use crate::stage::dual::DualGraph;
 use crate::stage::strips::StripSets;
 
@@ -300,16 +300,64 @@ pub fn steps_place_every_strip_once(steps: &[Step], labels: [&[String]; 2]) -> b
     all_known_once && seen.len() == expected.len()
 }
 
+/// One model's plan: its steps in `order`, its two layer views and its unconnected edges.
 fn plan_model(input: &ModelInput<'_>, order: Order) -> ModelAssembly {
     let mesh = input.mesh;
     let centroids: Vec<DVec3> = mesh.face_ids().map(|f| mesh.face_centroid(f)).collect();
+    let (sweep_axis, view) = axes(&centroids);
+    let strip_of = strip_of_faces(input);
+    let shared = shared_faces(&strip_of);
+    let start = strip_starts(input, &strip_of, &centroids, sweep_axis);
+    let Pieces { pieces, units, unit_of } = pieces(input, order, &shared, &start);
+    let adjacency = unit_adjacency(&shared, &unit_of, units.len());
+    let sequence = sweep(&units, &adjacency, order == Order::Zigzag);
+    let steps = steps(&pieces, &adjacency, &sequence);
+    debug_assert!(steps_place_every_strip_once(&steps, input.labels));
+    let visible: Vec<bool> = mesh
+        .face_ids()
+        .map(|f| mesh.face_area_normal_in(f, mesh.vertices())[view.axis] >= 0.0)
+        .collect();
+    let views = [0, 1].map(|l| layer_view(input, l, view, &strip_of[l], &visible, &centroids));
+    let unconnected = input
+        .strips
+        .unconnected
+        .iter()
+        .map(|&c| {
+            let e = input.dual.connection(c).edge;
+            [view.project(mesh.position(e[0])), view.project(mesh.position(e[1]))]
+        })
+        .collect();
+    ModelAssembly { name: input.name.to_string(), steps, views, unconnected }
+}
+
+/// The direction the drawings look along: the axis (0, 1, 2 for x, y, z) of the model's
+/// shortest extent, so that they show the most of it.
+#[derive(Clone, Copy, Debug)]
+struct View {
+    axis: usize,
+}
+
+impl View {
+    /// `p` projected along the view axis, the other two axes in cyclic order.
+    fn project(self, p: DVec3) -> DVec2 {
+        match self.axis {
+            2 => DVec2::new(p.x, p.y),
+            0 => DVec2::new(p.y, p.z),
+            _ => DVec2::new(p.z, p.x),
+        }
+    }
+}
+
+/// The sweep axis (of the face centroids' longest extent, where the assembly starts at the
+/// negative end) and the view (along their shortest).
+fn axes(centroids: &[DVec3]) -> (usize, View) {
     let (lo, hi) = centroids
         .iter()
         .fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &c| {
             (lo.min(c), hi.max(c))
         });
     let extent = hi - lo;
-    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+    let sweep_axis = if extent.x >= extent.y && extent.x >= extent.z {
         0
     } else if extent.y >= extent.z {
         1
@@ -323,9 +371,13 @@ fn plan_model(input: &ModelInput<'_>, order: Order) -> ModelAssembly {
     } else {
         0
     };
+    (sweep_axis, View { axis: view_axis })
+}
 
-    // Which strip of each layer holds each face.
-    let mut strip_of = [vec![0usize; mesh.face_count()], vec![0usize; mesh.face_count()]];
+/// Per layer, per face, the index of the layer's strip that holds the face.
+fn strip_of_faces(input: &ModelInput<'_>) -> [Vec<usize>; 2] {
+    let face_count = input.mesh.face_count();
+    let mut strip_of = [vec![0usize; face_count], vec![0usize; face_count]];
     for layer in Layer::BOTH {
         for (k, strip) in input.strips.layer(layer).iter().enumerate() {
             for f in &strip.faces {
@@ -333,77 +385,97 @@ fn plan_model(input: &ModelInput<'_>, order: Order) -> ModelAssembly {
             }
         }
     }
-    // Faces shared by strip a of A and strip b of B.
+    strip_of
+}
+
+/// The faces shared by each strip of layer A and strip of layer B.
+fn shared_faces(strip_of: &[Vec<usize>; 2]) -> Shared {
     let mut shared: Shared = BTreeMap::new();
     for (&a, &b) in strip_of[0].iter().zip(&strip_of[1]) {
         *shared.entry((a, b)).or_default() += 1;
     }
+    shared
+}
+
+/// Per layer, each strip's lowest face centroid along the sweep axis, in micrometres.
+fn strip_starts(
+    input: &ModelInput<'_>,
+    strip_of: &[Vec<usize>; 2],
+    centroids: &[DVec3],
+    sweep_axis: usize,
+) -> [Vec<i64>; 2] {
     let counts = [input.strips.layers[0].len(), input.strips.layers[1].len()];
-    // Each strip's lowest position along the sweep axis.
     let mut lowest = [vec![f64::INFINITY; counts[0]], vec![f64::INFINITY; counts[1]]];
     for (f, c) in centroids.iter().enumerate() {
         for l in 0..2 {
             let s = &mut lowest[l][strip_of[l][f]];
-            *s = s.min(c[axis]);
+            *s = s.min(c[sweep_axis]);
         }
     }
     // Rounded to micrometres (mesh units are mm): exact, and mirror images tie.
-    let start = lowest
-        .map(|layer| layer.into_iter().map(|x| (x * 1000.0).round() as i64).collect::<Vec<i64>>());
+    lowest.map(|layer| layer.into_iter().map(|x| (x * 1000.0).round() as i64).collect())
+}
+
+/// The pieces of the assembly and what the sweep knows of each.
+struct Pieces {
+    pieces: Vec<Piece>,
+    /// Parallel to `pieces`.
+    units: Vec<Unit>,
+    /// `unit_of[l][k]` is the piece of strip `k` of layer `l`.
+    unit_of: [Vec<usize>; 2],
+}
+
+/// The pieces `order` places: every strip on its own ([`Order::Zigzag`]), or the pairs
+/// [`pair_strips`] makes and the strips it leaves single ([`Order::Pairs`]), in layer then
+/// strip order, a pair at its A strip.
+fn pieces(input: &ModelInput<'_>, order: Order, shared: &Shared, start: &[Vec<i64>; 2]) -> Pieces {
+    let counts = [input.strips.layers[0].len(), input.strips.layers[1].len()];
     let strip = |l: usize, k: usize| StripRef {
         label: input.labels[l][k].clone(),
         layer: Layer::BOTH[l],
         faces: input.strips.layers[l][k].faces.len(),
     };
-
-    // The pieces: strips, or pairs and the strips left single; `unit_of[l][k]` is the piece of
-    // strip `k` of layer `l`.
-    let mut pieces: Vec<Piece> = Vec::new();
-    let mut units: Vec<Unit> = Vec::new();
-    let mut unit_of = [vec![0usize; counts[0]], vec![0usize; counts[1]]];
-    match order {
-        Order::Zigzag => {
-            for l in 0..2 {
-                for k in 0..counts[l] {
-                    unit_of[l][k] = pieces.len();
-                    pieces.push(Piece::Strip(strip(l, k)));
-                    units.push(Unit { queue: l, start: start[l][k] });
-                }
-            }
-        }
-        Order::Pairs => {
-            let mut partner = [vec![None; counts[0]], vec![None; counts[1]]];
-            for (a, b, n) in pair_strips(&shared, counts) {
-                partner[0][a] = Some((b, n));
-                partner[1][b] = Some((a, n));
-            }
-            for l in 0..2 {
-                for k in 0..counts[l] {
-                    let (piece, reach) = match partner[l][k] {
-                        None => (Piece::Strip(strip(l, k)), start[l][k]),
-                        // A pair is made once, at its A strip.
-                        Some(_) if l == 1 => continue,
-                        Some((b, shared)) => {
-                            unit_of[1][b] = pieces.len();
-                            let pair = Piece::Pair { a: strip(0, k), b: strip(1, b), shared };
-                            (pair, start[0][k].min(start[1][b]))
-                        }
-                    };
-                    unit_of[l][k] = pieces.len();
-                    pieces.push(piece);
-                    units.push(Unit { queue: l, start: reach });
-                }
-            }
+    let mut out = Pieces {
+        pieces: Vec::new(),
+        units: Vec::new(),
+        unit_of: [vec![0usize; counts[0]], vec![0usize; counts[1]]],
+    };
+    let mut partner = [vec![None; counts[0]], vec![None; counts[1]]];
+    if order == Order::Pairs {
+        for (a, b, n) in pair_strips(shared, counts) {
+            partner[0][a] = Some((b, n));
+            partner[1][b] = Some((a, n));
         }
     }
-    let adjacency = unit_adjacency(&shared, &unit_of, units.len());
-    let sequence = sweep(&units, &adjacency, order == Order::Zigzag);
-    let mut position = vec![0usize; units.len()];
+    for l in 0..2 {
+        for k in 0..counts[l] {
+            let (piece, reach) = match partner[l][k] {
+                None => (Piece::Strip(strip(l, k)), start[l][k]),
+                // A pair is made once, at its A strip.
+                Some(_) if l == 1 => continue,
+                Some((b, shared)) => {
+                    out.unit_of[1][b] = out.pieces.len();
+                    let pair = Piece::Pair { a: strip(0, k), b: strip(1, b), shared };
+                    (pair, start[0][k].min(start[1][b]))
+                }
+            };
+            out.unit_of[l][k] = out.pieces.len();
+            out.pieces.push(piece);
+            out.units.push(Unit { queue: l, start: reach });
+        }
+    }
+    out
+}
+
+/// The steps placing `pieces` in the order `sequence`, each naming the pieces placed before it
+/// that it is glued to (its contacts in `adjacency`), in the order they were placed.
+fn steps(pieces: &[Piece], adjacency: &[Vec<(usize, usize)>], sequence: &[usize]) -> Vec<Step> {
+    let mut position = vec![0usize; pieces.len()];
     for (p, &u) in sequence.iter().enumerate() {
         position[u] = p;
     }
     let names: Vec<String> = pieces.iter().map(Piece::name).collect();
-    let steps: Vec<Step> = sequence
+    sequence
         .iter()
         .map(|&u| {
             let mut earlier: Vec<usize> = adjacency[u]
@@ -415,66 +487,59 @@ fn plan_model(input: &ModelInput<'_>, order: Order) -> ModelAssembly {
             let onto = earlier.into_iter().map(|v| names[v].clone()).collect();
             Step { piece: pieces[u].clone(), onto }
         })
-        .collect();
-    debug_assert!(steps_place_every_strip_once(&steps, input.labels));
+        .collect()
+}
 
-    let project = |p: DVec3| match view_axis {
-        2 => DVec2::new(p.x, p.y),
-        0 => DVec2::new(p.y, p.z),
-        _ => DVec2::new(p.z, p.x),
-    };
-    let visible: Vec<bool> = mesh
-        .face_ids()
-        .map(|f| mesh.face_area_normal_in(f, mesh.vertices())[view_axis] >= 0.0)
-        .collect();
-    let outline = |f: FaceId| mesh.face(f).iter().map(|&v| project(mesh.position(v))).collect();
-    let views = [0, 1].map(|l| {
-        let layer = Layer::BOTH[l];
-        let faces = mesh.face_ids().filter(|f| visible[f.index()]).map(outline).collect();
-        let mut seams = Vec::new();
-        // Mesh boundary, and connections not folded in this layer.
-        for e in &input.dual.boundary_edges {
-            seams.push([project(mesh.position(e[0])), project(mesh.position(e[1]))]);
+/// The drawing of layer `l` seen along `view`: the faces facing the viewer (`visible`), the
+/// seams (the mesh boundary, and connections between two strips of this layer, `strip_of`,
+/// where either face is visible) and each strip's label at its visible face nearest the mean
+/// of its visible faces' centroids (none when no face of it is visible).
+fn layer_view(
+    input: &ModelInput<'_>,
+    l: usize,
+    view: View,
+    strip_of: &[usize],
+    visible: &[bool],
+    centroids: &[DVec3],
+) -> LayerView {
+    let mesh = input.mesh;
+    let segment =
+        |e: [VertexId; 2]| [view.project(mesh.position(e[0])), view.project(mesh.position(e[1]))];
+    let outline =
+        |f: FaceId| mesh.face(f).iter().map(|&v| view.project(mesh.position(v))).collect();
+    let faces = mesh.face_ids().filter(|f| visible[f.index()]).map(outline).collect();
+    let mut seams = Vec::new();
+    for e in &input.dual.boundary_edges {
+        seams.push(segment(*e));
+    }
+    for c in &input.dual.connections {
+        let [f, g] = c.faces;
+        let cut = strip_of[f.index()] != strip_of[g.index()];
+        if cut && (visible[f.index()] || visible[g.index()]) {
+            seams.push(segment(c.edge));
         }
-        for c in &input.dual.connections {
-            let [f, g] = c.faces;
-            let cut = strip_of[l][f.index()] != strip_of[l][g.index()];
-            if cut && (visible[f.index()] || visible[g.index()]) {
-                seams.push([project(mesh.position(c.edge[0])), project(mesh.position(c.edge[1]))]);
-            }
-        }
-        let labels = input
-            .strips
-            .layer(layer)
-            .iter()
-            .enumerate()
-            .filter_map(|(k, strip)| {
-                let shown: Vec<DVec2> = strip
-                    .faces
-                    .iter()
-                    .filter(|f| visible[f.index()])
-                    .map(|f| project(centroids[f.index()]))
-                    .collect();
-                let mean = shown.iter().copied().sum::<DVec2>() / shown.len().max(1) as f64;
-                let at = shown
-                    .iter()
-                    .copied()
-                    .min_by(|a, b| a.distance_squared(mean).total_cmp(&b.distance_squared(mean)))?;
-                Some((input.labels[l][k].clone(), at))
-            })
-            .collect();
-        LayerView { faces, seams, labels }
-    });
-    let unconnected = input
+    }
+    let labels = input
         .strips
-        .unconnected
+        .layer(Layer::BOTH[l])
         .iter()
-        .map(|&c| {
-            let e = input.dual.connection(c).edge;
-            [project(mesh.position(e[0])), project(mesh.position(e[1]))]
+        .enumerate()
+        .filter_map(|(k, strip)| {
+            let shown: Vec<DVec2> = strip
+                .faces
+                .iter()
+                .filter(|f| visible[f.index()])
+                .map(|f| view.project(centroids[f.index()]))
+                .collect();
+            let mean = shown.iter().copied().sum::<DVec2>() / shown.len().max(1) as f64;
+            let at = shown
+                .iter()
+                .copied()
+                .min_by(|a, b| a.distance_squared(mean).total_cmp(&b.distance_squared(mean)))?;
+            Some((input.labels[l][k].clone(), at))
         })
         .collect();
-    ModelAssembly { name: input.name.to_string(), steps, views, unconnected }
+    LayerView { faces, seams, labels }
 }
 
 #[cfg(test)]
