@@ -6,14 +6,14 @@
 //! file it was written in, so an error names that file, line and column; only then are the
 //! layers merged (later ones win, key by key) and the result checked for completeness.
 
-use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use schemars::JsonSchema;
 
+use super::check::{Checks, NumberKey, list};
+use super::keys;
 use super::raw::Located;
-use super::resolve::{closest, list};
 use super::{CutterProfile, FoldMethod, FoldOperation, FoldStyle, Machine, Operation, Perforation};
 use crate::diagnostic::Diagnostic;
 
@@ -214,79 +214,36 @@ struct PartialFold {
     speed: Option<f64>,
 }
 
-/// Collects the problems of one file (the manifest or a profile file).
-struct Check<'a> {
-    path: &'a Path,
-    source: Arc<str>,
-    diagnostics: Vec<Diagnostic>,
+/// The checks of one profile's values (a built-in's, a file's or the manifest's `[cutter]`),
+/// where every key may be left out.
+struct ProfileChecks<'c, 'a> {
+    checks: &'c mut Checks<'a>,
 }
 
-impl Check<'_> {
-    /// Records an error at `span`.
-    fn error(&mut self, span: Range<usize>, message: impl Into<String>, help: Option<String>) {
-        let mut diagnostic =
-            Diagnostic::error(message).in_file(self.path).at_span(self.source.clone(), span);
-        diagnostic.help = help;
-        self.diagnostics.push(diagnostic);
+impl ProfileChecks<'_, '_> {
+    /// A non-empty text, if given.
+    fn text(&mut self, value: &Option<Located<String>>, label: &str) -> Option<String> {
+        self.checks.text(value.as_ref()?, label).map(str::to_owned)
     }
 
-    /// A non-empty text.
-    fn text(&mut self, value: &Option<Located<String>>, what: &str) -> Option<String> {
-        let value = value.as_ref()?;
-        if value.get().trim().is_empty() {
-            self.error(value.span(), format!("{what} is empty"), None);
-            return None;
-        }
-        Some(value.get().clone())
+    /// A colour, if given.
+    fn color(&mut self, value: &Option<Located<String>>, label: &str) -> Option<String> {
+        self.checks.color(value.as_ref()?, label)
     }
 
-    /// `#rrggbb`, returned in lower case.
-    fn color(&mut self, value: &Option<Located<String>>, what: &str) -> Option<String> {
-        let value = value.as_ref()?;
-        let text = value.get();
-        let hex = text.strip_prefix('#').unwrap_or("");
-        if hex.len() == 6 && hex.chars().all(|c| c.is_ascii_hexdigit()) {
-            Some(format!("#{}", hex.to_ascii_lowercase()))
-        } else {
-            self.error(
-                value.span(),
-                format!("{what} `{text}` is not a colour"),
-                Some("write it as `\"#rrggbb\"`, e.g. `\"#ff0000\"` for red".into()),
-            );
-            None
-        }
-    }
-
-    /// A finite number more than 0 (`positive`) or at least 0, below `max` if given.
-    fn number(
+    /// A number within `key`'s bounds, if given, named as `key` in `table`.
+    fn number_in(
         &mut self,
         value: &Option<Located<f64>>,
-        what: &str,
-        positive: bool,
-        max: Option<f64>,
+        table: &str,
+        key: &NumberKey,
     ) -> Option<f64> {
-        let value = value.as_ref()?;
-        let number = *value.get();
-        let problem = if !number.is_finite() {
-            Some(format!("{what} must be a finite number, not {number}"))
-        } else if positive && number <= 0.0 {
-            Some(format!("{what} must be more than 0 (it is {number})"))
-        } else if number < 0.0 {
-            Some(format!("{what} must be at least 0 (it is {number})"))
-        } else if let Some(max) = max
-            && number >= max
-        {
-            Some(format!("{what} must be less than {max} (it is {number})"))
-        } else {
-            None
-        };
-        match problem {
-            Some(message) => {
-                self.error(value.span(), message, None);
-                None
-            }
-            None => Some(number),
-        }
+        self.checks.number_in(value.as_ref()?, table, key)
+    }
+
+    /// A number within `key`'s bounds, if given.
+    fn number(&mut self, value: &Option<Located<f64>>, key: &NumberKey) -> Option<f64> {
+        self.checks.number(value.as_ref()?, key)
     }
 
     /// A dash pattern: an even count of lengths more than 0, or empty.
@@ -294,7 +251,7 @@ impl Check<'_> {
         let value = value.as_ref()?;
         let dash = value.get();
         if dash.len() % 2 == 1 || dash.iter().any(|d| !d.is_finite() || *d <= 0.0) {
-            self.error(
+            self.checks.error(
                 value.span(),
                 format!("{what} must be pairs of lengths more than 0 (on, off, …), or empty"),
                 Some("e.g. `[3.0, 1.5]` for dashes, `[3.0, 1.0, 0.5, 1.0]` for dash-dot".into()),
@@ -304,24 +261,15 @@ impl Check<'_> {
         Some(dash.clone())
     }
 
-    /// One of `choices` (by name).
+    /// One of the names of `all`, if given.
     fn choice<T: Copy>(
         &mut self,
         value: &Option<Located<String>>,
-        what: &str,
-        choices: &[(&str, T)],
+        label: &str,
+        all: &[T],
+        name: fn(T) -> &'static str,
     ) -> Option<T> {
-        let value = value.as_ref()?;
-        let found = choices.iter().find(|(name, _)| name == value.get()).map(|&(_, t)| t);
-        if found.is_none() {
-            let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
-            let mut help = format!("the choices are {}", list(&names, "and"));
-            if let Some(close) = closest(value.get(), &names) {
-                help = format!("did you mean `{close}`? {help}");
-            }
-            self.error(value.span(), format!("unknown {what} `{}`", value.get()), Some(help));
-        }
-        found
+        self.checks.choice(value.as_ref()?, label, all, name)
     }
 
     /// An operation table's values.
@@ -329,8 +277,8 @@ impl Check<'_> {
         PartialOperation {
             color: self.color(&raw.color, &format!("{table} color")),
             layer: self.text(&raw.layer, &format!("{table} layer")),
-            width: self.number(&raw.width, &format!("{table} width"), true, None),
-            speed: self.number(&raw.speed, &format!("{table} speed"), true, None),
+            width: self.number_in(&raw.width, table, &keys::STROKE_WIDTH),
+            speed: self.number_in(&raw.speed, table, &keys::SPEED),
         }
     }
 
@@ -355,39 +303,16 @@ impl Check<'_> {
         let mut partial = Partial {
             name: self.text(&raw.name, if prefix.is_empty() { "name" } else { "[cutter] name" }),
             description: raw.description.as_ref().map(|d| d.get().clone()),
-            machine: self.choice(
-                &raw.machine,
-                "machine",
-                &[
-                    ("laser", Machine::Laser),
-                    ("knife", Machine::Knife),
-                    ("printer", Machine::Printer),
-                ],
-            ),
-            bed: None,
-            folds: self.choice(
-                &raw.folds,
-                "fold method",
-                &[("score", FoldMethod::Score), ("perforate", FoldMethod::Perforate)],
-            ),
-            flat_fold: self.number(&raw.flat_fold, "flat_fold", false, Some(180.0)),
-            kerf: self.number(&raw.kerf, "kerf", false, None),
-            overhead: self.number(&raw.overhead, "overhead", false, None),
+            machine: self.choice(&raw.machine, "machine", &Machine::ALL, Machine::name),
+            bed: raw.bed.as_ref().and_then(|bed| {
+                self.checks.size(bed.span(), *bed.get(), "bed size").then_some(*bed.get())
+            }),
+            folds: self.choice(&raw.folds, "fold method", &FoldMethod::ALL, FoldMethod::name),
+            flat_fold: self.number(&raw.flat_fold, &keys::FLAT_FOLD),
+            kerf: self.number(&raw.kerf, &keys::KERF),
+            overhead: self.number(&raw.overhead, &keys::OVERHEAD),
             ..Partial::default()
         };
-        if let Some(bed) = &raw.bed {
-            let [w, h] = *bed.get();
-            let side = super::resolve::MAX_SHEET_SIDE;
-            if [w, h].iter().all(|s| s.is_finite() && *s > 0.0 && *s <= side) {
-                partial.bed = Some([w, h]);
-            } else {
-                self.error(
-                    bed.span(),
-                    format!("the bed size [{w}, {h}] is not usable"),
-                    Some(format!("width and height in mm, each more than 0 and at most {side}")),
-                );
-            }
-        }
         if let Some(cut) = &raw.cut {
             partial.cut = self.operation(cut, &t("cut"));
         }
@@ -401,8 +326,8 @@ impl Check<'_> {
                 mountain: score.mountain.as_ref().map_or_else(PartialStyle::default, |m| {
                     self.style(&m.color, &m.layer, &m.dash, &format!("{table} mountain"))
                 }),
-                width: self.number(&score.width, &format!("{table} width"), true, None),
-                speed: self.number(&score.speed, &format!("{table} speed"), true, None),
+                width: self.number_in(&score.width, &table, &keys::STROKE_WIDTH),
+                speed: self.number_in(&score.speed, &table, &keys::SPEED),
             };
         }
         if let Some(perforate) = &raw.perforate {
@@ -412,12 +337,12 @@ impl Check<'_> {
                 mountain: perforate.mountain.as_ref().map_or_else(PartialStyle::default, |m| {
                     self.style(&m.color, &m.layer, &m.dash, &format!("{table} mountain"))
                 }),
-                width: self.number(&perforate.width, &format!("{table} width"), true, None),
-                speed: self.number(&perforate.speed, &format!("{table} speed"), true, None),
+                width: self.number_in(&perforate.width, &table, &keys::STROKE_WIDTH),
+                speed: self.number_in(&perforate.speed, &table, &keys::SPEED),
             };
             partial.perforation = [
-                self.number(&perforate.cut, &format!("{table} cut"), true, None),
-                self.number(&perforate.gap, &format!("{table} gap"), true, None),
+                self.number_in(&perforate.cut, &table, &keys::PERFORATION_CUT),
+                self.number_in(&perforate.gap, &table, &keys::PERFORATION_GAP),
             ];
         }
         partial
@@ -599,7 +524,7 @@ pub fn resolve(
 ) -> Result<CutterProfile, Vec<Diagnostic>> {
     let empty = Cutter::default();
     let raw = raw.unwrap_or(&empty);
-    let mut manifest = Check { path, source: source.clone(), diagnostics: Vec::new() };
+    let mut manifest = Checks::new(path, source.clone());
     let (base, base_path, default_name) = match (&raw.profile, &raw.file) {
         (Some(profile), Some(file)) => {
             manifest.error(
@@ -607,7 +532,7 @@ pub fn resolve(
                 "`[cutter]` names both a built-in `profile` and a profile `file`",
                 Some(format!("keep one: `profile = \"{}\"` or `file`", profile.get())),
             );
-            return Err(manifest.diagnostics);
+            return Err(manifest.finish());
         }
         (_, Some(file)) => {
             let dir = match path.parent() {
@@ -620,7 +545,7 @@ pub fn resolve(
                     Ok(text) => text,
                     Err(_) => {
                         manifest.error(file.span(), "the cutter profile is not UTF-8 text", None);
-                        return Err(manifest.diagnostics);
+                        return Err(manifest.finish());
                     }
                 },
                 Err(e) => {
@@ -629,7 +554,7 @@ pub fn resolve(
                         format!("cannot read the cutter profile {}: {e}", file_path.display()),
                         Some("the path is relative to this manifest's folder".into()),
                     );
-                    return Err(manifest.diagnostics);
+                    return Err(manifest.finish());
                 }
             };
             let stem = Path::new(file.get())
@@ -638,22 +563,19 @@ pub fn resolve(
             (text, file_path, stem)
         }
         (profile, None) => {
-            let name = profile.as_ref().map_or(DEFAULT, |p| p.get().as_str());
-            let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
-                let mut help = format!("the built-in profiles are {}", list(&NAMES, "and"));
-                if let Some(known) = closest(name, &NAMES) {
-                    help = format!("did you mean `{known}`? {help}");
+            let built_in = match profile {
+                Some(profile) => {
+                    manifest.choice(profile, "cutter profile", &BUILT_IN, |(name, _)| name)
                 }
-                let span = profile.as_ref().map_or(0..0, |p| p.span());
-                manifest.error(span, format!("unknown cutter profile `{name}`"), Some(help));
-                return Err(manifest.diagnostics);
+                None => BUILT_IN.into_iter().find(|&(name, _)| name == DEFAULT),
             };
-            ((*text).to_owned(), PathBuf::from(format!("profiles/{name}.toml")), name.to_owned())
+            let Some((name, text)) = built_in else { return Err(manifest.finish()) };
+            (text.to_owned(), PathBuf::from(format!("profiles/{name}.toml")), name.to_owned())
         }
     };
     let base_source: Arc<str> = Arc::from(base.as_str());
     let base_raw = parse(&base_path, &base_source)?;
-    let mut file = Check { path: &base_path, source: base_source.clone(), diagnostics: Vec::new() };
+    let mut file = Checks::new(&base_path, base_source.clone());
     for (key, value) in [("profile", &base_raw.profile), ("file", &base_raw.file)] {
         if let Some(value) = value {
             file.error(
@@ -663,11 +585,11 @@ pub fn resolve(
             );
         }
     }
-    let base = file.partial(&base_raw, "");
-    let over = manifest.partial(raw, "cutter.");
-    let mut diagnostics = file.diagnostics;
-    diagnostics.append(&mut manifest.diagnostics);
-    if !diagnostics.is_empty() {
+    let base = ProfileChecks { checks: &mut file }.partial(&base_raw, "");
+    let over = ProfileChecks { checks: &mut manifest }.partial(raw, "cutter.");
+    if !(file.is_empty() && manifest.is_empty()) {
+        let mut diagnostics = file.finish();
+        diagnostics.append(&mut manifest.finish());
         return Err(diagnostics);
     }
     let mut merged = base.merge(over);
@@ -710,6 +632,7 @@ mod tests {
             assert!(!profile.description.is_empty());
         }
         assert_eq!(BUILT_IN.map(|(n, _)| n), NAMES);
+        assert!(NAMES.contains(&DEFAULT));
     }
 
     #[test]

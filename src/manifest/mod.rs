@@ -2,7 +2,9 @@
 //! schema is generated from); [`resolve()`] validates it into a [`Project`] with defaults applied,
 //! paths absolute and units in millimetres. Stage code never sees TOML.
 
+mod check;
 pub mod cutter;
+mod keys;
 pub mod raw;
 pub mod resolve;
 
@@ -143,6 +145,20 @@ pub enum Machine {
     Printer,
 }
 
+impl Machine {
+    /// Every kind, in documentation order.
+    pub const ALL: [Machine; 3] = [Machine::Laser, Machine::Knife, Machine::Printer];
+
+    /// Its name in a profile (`machine = "..."`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Machine::Laser => "laser",
+            Machine::Knife => "knife",
+            Machine::Printer => "printer",
+        }
+    }
+}
+
 /// How folds are made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum FoldMethod {
@@ -150,6 +166,19 @@ pub enum FoldMethod {
     Score,
     /// A line of short cuts.
     Perforate,
+}
+
+impl FoldMethod {
+    /// Both methods, in documentation order.
+    pub const ALL: [FoldMethod; 2] = [FoldMethod::Score, FoldMethod::Perforate];
+
+    /// Its name in a profile (`folds = "..."`).
+    pub fn name(self) -> &'static str {
+        match self {
+            FoldMethod::Score => "score",
+            FoldMethod::Perforate => "perforate",
+        }
+    }
 }
 
 /// One operation: its lines' colour, layer, width and speed.
@@ -218,6 +247,19 @@ pub enum TagStyle {
     Engrave,
     /// No tags on the strips (the assembly sheet still names them).
     None,
+}
+
+impl TagStyle {
+    /// Both styles, in documentation order.
+    pub const ALL: [TagStyle; 2] = [TagStyle::Engrave, TagStyle::None];
+
+    /// Its name in the manifest (`style = "..."`).
+    pub fn name(self) -> &'static str {
+        match self {
+            TagStyle::Engrave => "engrave",
+            TagStyle::None => "none",
+        }
+    }
 }
 
 /// Supported mesh file formats.
