@@ -98,9 +98,10 @@ impl<'a> Checks<'a> {
         self.number_labelled(value, key.name, key)
     }
 
-    /// A finite number within `key`'s bounds, named as `key` in `table` (`[cutter.cut] width`).
+    /// A finite number within `key`'s bounds, named as `key` in `table` (`[cutter.cut] width`),
+    /// or alone when `table` is empty.
     pub fn number_in(&mut self, value: &Located<f64>, table: &str, key: &NumberKey) -> Option<f64> {
-        self.number_labelled(value, &format!("{table} {}", key.name), key)
+        self.number_labelled(value, &label(table, key.name), key)
     }
 
     /// An optional number, or `default` when it is not given.
@@ -274,7 +275,13 @@ pub(super) struct CountKey {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Words for hints.
+// Words for messages and hints.
+
+/// How a message names `key` in `table`: `[cutter.cut] width`, or `key` alone when `table` is
+/// empty.
+pub(super) fn label(table: &str, key: &str) -> String {
+    if table.is_empty() { key.to_owned() } else { format!("{table} {key}") }
+}
 
 /// `` `a`, `b` and `c` ``.
 pub(super) fn list(items: &[&str], conjunction: &str) -> String {

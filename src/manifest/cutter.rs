@@ -11,7 +11,7 @@ use std::sync::Arc;
 
 use schemars::JsonSchema;
 
-use super::check::{Checks, NumberKey, list};
+use super::check::{self, Checks, NumberKey, list};
 use super::keys;
 use super::raw::Located;
 use super::{CutterProfile, FoldMethod, FoldOperation, FoldStyle, Machine, Operation, Perforation};
@@ -231,7 +231,7 @@ impl ProfileChecks<'_, '_> {
         self.checks.color(value.as_ref()?, label)
     }
 
-    /// A number within `key`'s bounds, if given, named as `key` in `table`.
+    /// A number within `key`'s bounds, if given, named as `key` in `table` (if any).
     fn number_in(
         &mut self,
         value: &Option<Located<f64>>,
@@ -239,11 +239,6 @@ impl ProfileChecks<'_, '_> {
         key: &NumberKey,
     ) -> Option<f64> {
         self.checks.number_in(value.as_ref()?, table, key)
-    }
-
-    /// A number within `key`'s bounds, if given.
-    fn number(&mut self, value: &Option<Located<f64>>, key: &NumberKey) -> Option<f64> {
-        self.checks.number(value.as_ref()?, key)
     }
 
     /// A dash pattern: an even count of lengths more than 0, or empty.
@@ -297,20 +292,23 @@ impl ProfileChecks<'_, '_> {
         }
     }
 
-    /// All of one layer's values.
+    /// All of one layer's values; `prefix` is where its tables are (`cutter.` in the
+    /// manifest, nothing in a profile file).
     fn partial(&mut self, raw: &Cutter, prefix: &str) -> Partial {
         let t = |name: &str| format!("[{prefix}{name}]");
+        // The manifest's own keys are named with their table, a profile file's stand alone.
+        let top = prefix.strip_suffix('.').map_or_else(String::new, |table| format!("[{table}]"));
         let mut partial = Partial {
-            name: self.text(&raw.name, if prefix.is_empty() { "name" } else { "[cutter] name" }),
+            name: self.text(&raw.name, &check::label(&top, "name")),
             description: raw.description.as_ref().map(|d| d.get().clone()),
             machine: self.choice(&raw.machine, "machine", &Machine::ALL, Machine::name),
             bed: raw.bed.as_ref().and_then(|bed| {
                 self.checks.size(bed.span(), *bed.get(), "bed size").then_some(*bed.get())
             }),
             folds: self.choice(&raw.folds, "fold method", &FoldMethod::ALL, FoldMethod::name),
-            flat_fold: self.number(&raw.flat_fold, &keys::FLAT_FOLD),
-            kerf: self.number(&raw.kerf, &keys::KERF),
-            overhead: self.number(&raw.overhead, &keys::OVERHEAD),
+            flat_fold: self.number_in(&raw.flat_fold, &top, &keys::FLAT_FOLD),
+            kerf: self.number_in(&raw.kerf, &top, &keys::KERF),
+            overhead: self.number_in(&raw.overhead, &top, &keys::OVERHEAD),
             ..Partial::default()
         };
         if let Some(cut) = &raw.cut {
@@ -691,6 +689,31 @@ mod tests {
         assert_eq!(cutter.perforation, Perforation { cut: 2.5, gap: 0.5 });
         assert_eq!(cutter.score.mountain.layer, "ridges");
         assert_eq!(cutter.score.mountain.color, "#00e000");
+    }
+
+    #[test]
+    fn mistakes_in_the_manifest_s_cutter_keys_name_their_table_and_line() {
+        let text = format!(
+            "{MANIFEST}sheet = \"A3\"\n[cutter]\nkerf = -0.1\nflat_fold = 190\nmachine = \"lazer\"\n\
+             [cutter.cut]\ncolor = \"red\"\nwidth = nan\n"
+        );
+        let errors = load(&text, &no_files).unwrap_err();
+        let found: Vec<(usize, &str)> =
+            errors.iter().map(|e| (e.location.map_or(0, |l| l.line), e.message.as_str())).collect();
+        assert_eq!(
+            found,
+            [
+                (9, "[cutter] kerf must be at least 0 (it is -0.1)"),
+                (10, "[cutter] flat_fold must be less than 180° (it is 190°)"),
+                (11, "unknown machine `lazer`"),
+                (13, "[cutter.cut] color `red` is not a colour"),
+                (14, "[cutter.cut] width must be a finite number, not NaN"),
+            ]
+        );
+        assert!(errors.iter().all(|e| e.file.as_deref() == Some(Path::new("dir/twofold.toml"))));
+        let machine = errors[2].help.as_deref().unwrap_or("");
+        assert!(machine.contains("did you mean `laser`?"), "{errors:#?}");
+        assert!(machine.contains("`laser`, `knife` and `printer`"), "{errors:#?}");
     }
 
     #[test]
