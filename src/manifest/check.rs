@@ -1,4 +1,4 @@
-//! The checks every manifest value goes through, shared by [`super::resolve`] and
+//! The checks every manifest value goes through, shared by [`resolve`](mod@super::resolve) and
 //! [`super::cutter`]: [`Checks`] records each problem as a [`Diagnostic`] at the value's span,
 //! and has one check per kind of value (text, number, whole number, choice, colour, size), each
 //! with one wording, so the manifest and a profile file say the same thing about the same
