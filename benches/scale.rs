@@ -21,7 +21,7 @@ use criterion::{
 use twofold::cache::Cache;
 use twofold::manifest::{MeshFormat, Project, RepairOptions};
 use twofold::pipeline::{self, Files};
-use twofold::shapes::{self, Shape};
+use twofold::shapes::{self, MeshData};
 use twofold::stage::dual::dual_graph;
 use twofold::stage::load::{self, LoadOptions};
 use twofold::stage::nest::{self, NestItem};
@@ -34,12 +34,12 @@ const THICKNESS: f64 = 0.3;
 
 /// `n` × `n` quads of 2 mm centred at the origin, split along one diagonal, on the saddle
 /// z = x·y / (2 · half-width): 2 n² faces.
-fn saddle_grid(n: usize) -> Shape {
+fn saddle_grid(n: usize) -> MeshData {
     shapes::saddle_grid(n, 2.0, 2.0 * n as f64)
 }
 
 /// An icosphere of 20 · 4^k faces whose edges are about 3 mm.
-fn sphere(k: u32) -> Shape {
+fn sphere(k: u32) -> MeshData {
     // The icosahedron's edge is 1.05 radii; each subdivision halves it.
     let radius = 3.0 * f64::from(1u32 << k) / 1.05;
     shapes::icosphere(k, radius)
@@ -47,7 +47,7 @@ fn sphere(k: u32) -> Shape {
 
 /// The meshes, small to large, each named by its kind and face count: grids of about 1k,
 /// 10k, 100k (and 1M) faces, icospheres of the nearest sizes there are (20 · 4^k faces).
-fn meshes() -> Vec<(String, Shape)> {
+fn meshes() -> Vec<(String, MeshData)> {
     let mut list =
         vec![saddle_grid(22), sphere(3), saddle_grid(71), sphere(5), saddle_grid(224), sphere(6)];
     if std::env::var_os("TWOFOLD_BENCH_MILLION").is_some() {
@@ -62,7 +62,7 @@ fn meshes() -> Vec<(String, Shape)> {
 }
 
 /// A project of one model, the mesh written as OBJ into `dir`.
-fn project(dir: &Path, shape: &Shape) -> Project {
+fn project(dir: &Path, shape: &MeshData) -> Project {
     let mesh = dir.join("mesh.obj");
     std::fs::write(&mesh, shape.to_obj("twofold scale benchmark")).expect("temporary mesh");
     let manifest = dir.join("twofold.toml");

@@ -15,7 +15,7 @@ use std::time::Duration;
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use twofold::shapes::{self, Shape};
+use twofold::shapes::{self, MeshData};
 use twofold::stage::dual::dual_graph;
 use twofold::stage::strips::{self, Algorithm, StripOptions};
 
@@ -28,13 +28,13 @@ const GRID_SIDES: [usize; 3] = [112, 158, 224];
 /// `n` × `n` quads of 5 mm centred at the origin (n = 224: 1.12 m across), each split along the
 /// same diagonal, lifted onto the saddle z = x·y / 2000 mm (the paper's hyperbolic paraboloid,
 /// gentler), so strips are curved and must be split for the sheet.
-fn saddle_grid(n: usize) -> Shape {
+fn saddle_grid(n: usize) -> MeshData {
     shapes::saddle_grid(n, 5.0, 2000.0)
 }
 
 /// Times `select` on one mesh for each algorithm, after one untimed selection whose figures are
 /// printed (so a run shows that strips were split and how well they cover).
-fn bench_mesh(c: &mut Criterion, group_name: &str, shape: &Shape, algorithms: &[Algorithm]) {
+fn bench_mesh(c: &mut Criterion, group_name: &str, shape: &MeshData, algorithms: &[Algorithm]) {
     let mesh = shape.to_mesh();
     let dual = dual_graph(&mesh);
     let faces = mesh.face_count();

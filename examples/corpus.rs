@@ -1,17 +1,17 @@
 //! Writes the issue-11 measurement corpus (procedural meshes) as OBJ files into a directory.
 use std::path::PathBuf;
-use twofold::shapes::{self, Shape};
-fn tri(shape: Shape) -> Shape {
+use twofold::shapes::{self, MeshData};
+fn tri(shape: MeshData) -> MeshData {
     let faces = shape
         .faces
         .iter()
         .flat_map(|f| (1..f.len() - 1).map(move |i| vec![f[0], f[i], f[i + 1]]))
         .collect();
-    Shape { vertices: shape.vertices, faces }
+    MeshData { vertices: shape.vertices, faces }
 }
 fn main() {
     let dir = PathBuf::from(std::env::args().nth(1).expect("dir"));
-    let list: Vec<(&str, Shape)> = vec![
+    let list: Vec<(&str, MeshData)> = vec![
         ("ico1280", shapes::icosphere(3, 80.0)),
         ("ico5120", shapes::icosphere(4, 100.0)),
         ("torus", shapes::torus(48, 16, 90.0, 30.0)),

@@ -7,14 +7,14 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use twofold::shapes::{self, Shape};
+use twofold::shapes::{self, MeshData};
 
 /// One mesh file to write: project directory, file name, what it is, and the shape.
 struct MeshFile {
     project: &'static str,
     file: &'static str,
     description: String,
-    shape: Shape,
+    shape: MeshData,
 }
 
 fn mesh_files() -> Vec<MeshFile> {

@@ -20,7 +20,9 @@
 //! 7. [`stage::material::measure`]: the nesting → [`stage::material::MaterialUse`], sheets per
 //!    layer against the area bounds, printable density, each piece's fill and turning.
 //! 8. [`stage::assembly::plan`] and [`stage::render`]: sheets and the assembly plan → SVG and
-//!    PDF bytes; [`output`] builds `layout.json` and `report.json`.
+//!    PDF bytes; the driver builds `layout.json` and `report.json` in the formats of [`output`].
+//!
+//! Each module's doc names its stage; this list is the one place that numbers them.
 //!
 //! The manifest is read by [`manifest`] (raw serde types, then a resolved [`manifest::Project`]).
 //! [`verify`] checks a finished layout independently of the stages that made it. [`cache`] keeps

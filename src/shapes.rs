@@ -1,8 +1,8 @@
 //! Procedural meshes as plain data: the paper's example surfaces and small test fixtures.
 //!
-//! A [`Shape`] is a vertex list and a face list with no invariants beyond "indices are in
-//! range", so generators stay simple; [`Shape::to_mesh`] hands it to the rest of the crate and
-//! [`Shape::to_obj`] writes it as the mesh file of an example project
+//! A [`MeshData`] is a vertex list and a face list with no invariants beyond "indices are in
+//! range", so generators stay simple; [`MeshData::to_mesh`] hands it to the rest of the crate and
+//! [`MeshData::to_obj`] writes it as the mesh file of an example project
 //! (`examples/generate_projects.rs`). Every generator emits faces counter-clockwise seen from
 //! outside (closed shapes) or from +z (height fields), in millimetres.
 //!
@@ -18,14 +18,14 @@ use crate::mesh::Mesh;
 /// A polygon mesh as plain data: positions in millimetres and faces as 0-based vertex indices,
 /// counter-clockwise seen from the side the face's normal points to.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Shape {
+pub struct MeshData {
     /// Vertex positions (mm).
     pub vertices: Vec<DVec3>,
     /// Faces as lists of indices into `vertices`, counter-clockwise around the outward normal.
     pub faces: Vec<Vec<u32>>,
 }
 
-impl Shape {
+impl MeshData {
     /// Wavefront OBJ text: each line of `header` as a `# ` comment, then `v x y z` lines (at most
     /// six decimals, trailing zeros trimmed) and `f a b c …` lines (1-based indices).
     pub fn to_obj(&self, header: &str) -> String {
@@ -85,7 +85,7 @@ fn format_coordinate(value: f64) -> String {
 /// # Panics
 ///
 /// If `rows` is odd or zero: the tiling needs whole columns on the unstaggered lines.
-pub fn hypar_triangular(rows: usize) -> Shape {
+pub fn hypar_triangular(rows: usize) -> MeshData {
     assert!(rows >= 2 && rows.is_multiple_of(2), "hypar rows must be even and positive");
     let columns = rows / 2;
     // Positions along a line in half-column units (0..=2 * columns): integers, so the zipper
@@ -117,7 +117,7 @@ pub fn hypar_triangular(rows: usize) -> Shape {
         let (upper_start, upper) = pair[1];
         zip_lines(lower_start, lower, upper_start, upper, &mut faces);
     }
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// Triangulates the band between two polylines running in +x, `lower` below `upper` in y, by
@@ -155,7 +155,7 @@ fn zip_lines(
 /// developable). Heights are then scaled to span exactly 0..150 mm over the vertices.
 #[allow(clippy::disallowed_methods)] // sin: the generated file is committed, so platform trig
 // differences never reach a build.
-pub fn sine_wave() -> Shape {
+pub fn sine_wave() -> MeshData {
     const ACROSS: usize = 23;
     const ALONG: usize = 30;
     const WIDTH: f64 = 400.0;
@@ -179,7 +179,7 @@ pub fn sine_wave() -> Shape {
     for v in &mut vertices {
         v.z = HEIGHT * (v.z - low) / (high - low);
     }
-    Shape { vertices, faces: grid_triangles(ACROSS, ALONG) }
+    MeshData { vertices, faces: grid_triangles(ACROSS, ALONG) }
 }
 
 /// Triangles of an `across` × `along` grid of quads over vertices numbered row by row
@@ -202,7 +202,7 @@ fn grid_triangles(across: usize, along: usize) -> Vec<Vec<u32>> {
 /// An icosphere: the regular icosahedron with every triangle split into four `subdivisions`
 /// times (20 · 4^subdivisions faces), every vertex projected onto the sphere of `radius` about
 /// the origin, faces counter-clockwise seen from outside. Needs only `sqrt`.
-pub fn icosphere(subdivisions: u32, radius: f64) -> Shape {
+pub fn icosphere(subdivisions: u32, radius: f64) -> MeshData {
     let phi = (1.0 + 5.0_f64.sqrt()) / 2.0;
     let mut vertices: Vec<DVec3> = [
         (-1.0, phi, 0.0),
@@ -263,7 +263,7 @@ pub fn icosphere(subdivisions: u32, radius: f64) -> Shape {
         }
         faces = next;
     }
-    Shape {
+    MeshData {
         vertices: vertices.into_iter().map(|v| v * radius).collect(),
         faces: faces.into_iter().map(Vec::from).collect(),
     }
@@ -278,7 +278,7 @@ pub fn torus(
     minor_segments: u32,
     major_radius: f64,
     minor_radius: f64,
-) -> Shape {
+) -> MeshData {
     let mut vertices = Vec::with_capacity((major_segments * minor_segments) as usize);
     for i in 0..major_segments {
         let u = std::f64::consts::TAU * f64::from(i) / f64::from(major_segments);
@@ -299,12 +299,12 @@ pub fn torus(
             faces.push(vec![a, c, d]);
         }
     }
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// A planar `nx` × `ny` grid of square quads with edge `size`, in the z = 0 plane with one
 /// corner at the origin, counter-clockwise seen from +z.
-pub fn quad_grid(nx: usize, ny: usize, size: f64) -> Shape {
+pub fn quad_grid(nx: usize, ny: usize, size: f64) -> MeshData {
     let mut vertices = Vec::with_capacity((nx + 1) * (ny + 1));
     for j in 0..=ny {
         for i in 0..=nx {
@@ -319,13 +319,13 @@ pub fn quad_grid(nx: usize, ny: usize, size: f64) -> Shape {
             faces.push(vec![a, a + 1, a + stride + 1, a + stride]);
         }
     }
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// An `n` × `n` grid of square quads with edge `edge`, centred at the origin, each split along
 /// the same diagonal into two triangles (2 n² faces), lifted onto the saddle z = x·y / `lift`:
 /// the benchmarks' open mesh of any size.
-pub fn saddle_grid(n: usize, edge: f64, lift: f64) -> Shape {
+pub fn saddle_grid(n: usize, edge: f64, lift: f64) -> MeshData {
     let grid = quad_grid(n, n, edge);
     let half = n as f64 * edge / 2.0;
     let vertices = grid
@@ -338,12 +338,12 @@ pub fn saddle_grid(n: usize, edge: f64, lift: f64) -> Shape {
         .collect();
     let faces =
         grid.faces.iter().flat_map(|q| [vec![q[0], q[1], q[2]], vec![q[0], q[2], q[3]]]).collect();
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// A cube with edge `size` centred at the origin, each side split into `n` × `n` square quads
 /// (6 n² faces), outward counter-clockwise: a closed mesh of quadrilaterals.
-pub fn quad_sphere(n: u32, size: f64) -> Shape {
+pub fn quad_sphere(n: u32, size: f64) -> MeshData {
     let h = size / 2.0;
     let mut vertices: Vec<DVec3> = Vec::new();
     let mut index = std::collections::BTreeMap::new();
@@ -377,12 +377,12 @@ pub fn quad_sphere(n: u32, size: f64) -> Shape {
             }
         }
     }
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// An axis-aligned cube with edge `size` centred at the origin: six quads, outward
 /// counter-clockwise.
-pub fn cube(size: f64) -> Shape {
+pub fn cube(size: f64) -> MeshData {
     let h = size / 2.0;
     // Vertex k has x = +h if bit 0 is set, y = +h for bit 1, z = +h for bit 2.
     let vertices = (0..8)
@@ -399,12 +399,12 @@ pub fn cube(size: f64) -> Shape {
         vec![0, 4, 6, 2], // x = -h
         vec![1, 3, 7, 5], // x = +h
     ];
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// `shape` with a hole: the faces whose centroid lies within `radius` of `centre` removed, and
 /// the vertices no face uses any more dropped (the rest keep their order).
-pub fn punch_hole(shape: &Shape, centre: DVec3, radius: f64) -> Shape {
+pub fn punch_hole(shape: &MeshData, centre: DVec3, radius: f64) -> MeshData {
     let centroid = |face: &[u32]| {
         face.iter().map(|&v| shape.vertices[v as usize]).sum::<DVec3>() / face.len() as f64
     };
@@ -425,7 +425,7 @@ pub fn punch_hole(shape: &Shape, centre: DVec3, radius: f64) -> Shape {
     for (k, &v) in vertices.iter().enumerate() {
         index[v as usize] = k as u32;
     }
-    Shape {
+    MeshData {
         vertices: vertices.iter().map(|&v| shape.vertices[v as usize]).collect(),
         faces: kept.iter().map(|f| f.iter().map(|&v| index[v as usize]).collect()).collect(),
     }
@@ -435,7 +435,7 @@ pub fn punch_hole(shape: &Shape, centre: DVec3, radius: f64) -> Shape {
 /// uniform in [−`amplitude`, `amplitude`], from `seed` (splitmix64, so no RNG crate and the same
 /// result everywhere). Faces are unchanged; quads generally stop being planar, so jitter
 /// triangle meshes when a test needs valid input.
-pub fn jitter(shape: &Shape, amplitude: f64, seed: u64) -> Shape {
+pub fn jitter(shape: &MeshData, amplitude: f64, seed: u64) -> MeshData {
     let mut state = seed;
     let mut unit = || {
         // splitmix64 (Steele, Lea, Flood 2014): a full-period 64-bit generator.
@@ -452,7 +452,7 @@ pub fn jitter(shape: &Shape, amplitude: f64, seed: u64) -> Shape {
         .iter()
         .map(|&v| v + DVec3::new(unit(), unit(), unit()) * amplitude)
         .collect();
-    Shape { vertices, faces: shape.faces.clone() }
+    MeshData { vertices, faces: shape.faces.clone() }
 }
 
 #[cfg(test)]
@@ -463,7 +463,7 @@ mod tests {
 
     /// Asserts that every directed edge is used at most once (so each edge has at most two
     /// faces, using it in opposite directions) and returns the edges with only one face.
-    fn boundary_edges(shape: &Shape) -> Vec<(u32, u32)> {
+    fn boundary_edges(shape: &MeshData) -> Vec<(u32, u32)> {
         let mut directed = BTreeMap::new();
         for (f, face) in shape.faces.iter().enumerate() {
             assert!(face.len() >= 3, "face {f} has fewer than three vertices");
@@ -480,7 +480,7 @@ mod tests {
 
     /// Signed volume by the divergence theorem over fan triangles: positive when faces wind
     /// counter-clockwise seen from outside.
-    fn signed_volume(shape: &Shape) -> f64 {
+    fn signed_volume(shape: &MeshData) -> f64 {
         let p = |i: u32| shape.vertices[i as usize];
         let mut volume = 0.0;
         for face in &shape.faces {
@@ -492,19 +492,19 @@ mod tests {
     }
 
     /// Every face's normal points up (height fields seen from +z).
-    fn all_faces_up(shape: &Shape) -> bool {
+    fn all_faces_up(shape: &MeshData) -> bool {
         let mesh = shape.to_mesh();
         mesh.face_ids().all(|f| mesh.face_area_normal_in(f, mesh.vertices()).z > 0.0)
     }
 
-    fn bounding_box(shape: &Shape) -> (DVec3, DVec3) {
+    fn bounding_box(shape: &MeshData) -> (DVec3, DVec3) {
         shape.vertices.iter().fold(
             (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)),
             |(low, high), &v| (low.min(v), high.max(v)),
         )
     }
 
-    fn check_closed(shape: &Shape, faces: usize) {
+    fn check_closed(shape: &MeshData, faces: usize) {
         assert_eq!(shape.faces.len(), faces);
         assert_eq!(boundary_edges(shape), Vec::new(), "closed shape has boundary edges");
         assert!(signed_volume(shape) > 0.0, "closed shape is inside out");
@@ -640,7 +640,7 @@ mod tests {
 
     #[test]
     fn obj_text_is_trimmed_and_one_based() {
-        let shape = Shape {
+        let shape = MeshData {
             vertices: vec![
                 DVec3::new(0.0, -0.0, 1.5),
                 DVec3::new(1.0 / 3.0, -2.25, 100.0),

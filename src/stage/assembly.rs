@@ -1,4 +1,4 @@
-//! Stage 6a, `assembly`: the order in which to stick the strips together (paper 3.6) and the
+//! The `assembly` stage: the order in which to stick the strips together (paper 3.6) and the
 //! drawings of the model with each strip's tag, for the assembly sheet.
 
 use crate::geom::DVec2;

@@ -1,4 +1,4 @@
-//! Stage 1, `dual`: the connectivity graph G_C of the paper (3.2), faces as vertices and interior
+//! The `dual` stage: the connectivity graph G_C of the paper (3.2), faces as vertices and interior
 //! mesh edges as edges ("connections").
 
 use crate::mesh::{FaceId, Mesh, VertexId};

@@ -1,4 +1,4 @@
-//! Stage 3, `offset`: the two layers' meshes, the mesh moved along its vertex normals by
+//! The `offset` stage: the two layers' meshes, the mesh moved along its vertex normals by
 //! +compensation/2 (layer A) and −compensation/2 (layer B), so that after assembly the two paper
 //! layers meet instead of the concave one coming out too small (paper 3.3).
 

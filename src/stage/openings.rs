@@ -1,4 +1,4 @@
-//! Stage 4b, `openings` (the paper's 4.5, Figure 17): a window cut out of each large face, at the
+//! The `openings` stage (the paper's 4.5, Figure 17): a window cut out of each large face, at the
 //! same place in both layers. It runs on the nets `unfold` made, as part of that cached stage.
 //!
 //! An opening is defined once per mesh face, on the original mesh (not on either offset layer):

@@ -1,4 +1,4 @@
-//! Stage 4, `unfold`: each strip flattened from its layer's offset mesh, face by face from exact
+//! The `unfold` stage: each strip flattened from its layer's offset mesh, face by face from exact
 //! edge lengths, and checked for self-overlap with robust predicates.
 
 use crate::geom::DVec2;

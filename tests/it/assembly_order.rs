@@ -8,14 +8,14 @@ use std::collections::{BTreeMap, BTreeSet};
 use twofold::geom::DVec3;
 use twofold::manifest::AssemblyOrder;
 use twofold::pipeline::{Build, ModelBuild};
-use twofold::shapes::{self, Shape};
+use twofold::shapes::{self, MeshData};
 use twofold::stage::Layer;
 use twofold::stage::assembly::{self, ModelAssembly, Order, Piece, steps_place_every_strip_once};
 
 use crate::common::{build_shapes, project};
 
 /// The shapes the tests run on, with a sheet that fits them.
-fn cases() -> Vec<(&'static str, Shape, [f64; 2])> {
+fn cases() -> Vec<(&'static str, MeshData, [f64; 2])> {
     vec![
         ("hypar", shapes::hypar_triangular(10), [420.0, 297.0]),
         ("wave", shapes::sine_wave(), [812.0, 508.0]),

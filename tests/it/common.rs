@@ -8,7 +8,7 @@ use twofold::manifest::{
     SheetSize, SideUp, StripChoice, TagStyle, Tags,
 };
 use twofold::pipeline::{self, Build};
-use twofold::shapes::Shape;
+use twofold::shapes::MeshData;
 
 /// A laser project on a `width` × `height` sheet with the paper's 0.38 mm card.
 pub fn project(width: f64, height: f64) -> Project {
@@ -37,14 +37,14 @@ pub fn project(width: f64, height: f64) -> Project {
 }
 
 /// Runs every stage after loading on the given shapes (one model each), default strips.
-pub fn build_shapes(project: Project, shapes: &[(&str, Shape)]) -> Build {
+pub fn build_shapes(project: Project, shapes: &[(&str, MeshData)]) -> Build {
     build_shapes_with(project, shapes, StripChoice::default())
 }
 
 /// Runs every stage after loading on the given shapes (one model each) with these strips.
 pub fn build_shapes_with(
     mut project: Project,
-    shapes: &[(&str, Shape)],
+    shapes: &[(&str, MeshData)],
     strips: StripChoice,
 ) -> Build {
     project.models = shapes
@@ -156,7 +156,7 @@ pub fn mix(mut z: u64) -> u64 {
 }
 
 /// `shape` jittered by `jitter` times its mean edge.
-pub fn jittered(shape: &Shape, jitter: f64, seed: u64) -> Shape {
+pub fn jittered(shape: &MeshData, jitter: f64, seed: u64) -> MeshData {
     twofold::shapes::jitter(shape, jitter * shape.to_mesh().average_edge_length(), seed)
 }
 
@@ -169,7 +169,7 @@ pub fn lifted_grid(
     (saddle, dome): (f64, f64),
     keep: impl Fn(usize, usize) -> bool,
     other: impl Fn(usize, usize, usize) -> bool,
-) -> Shape {
+) -> MeshData {
     let grid = twofold::shapes::quad_grid(nx, ny, cell);
     let (hx, hy) = (nx as f64 * cell / 2.0, ny as f64 * cell / 2.0);
     let half = hx.max(hy);
@@ -195,12 +195,12 @@ pub fn lifted_grid(
             faces.extend([vec![a, b, c], vec![a, c, d]]);
         }
     }
-    Shape { vertices, faces }
+    MeshData { vertices, faces }
 }
 
 /// `shape` as the load stage validates it with `options` (its format is OBJ).
 pub fn validated(
-    shape: &Shape,
+    shape: &MeshData,
     options: &twofold::stage::load::LoadOptions,
 ) -> Result<twofold::mesh::Mesh, String> {
     let text = shape.to_obj("");

@@ -70,7 +70,7 @@ enum Generator {
 }
 
 impl Generator {
-    fn shape(&self) -> shapes::Shape {
+    fn shape(&self) -> shapes::MeshData {
         match *self {
             Generator::Icosphere { subdivisions, radius, jitter, seed } => {
                 jittered(&shapes::icosphere(subdivisions, radius), jitter, seed)
@@ -86,7 +86,7 @@ impl Generator {
             Generator::SineWave { scale, jitter, seed } => {
                 let wave = shapes::sine_wave();
                 let vertices = wave.vertices.iter().map(|&v| v * scale).collect();
-                jittered(&shapes::Shape { vertices, faces: wave.faces }, jitter, seed)
+                jittered(&shapes::MeshData { vertices, faces: wave.faces }, jitter, seed)
             }
         }
     }

@@ -324,7 +324,7 @@ fn check_report(layout: &Layout, report: &Report) -> Result<(), TestCaseError> {
 
 /// A small random model: a jittered triangulated grid, a hypar, an icosphere or a grid of
 /// quads.
-fn small_shape() -> impl Strategy<Value = (String, shapes::Shape)> {
+fn small_shape() -> impl Strategy<Value = (String, shapes::MeshData)> {
     prop_oneof![
         (3usize..=10, 3usize..=10, 8.0..30.0f64, 0.0..0.2f64, any::<u64>()).prop_map(
             |(nx, ny, cell, jitter, seed)| {
@@ -339,7 +339,7 @@ fn small_shape() -> impl Strategy<Value = (String, shapes::Shape)> {
                     .iter()
                     .map(|v| DVec3::new(v.x, v.y, (v.x * v.x - v.y * v.y) / (cell * 20.0)))
                     .collect();
-                let shape = shapes::Shape { vertices: lifted, faces };
+                let shape = shapes::MeshData { vertices: lifted, faces };
                 (format!("grid {nx}x{ny}"), shapes::jitter(&shape, jitter * cell, seed))
             }
         ),
@@ -368,9 +368,9 @@ proptest! {
         if shelf {
             project.nesting.packer = NestPacker::Shelf;
         }
-        let named: Vec<(String, shapes::Shape)> =
+        let named: Vec<(String, shapes::MeshData)> =
             shapes.into_iter().enumerate().map(|(k, (n, s))| (format!("{n} {k}"), s)).collect();
-        let borrowed: Vec<(&str, shapes::Shape)> =
+        let borrowed: Vec<(&str, shapes::MeshData)> =
             named.iter().map(|(n, s)| (n.as_str(), s.clone())).collect();
         let shape = if tree { StripShape::Tree } else { StripShape::Chain };
         let build = common::build_shapes_with(

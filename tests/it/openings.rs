@@ -7,7 +7,7 @@ use twofold::manifest::{Openings, Project};
 use twofold::mesh::FaceId;
 use twofold::output::{Layout, Rounded};
 use twofold::pipeline::Build;
-use twofold::shapes::{self, Shape};
+use twofold::shapes::{self, MeshData};
 use twofold::stage::openings::{self, OpeningCounts};
 use twofold::stage::unfold::Nets;
 
@@ -20,7 +20,7 @@ fn with_openings(inset: f64, min_size: f64) -> Project {
 }
 
 /// The shapes the tests run on: triangles (an icosphere) and quads (a cube).
-fn shapes() -> Vec<(&'static str, Shape)> {
+fn shapes() -> Vec<(&'static str, MeshData)> {
     vec![("sphere", shapes::icosphere(2, 80.0)), ("cube", shapes::cube(60.0))]
 }
 

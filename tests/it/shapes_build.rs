@@ -60,13 +60,13 @@ fn a_six_quad_cube_leaves_the_optimal_two_connections_unfolded() {
 }
 
 /// Splits every quad of a shape along its first diagonal.
-fn triangulated(shape: shapes::Shape) -> shapes::Shape {
+fn triangulated(shape: shapes::MeshData) -> shapes::MeshData {
     let faces = shape
         .faces
         .iter()
         .flat_map(|f| (1..f.len() - 1).map(move |i| vec![f[0], f[i], f[i + 1]]))
         .collect();
-    shapes::Shape { vertices: shape.vertices, faces }
+    shapes::MeshData { vertices: shape.vertices, faces }
 }
 
 #[test]

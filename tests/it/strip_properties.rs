@@ -86,7 +86,7 @@ enum Generator {
 }
 
 impl Generator {
-    fn shape(&self) -> shapes::Shape {
+    fn shape(&self) -> shapes::MeshData {
         match *self {
             Generator::TriangleGrid {
                 nx,

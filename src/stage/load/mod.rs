@@ -1,4 +1,4 @@
-//! Stage 0, `load`: mesh file bytes (OBJ, STL, glTF/GLB, PLY, OFF) to a validated, welded
+//! The `load` stage: mesh file bytes (OBJ, STL, glTF/GLB, PLY, OFF) to a validated, welded
 //! [`Mesh`].
 //!
 //! Each format has its own small reader (`obj`, `stl`, `gltf`, `ply`, `off`) that turns bytes

@@ -1,4 +1,4 @@
-//! Stage 5, `nest`: every net placed on sheets of its own layer, inside the margins, at least
+//! The `nest` stage: every net placed on sheets of its own layer, inside the margins, at least
 //! `spacing` apart, turned but never mirrored.
 //!
 //! Two packers: `shelf.rs` puts each net's smallest bounding box on shelves (fast, and the

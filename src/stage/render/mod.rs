@@ -1,4 +1,4 @@
-//! Stage 6b, `render`: sheets and the assembly plan to SVG and PDF bytes (and sheets to DXF
+//! The `render` stage: sheets and the assembly plan to SVG and PDF bytes (and sheets to DXF
 //! text when `[output] formats` asks for it).
 //!
 //! Each output is first built as one `Page` of stroked polylines (millimetres, origin top-left,

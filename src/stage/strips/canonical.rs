@@ -163,7 +163,7 @@ mod tests {
                 f
             })
             .collect();
-        let other = shapes::Shape { vertices, faces }.to_mesh();
+        let other = shapes::MeshData { vertices, faces }.to_mesh();
         let (a, b) = (Canonical::new(&mesh), Canonical::new(&other));
         assert_eq!(a.mesh, b.mesh);
         assert_eq!(a.dual, b.dual);

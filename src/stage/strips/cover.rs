@@ -382,7 +382,7 @@ mod tests {
 
     /// Runs both algorithms on a shape; asserts the cover's invariants; returns the cover's
     /// and the paper's strip totals.
-    fn check(name: &str, shape: shapes::Shape, width: f64, height: f64) -> (usize, usize) {
+    fn check(name: &str, shape: shapes::MeshData, width: f64, height: f64) -> (usize, usize) {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
         let mut totals = [0; 2];

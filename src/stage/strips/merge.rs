@@ -390,7 +390,7 @@ pub(super) fn piece_area(hull: &[DVec2], faces: usize, rules: &CutRules) -> Opti
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::shapes::{self, Shape};
+    use crate::shapes::{self, MeshData};
     use crate::stage::dual::dual_graph;
     use crate::stage::strips::folding::Folding;
     use crate::stage::strips::patch::Patches;
@@ -399,7 +399,7 @@ mod tests {
     /// `width` × `height`, cutting where `other` says the other layer folds. Returns the
     /// pieces after, each in chain order, sorted.
     fn merged(
-        shape: &Shape,
+        shape: &MeshData,
         pieces: &[Vec<u32>],
         other: impl Fn(FaceId, FaceId) -> bool,
         (width, height): (f64, f64),

@@ -1,4 +1,4 @@
-//! Stage 2, `strips`: the two strip sets G_A and G_B, every strip free of self-overlap and
+//! The `strips` stage: the two strip sets G_A and G_B, every strip free of self-overlap and
 //! fitting the sheet, by one of four algorithms ([`select`]):
 //!
 //! - `regular` (`regular.rs`): the zigzag rows of a grid mesh, one direction per layer (3.2.1);

@@ -232,7 +232,7 @@ mod tests {
                 f
             })
             .collect();
-        let other = shapes::Shape { vertices: shape.vertices.clone(), faces }.to_mesh();
+        let other = shapes::MeshData { vertices: shape.vertices.clone(), faces }.to_mesh();
         let moved: Vec<Strip> = strips
             .iter()
             .rev()

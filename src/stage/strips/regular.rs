@@ -471,7 +471,7 @@ mod tests {
     }
 
     use super::*;
-    use crate::shapes::{self, Shape};
+    use crate::shapes::{self, MeshData};
     use crate::stage::dual::dual_graph;
     use crate::stage::offset::{OffsetOptions, offset};
     use crate::stage::strips::{Figures, invariants, select};
@@ -479,7 +479,7 @@ mod tests {
 
     /// An `nx` × `ny` grid of 10 mm squares, each split along a diagonal that alternates like
     /// a chequerboard, so vertices have four or eight faces (Figure 5 (e)).
-    fn union_jack(nx: u32, ny: u32) -> Shape {
+    fn union_jack(nx: u32, ny: u32) -> MeshData {
         let mut vertices = Vec::new();
         for j in 0..=ny {
             for i in 0..=nx {
@@ -502,12 +502,12 @@ mod tests {
                 }
             }
         }
-        Shape { vertices, faces }
+        MeshData { vertices, faces }
     }
 
     /// Regular strips of a shape on a printable area, checked: the invariants, chains, and the
     /// nets of the offset meshes needing no further cut. Returns the figures.
-    fn regular(name: &str, shape: &Shape, width: f64, height: f64) -> Figures {
+    fn regular(name: &str, shape: &MeshData, width: f64, height: f64) -> Figures {
         let mesh = shape.to_mesh();
         let dual = dual_graph(&mesh);
         let options = fitted(width, height, Algorithm::Regular);

@@ -5,12 +5,12 @@ use super::*;
 use crate::shapes;
 use crate::stage::dual::dual_graph;
 
-fn run(shape: &shapes::Shape, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
+fn run(shape: &shapes::MeshData, algorithm: Algorithm, shape_of_strips: Shape) -> StripSets {
     run_for(shape, algorithm, shape_of_strips, Economy::Balanced)
 }
 
 fn run_for(
-    shape: &shapes::Shape,
+    shape: &shapes::MeshData,
     algorithm: Algorithm,
     shape_of_strips: Shape,
     economy: Economy,
@@ -97,7 +97,7 @@ fn auto_reports_every_candidate_and_keeps_the_best() {
 
 #[test]
 fn the_lower_bound_counts_what_two_forests_can_fold() {
-    let bound = |shape: shapes::Shape| unconnected_lower_bound(&dual_graph(&shape.to_mesh()));
+    let bound = |shape: shapes::MeshData| unconnected_lower_bound(&dual_graph(&shape.to_mesh()));
     // 12 connections, 6 faces: each layer folds at most 5 (Figure 7).
     assert_eq!(bound(shapes::cube(40.0)), 2);
     assert_eq!(bound(shapes::icosphere(2, 60.0)), 0);
@@ -107,11 +107,11 @@ fn the_lower_bound_counts_what_two_forests_can_fold() {
         let t = shapes::torus(8, 6, 50.0, 20.0);
         // Merge each pair of triangles (a, b, c), (a, c, d) back into its quad.
         let faces = t.faces.chunks(2).map(|p| vec![p[0][0], p[0][1], p[0][2], p[1][2]]).collect();
-        shapes::Shape { vertices: t.vertices, faces }
+        shapes::MeshData { vertices: t.vertices, faces }
     };
     assert_eq!(bound(torus_quads.clone()), 2);
     // The union of two forests proves these exactly.
-    let exact = |shape: shapes::Shape| optimum(&dual_graph(&shape.to_mesh()));
+    let exact = |shape: shapes::MeshData| optimum(&dual_graph(&shape.to_mesh()));
     assert_eq!(exact(shapes::cube(40.0)), Optimum { unconnected: 2, proven: true });
     assert_eq!(exact(torus_quads), Optimum { unconnected: 2, proven: true });
     assert_eq!(exact(shapes::icosphere(2, 60.0)), Optimum { unconnected: 0, proven: true });

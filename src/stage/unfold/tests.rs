@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, RngSeed};
 
 use super::*;
-use crate::shapes::{self, Shape};
+use crate::shapes::{self, MeshData};
 use crate::stage::dual::dual_graph;
 use crate::stage::offset::{OffsetOptions, offset};
 use crate::stage::strips::{Algorithm, StripOptions, invariants as strip_invariants, select};
@@ -22,7 +22,7 @@ fn fan(rise: [f64; 6]) -> Mesh {
     let ring = ring.iter().zip(rise).map(|(&(x, y), z)| DVec3::new(10.0 * x, 10.0 * y, z));
     let vertices: Vec<DVec3> = std::iter::once(DVec3::ZERO).chain(ring).collect();
     let faces: Vec<Vec<u32>> = (0..6).map(|k| vec![0, 1 + k, 1 + (k + 1) % 6]).collect();
-    Shape { vertices, faces }.to_mesh()
+    MeshData { vertices, faces }.to_mesh()
 }
 
 /// The connection between faces `f` and `g`.
@@ -134,7 +134,7 @@ fn generator() -> impl Strategy<Value = Generator> {
     ]
 }
 
-fn shape(generator: &Generator) -> Shape {
+fn shape(generator: &Generator) -> MeshData {
     match *generator {
         Generator::Icosphere { subdivisions, radius } => shapes::icosphere(subdivisions, radius),
         Generator::Torus { major, minor, radius } => {
@@ -147,7 +147,7 @@ fn shape(generator: &Generator) -> Shape {
 /// Layer `l`'s positions: the mesh's vertices moved by up to `amplitude` mm, far more than a
 /// thickness offset moves them, so that strips selected on the mesh do overlap.
 fn moved(mesh: &Mesh, amplitude: f64, seed: u64) -> Vec<DVec3> {
-    let shape = Shape { vertices: mesh.vertices().to_vec(), faces: Vec::new() };
+    let shape = MeshData { vertices: mesh.vertices().to_vec(), faces: Vec::new() };
     shapes::jitter(&shape, amplitude, seed).vertices
 }
 
