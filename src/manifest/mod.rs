@@ -416,7 +416,7 @@ pub struct FaceChoice {
 pub struct Output {
     /// `formats`: each at most once, in [`OutputFormat::ALL`] order. SVG and PDF are written
     /// whatever the list says (the layout, the verifier and `check` read them); `dxf` adds a DXF
-    /// file per sheet.
+    /// file per sheet, `glb` the 3D `preview.glb`.
     pub formats: Vec<OutputFormat>,
 }
 
@@ -441,11 +441,14 @@ pub enum OutputFormat {
     Pdf,
     /// `sheets/S1-A.dxf`: DXF R12, millimetres, one layer per operation.
     Dxf,
+    /// `preview.glb`: both layers of every model in 3D, one node per strip.
+    Glb,
 }
 
 impl OutputFormat {
     /// Every format, in manifest-documentation order.
-    pub const ALL: [OutputFormat; 3] = [OutputFormat::Svg, OutputFormat::Pdf, OutputFormat::Dxf];
+    pub const ALL: [OutputFormat; 4] =
+        [OutputFormat::Svg, OutputFormat::Pdf, OutputFormat::Dxf, OutputFormat::Glb];
 
     /// Its name in the manifest.
     pub fn name(self) -> &'static str {
@@ -453,6 +456,7 @@ impl OutputFormat {
             OutputFormat::Svg => "svg",
             OutputFormat::Pdf => "pdf",
             OutputFormat::Dxf => "dxf",
+            OutputFormat::Glb => "glb",
         }
     }
 }

@@ -298,11 +298,12 @@ pub struct Model {
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Output {
-    /// Sheet file formats: `"svg"`, `"pdf"` and `"dxf"` (DXF R12 in millimetres, one layer per
-    /// operation, named as the SVG's layers). SVG and PDF are always written; add `"dxf"` for a
+    /// File formats: `"svg"`, `"pdf"`, `"dxf"` (DXF R12 in millimetres, one layer per
+    /// operation, named as the SVG's layers) and `"glb"` (`preview.glb`, both layers of every
+    /// model in 3D, one node per strip). SVG and PDF are always written; add `"dxf"` for a
     /// `sheets/S1-A.dxf` beside them. Default: `["svg", "pdf"]`.
     #[schemars(extend(
-        "items" = { "type": "string", "enum": ["svg", "pdf", "dxf"] },
+        "items" = { "type": "string", "enum": ["svg", "pdf", "dxf", "glb"] },
         "uniqueItems" = true,
         "default" = ["svg", "pdf"]
     ))]

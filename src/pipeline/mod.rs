@@ -653,12 +653,35 @@ pub fn finish(
     outputs.push(OutputFile { path: "assembly.svg".into(), bytes: assembly.svg.into_bytes() });
     outputs.push(OutputFile { path: "assembly.pdf".into(), bytes: assembly.pdf });
     outputs.push(OutputFile { path: "layout.json".into(), bytes: layout_text.into_bytes() });
+    outputs.extend(preview_file(project, &models));
     outputs.push(OutputFile {
         path: "report.json".into(),
         bytes: output::to_json(&report, true).into_bytes(),
     });
     Ok(Build { models, nesting, plan, report, outputs, warnings })
 }
+
+/// `preview.glb`, when `[output] formats` asks for it: every model's two layers in 3D.
+fn preview_file(project: &Project, models: &[ModelBuild]) -> Option<OutputFile> {
+    if !project.output.has(crate::manifest::OutputFormat::Glb) {
+        return None;
+    }
+    let shells: Vec<render::PreviewModel<'_>> = models
+        .iter()
+        .map(|m| render::PreviewModel {
+            mesh: &m.mesh,
+            dual: &m.dual,
+            strips: &m.strips,
+            labels: [&m.labels[0], &m.labels[1]],
+            offsets: &m.offsets,
+        })
+        .collect();
+    let bytes = render::preview(&shells, &project.materials);
+    Some(OutputFile { path: PREVIEW_FILE.into(), bytes })
+}
+
+/// The 3D preview's file, relative to the output directory.
+pub const PREVIEW_FILE: &str = "preview.glb";
 
 /// The build's warnings after the project's own (paper, cutter and tags that will not work
 /// well together), which come first and name the manifest.

@@ -6,8 +6,8 @@
 //! 1. every file whose bytes changed is written beside its destination under a temporary name
 //!    and flushed; files that are already as they should be are left alone;
 //! 2. a commit journal listing the renames is written and flushed;
-//! 3. the temporary files are renamed into place (each rename atomic), and sheet files of an
-//!    earlier build that this build did not produce are removed;
+//! 3. the temporary files are renamed into place (each rename atomic), and sheet files and
+//!    the 3D preview of an earlier build that this build did not produce are removed;
 //! 4. the journal is removed.
 //!
 //! A full disk or a kill before step 2 leaves the previous outputs untouched (the next write
@@ -232,7 +232,7 @@ fn recover(out_dir: &Path) -> std::io::Result<()> {
                 fs::rename(&temporary, out_dir.join(target))?;
             }
         }
-        remove_stale_sheets(out_dir, &journal.outputs)?;
+        remove_stale_outputs(out_dir, &journal.outputs)?;
     }
     fs::remove_file(&path)
 }
@@ -309,9 +309,13 @@ fn is_sheet_file(name: &str) -> bool {
         && (layer == "A" || layer == "B")
 }
 
-/// Removes sheet files of an earlier, larger build.
-fn remove_stale_sheets(out_dir: &Path, outputs: &[PathBuf]) -> std::io::Result<()> {
+/// Removes the sheet files of an earlier, larger build, and its 3D preview if this one has none.
+fn remove_stale_outputs(out_dir: &Path, outputs: &[PathBuf]) -> std::io::Result<()> {
     let fresh: Vec<&Path> = outputs.iter().map(PathBuf::as_path).collect();
+    let preview = Path::new(super::PREVIEW_FILE);
+    if !fresh.contains(&preview) && out_dir.join(preview).is_file() {
+        fs::remove_file(out_dir.join(preview))?;
+    }
     for entry in fs::read_dir(out_dir.join("sheets"))? {
         let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();

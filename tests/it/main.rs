@@ -31,6 +31,8 @@
 //! - `dxf`: DXF sheets read back with the `dxf` crate (millimetres, layers per operation,
 //!   the SVG's lengths), and no DXF unless `[output] formats` asks for it.
 //! - `watch`: `twofold watch` on real file changes: one rebuild per save, broken saves, Ctrl-C.
+//! - `preview`: `preview.glb` read back with the `gltf` crate: a node per strip, its faces at
+//!   its layer's offset positions, its folds as lines, its card's colour.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
 #![allow(clippy::unwrap_used)]
 
@@ -47,6 +49,7 @@ mod material;
 mod mesh_mutations;
 mod meshes;
 mod openings;
+mod preview;
 mod shapes_build;
 mod strip_ids;
 mod strip_properties;

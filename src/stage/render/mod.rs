@@ -1,5 +1,6 @@
 //! The `render` stage: sheets and the assembly plan to SVG and PDF bytes (and sheets to DXF
-//! text when `[output] formats` asks for it).
+//! text when `[output] formats` asks for it), and the models' two layers to a binary glTF
+//! preview (`preview.rs`) when it asks for `"glb"`.
 //!
 //! Each output is first built as one `Page` of stroked polylines (millimetres, origin top-left,
 //! y down) in named groups: a sheet here (`sheet_page`), the assembly sheet in the private
@@ -17,10 +18,12 @@ pub mod cutting;
 mod dxf;
 mod lettering;
 mod pdf;
+mod preview;
 mod svg;
 mod text;
 
 pub use bridges::Bridges;
+pub use preview::{PreviewModel, preview};
 
 use crate::geom::DVec2;
 use crate::manifest::{CutterProfile, Material, Output, OutputFormat, Tags};
