@@ -132,6 +132,16 @@ impl<'a> Checks<'a> {
         None
     }
 
+    /// [`Checks::count`] of a value that may be left out, `default` when it is.
+    pub fn count_or(
+        &mut self,
+        value: Option<&Located<u32>>,
+        default: u32,
+        key: &CountKey,
+    ) -> Option<u32> {
+        value.map_or(Some(default), |value| self.count(value, key))
+    }
+
     /// A whole number from 1 to `key`'s largest.
     pub fn count(&mut self, value: &Located<u32>, key: &CountKey) -> Option<u32> {
         let n = *value.get();

@@ -563,14 +563,8 @@ fn nesting(checks: &mut Checks<'_>, raw: Option<&raw::Nesting>) -> Option<NestSt
         Some(name) => checks.choice(name, "packer", &NestPacker::ALL, NestPacker::name),
         None => Some(defaults.packer),
     };
-    let rotations = match &raw.rotations {
-        Some(value) => checks.count(value, &keys::ROTATIONS),
-        None => Some(defaults.rotations),
-    };
-    let effort = match &raw.effort {
-        Some(value) => checks.count(value, &keys::EFFORT),
-        None => Some(defaults.effort),
-    };
+    let rotations = checks.count_or(raw.rotations.as_ref(), defaults.rotations, &keys::ROTATIONS);
+    let effort = checks.count_or(raw.effort.as_ref(), defaults.effort, &keys::EFFORT);
     let seed = raw.seed.as_ref().map_or(defaults.seed, |s| *s.get());
     Some(NestStrategy { packer: packer?, rotations: rotations?, seed, effort: effort? })
 }
@@ -671,10 +665,11 @@ fn repair(checks: &mut Checks<'_>, raw: &raw::Model) -> Option<RepairOptions> {
         Some(name) => checks.choice(name, "repair mode", &RepairMode::ALL, RepairMode::name),
         None => Some(defaults.mode),
     };
-    let min_part_faces = match &raw.min_part_faces {
-        Some(value) => checks.count(value, &keys::MIN_PART_FACES),
-        None => Some(defaults.min_part_faces),
-    };
+    let min_part_faces = checks.count_or(
+        raw.min_part_faces.as_ref(),
+        defaults.min_part_faces,
+        &keys::MIN_PART_FACES,
+    );
     Some(RepairOptions { mode: mode?, min_part_faces: min_part_faces? })
 }
 
