@@ -184,8 +184,8 @@ pub struct LayoutFace {
 
 /// Bump when `report.json` changes its format (fields added, removed or redefined); the
 /// report's `version`. 2: `build.material_use`, `models[].pieces`, each sheet's
-/// `printable_density`.
-pub const REPORT_VERSION: u32 = 2;
+/// `printable_density`. 3: `models[].assembly`.
+pub const REPORT_VERSION: u32 = 3;
 
 /// `report.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -302,6 +302,71 @@ pub struct ModelReport {
     pub pieces: PerLayer<Vec<PieceReport>>,
     /// What loading repaired in the mesh (`[[model]] repair`); all 0 for a mesh taken as it was.
     pub repairs: RepairReport,
+    /// The assembly order, as the assembly sheet gives it.
+    #[serde(default)]
+    pub assembly: AssemblyReport,
+}
+
+/// One model's assembly order (`models[].assembly`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct AssemblyReport {
+    /// `"zigzag"` or `"pairs"` (`[assembly] order`).
+    pub order: String,
+    /// The steps in order.
+    pub steps: Vec<StepReport>,
+}
+
+/// One assembly step: what it places and what that is glued onto.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepReport {
+    /// The strip it places, or in `pairs` order the A and B strips of a pair made first.
+    pub strips: Vec<StepStrip>,
+    /// The names of the pieces placed before that it is face-glued to (tag texts; a pair is
+    /// `A3+B2`), in the order they were placed; empty for the first step of a part.
+    pub onto: Vec<String>,
+}
+
+/// A strip in an assembly step.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepStrip {
+    /// Its layer, `"A"` or `"B"`.
+    pub layer: String,
+    /// Its id (`A7`), as in `pieces` and `layout.json`.
+    pub strip: String,
+    /// Its tag text, as on its sheet.
+    pub tag: String,
+}
+
+impl AssemblyReport {
+    /// The report of one model's plan; `labels` are its strips' tag texts per layer, which
+    /// the plan names them by.
+    pub fn of(
+        model: &crate::stage::assembly::ModelAssembly,
+        order: &str,
+        labels: &[Vec<String>; 2],
+    ) -> Self {
+        let steps = model
+            .steps
+            .iter()
+            .map(|step| StepReport {
+                strips: step
+                    .piece
+                    .strips()
+                    .into_iter()
+                    .map(|s| {
+                        let k = labels[s.layer.index()].iter().position(|l| *l == s.label);
+                        StepStrip {
+                            layer: s.layer.letter().to_string(),
+                            strip: k.map(|k| s.layer.strip_id(k)).unwrap_or_default(),
+                            tag: s.label.clone(),
+                        }
+                    })
+                    .collect(),
+                onto: step.onto.clone(),
+            })
+            .collect();
+        AssemblyReport { order: order.into(), steps }
+    }
 }
 
 /// The repair step's counts for one model (`stage::load::Repairs`, as the report writes them).

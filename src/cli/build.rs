@@ -19,8 +19,35 @@ pub(super) enum BuildOutcome {
         last: Box<pipeline::fresh::Remembered>,
         report: Box<crate::output::Report>,
     },
-    /// Failed; the problem was printed; the exit code.
-    Failed(u8),
+    /// Failed; the problem was printed.
+    Failed(Failure),
+}
+
+/// A failed build: its exit code and what was printed, without colours.
+#[derive(Clone, Debug)]
+pub(super) struct Failure {
+    /// The exit code.
+    pub code: u8,
+    /// The problems as printed (for the live page).
+    pub text: String,
+}
+
+impl Failure {
+    /// Prints a one-line problem and keeps it.
+    fn line(code: u8, text: String) -> Self {
+        eprintln!("{text}");
+        Failure { code, text }
+    }
+
+    /// Prints diagnostics and keeps their plain text.
+    fn diagnostics(code: u8, problems: &[crate::diagnostic::Diagnostic]) -> Self {
+        for p in problems {
+            super::report::eprint(p);
+        }
+        let text =
+            problems.iter().map(super::report::render_plain).collect::<Vec<_>>().join("\n\n");
+        Failure { code, text }
+    }
 }
 
 /// A pipeline run and every input file it read (the manifest, meshes, their resources), in
@@ -75,6 +102,8 @@ pub(super) struct PipelineOptions {
     pub progress: bool,
     /// Write nothing when the outputs on disk are already those of these inputs.
     pub skip_if_fresh: bool,
+    /// Also write `preview.glb`, whatever `[output] formats` says (the live page shows it).
+    pub preview: bool,
 }
 
 /// Reads and resolves the manifest and runs the pipeline, printing problems as they come.
@@ -82,7 +111,7 @@ pub(super) fn run_pipeline(
     manifest_path: &Path,
     out: Option<&Path>,
     cache: CacheChoice<'_>,
-    PipelineOptions { progress, skip_if_fresh }: PipelineOptions,
+    options: PipelineOptions,
 ) -> PipelineRun {
     let manifest_path = &manifest_file(manifest_path);
     let files = Files::new();
@@ -96,7 +125,7 @@ pub(super) fn run_pipeline(
         }
         None => Cache::disabled(),
     };
-    let outcome = run_with(&files, &cache, manifest_path, out, progress, skip_if_fresh);
+    let outcome = run_with(&files, &cache, manifest_path, out, options);
     PipelineRun { outcome, inputs: files.paths(), files, cache }
 }
 
@@ -105,34 +134,37 @@ fn run_with(
     cache: &Cache,
     manifest_path: &Path,
     out: Option<&Path>,
-    progress: bool,
-    skip_if_fresh: bool,
+    PipelineOptions { progress, skip_if_fresh, preview }: PipelineOptions,
 ) -> BuildOutcome {
     let text = match files.read(manifest_path) {
         Ok(bytes) => match String::from_utf8(bytes) {
             Ok(text) => text,
             Err(_) => {
-                eprintln!("{}: error: the manifest is not UTF-8 text", manifest_path.display());
-                return BuildOutcome::Failed(super::EXIT_INPUT);
+                return BuildOutcome::Failed(Failure::line(
+                    super::EXIT_INPUT,
+                    format!("{}: error: the manifest is not UTF-8 text", manifest_path.display()),
+                ));
             }
         },
         Err(e) => {
-            eprintln!("{}: error: cannot read the manifest: {e}", manifest_path.display());
-            return BuildOutcome::Failed(super::EXIT_USAGE_OR_IO);
+            return BuildOutcome::Failed(Failure::line(
+                super::EXIT_USAGE_OR_IO,
+                format!("{}: error: cannot read the manifest: {e}", manifest_path.display()),
+            ));
         }
     };
     let read = |path: &Path| files.read(path);
     let mut project = match manifest::load_manifest_with(manifest_path, &text, &read) {
         Ok(project) => project,
         Err(problems) => {
-            for p in &problems {
-                super::report::eprint(p);
-            }
-            return BuildOutcome::Failed(super::EXIT_INPUT);
+            return BuildOutcome::Failed(Failure::diagnostics(super::EXIT_INPUT, &problems));
         }
     };
     if let Some(out) = out {
         project.out_dir = out.to_path_buf();
+    }
+    if preview {
+        project.output.add(manifest::OutputFormat::Glb);
     }
     if skip_if_fresh && let Some(last) = pipeline::fresh::up_to_date(&project, files, cache) {
         match pipeline::fresh::confirm(&project, &last) {
@@ -146,8 +178,10 @@ fn run_with(
             // Another build wrote the outputs after they were looked at: build after all.
             Ok(None) => {}
             Err(e) => {
-                eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
-                return BuildOutcome::Failed(super::EXIT_USAGE_OR_IO);
+                return BuildOutcome::Failed(Failure::line(
+                    super::EXIT_USAGE_OR_IO,
+                    format!("{}: error: cannot write the outputs: {e}", project.out_dir.display()),
+                ));
             }
         }
     }
@@ -157,15 +191,12 @@ fn run_with(
     match result {
         Ok(build) => BuildOutcome::Built { project: Box::new(project), build: Box::new(build) },
         Err(BuildError::Input(problems)) => {
-            for p in &problems {
-                super::report::eprint(p);
-            }
-            BuildOutcome::Failed(super::EXIT_INPUT)
+            BuildOutcome::Failed(Failure::diagnostics(super::EXIT_INPUT, &problems))
         }
-        Err(BuildError::Internal(message)) => {
-            eprintln!("internal error: {message}");
-            BuildOutcome::Failed(super::EXIT_INTERNAL)
-        }
+        Err(BuildError::Internal(message)) => BuildOutcome::Failed(Failure::line(
+            super::EXIT_INTERNAL,
+            format!("internal error: {message}"),
+        )),
     }
 }
 
@@ -188,17 +219,17 @@ pub(super) fn run(
 ) -> u8 {
     let started = Instant::now();
     // The comparison needs the models in memory, so it never stops at "up to date".
-    let options = PipelineOptions { progress: !quiet, skip_if_fresh: !compare };
+    let options = PipelineOptions { progress: !quiet, skip_if_fresh: !compare, preview: false };
     let run = run_pipeline(manifest_path, out, cache, options);
     let (project, build) = match run.outcome {
         BuildOutcome::Built { project, build } => (project, build),
         BuildOutcome::UpToDate { project, last, report } => {
             return up_to_date(&project, &last, &report, started, quiet, explain);
         }
-        BuildOutcome::Failed(code) => return code,
+        BuildOutcome::Failed(failure) => return failure.code,
     };
-    if let Err(code) = keep(&project, &run.files, &run.cache, &build) {
-        return code;
+    if let Err(failure) = keep(&project, &run.files, &run.cache, &build) {
+        return failure.code;
     }
     if !quiet {
         summary(&project, &build.warnings, &build.report, started);
@@ -282,7 +313,6 @@ fn summary(
     );
 }
 
-/// Writes a finished build's outputs, printing the problem if that fails.
 /// Writes a finished build's outputs and remembers what it read, so that the next run with
 /// nothing changed can stop at "up to date"; says why it could not write.
 pub(super) fn keep(
@@ -290,10 +320,12 @@ pub(super) fn keep(
     files: &Files,
     cache: &Cache,
     build: &Build,
-) -> Result<(), u8> {
+) -> Result<(), Failure> {
     pipeline::write::write_outputs(&project.out_dir, &build.outputs).map_err(|e| {
-        eprintln!("{}: error: cannot write the outputs: {e}", project.out_dir.display());
-        super::EXIT_USAGE_OR_IO
+        Failure::line(
+            super::EXIT_USAGE_OR_IO,
+            format!("{}: error: cannot write the outputs: {e}", project.out_dir.display()),
+        )
     })?;
     pipeline::fresh::remember(project, files, cache, build);
     Ok(())

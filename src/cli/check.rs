@@ -6,7 +6,7 @@ use super::build::{BuildOutcome, CacheChoice, PipelineOptions, run_pipeline};
 
 pub(super) fn run(manifest: &Path) -> u8 {
     // No progress line, and a full build even when the outputs on disk are current.
-    let options = PipelineOptions { progress: false, skip_if_fresh: false };
+    let options = PipelineOptions { progress: false, skip_if_fresh: false, preview: false };
     match run_pipeline(manifest, None, CacheChoice::Off, options).outcome {
         BuildOutcome::Built { build, .. } => {
             for w in &build.warnings {
@@ -18,6 +18,6 @@ pub(super) fn run(manifest: &Path) -> u8 {
         }
         // Asked never to stop at "up to date": it builds in memory, without a cache.
         BuildOutcome::UpToDate { .. } => super::EXIT_OK,
-        BuildOutcome::Failed(code) => code,
+        BuildOutcome::Failed(failure) => failure.code,
     }
 }

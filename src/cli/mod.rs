@@ -7,6 +7,7 @@ mod init;
 mod progress;
 mod report;
 mod schema;
+mod serve;
 mod watch;
 
 use std::path::PathBuf;
@@ -86,6 +87,17 @@ enum Command {
         /// drives, some containers).
         #[arg(long)]
         poll: bool,
+        /// Serve a live page of the sheets, the shell in 3D and the assembly steps, updated at
+        /// every rebuild (open the address it prints in a browser).
+        #[arg(long)]
+        serve: bool,
+        /// The live page's port (0: any free port).
+        #[arg(long, requires = "serve", default_value_t = serve::DEFAULT_PORT)]
+        port: u16,
+        /// The address the live page listens on; other machines can reach it only when this is
+        /// not the loopback address.
+        #[arg(long, requires = "serve", value_name = "ADDR", default_value = "127.0.0.1")]
+        bind: std::net::IpAddr,
     },
     /// Remove the stage cache (`.twofold/cache/` beside the manifest, or `--cache DIR`).
     Clean {
@@ -157,12 +169,13 @@ pub fn main() -> ExitCode {
             let options = build::RunOptions { quiet, compare: compare_algorithms, explain };
             build::run(&target.manifest, target.out.as_deref(), target.cache(), options)
         }
-        Command::Watch { target, quiet, poll } => watch::run(&watch::Settings {
+        Command::Watch { target, quiet, poll, serve, port, bind } => watch::run(&watch::Settings {
             manifest: &target.manifest,
             out: target.out.as_deref(),
             cache: target.cache(),
             poll,
             quiet,
+            serve: serve.then_some(std::net::SocketAddr::new(bind, port)),
         }),
         Command::Clean { manifest, cache } => {
             let choice =

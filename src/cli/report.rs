@@ -8,8 +8,17 @@ pub fn eprint(diagnostic: &Diagnostic) {
     eprintln!("{}", render(diagnostic));
 }
 
-/// The text printed for a diagnostic.
+/// The text printed for a diagnostic: coloured on a terminal.
 pub fn render(d: &Diagnostic) -> String {
+    render_with(d, theme())
+}
+
+/// The text of a diagnostic without colours (the live page shows it).
+pub fn render_plain(d: &Diagnostic) -> String {
+    render_with(d, miette::GraphicalTheme::unicode_nocolor())
+}
+
+fn render_with(d: &Diagnostic, theme: miette::GraphicalTheme) -> String {
     // The plain first line always names file:line:column, so it can be grepped and clicked.
     let mut text = d.to_string();
     if let (Some(source), Some(span), Some(file)) = (&d.source, &d.span, &d.file) {
@@ -23,7 +32,7 @@ pub fn render(d: &Diagnostic) -> String {
             file.display().to_string(),
             source.to_string(),
         ));
-        let handler = miette::GraphicalReportHandler::new_themed(theme());
+        let handler = miette::GraphicalReportHandler::new_themed(theme);
         let mut out = String::new();
         if handler.render_report(&mut out, report.as_ref()).is_ok() {
             // The snippet repeats the message; keep only the source excerpt below our line.

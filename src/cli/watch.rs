@@ -13,6 +13,7 @@
 //! build's writes always finish before the process exits.
 
 use std::collections::BTreeSet;
+use std::net::SocketAddr;
 use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, Sender};
@@ -24,6 +25,7 @@ use notify_debouncer_full::{
 };
 
 use super::build::{self, BuildOutcome, CacheChoice};
+use super::serve::LivePage;
 use crate::cache;
 use crate::manifest::resolve::DEFAULT_OUT;
 use crate::output::StageStatus;
@@ -47,6 +49,8 @@ pub(super) struct Settings<'a> {
     pub poll: bool,
     /// `--quiet`: only the summaries and errors.
     pub quiet: bool,
+    /// `--serve`: the live page's address.
+    pub serve: Option<SocketAddr>,
 }
 
 /// What reaches the watch loop, from the watcher's thread or the Ctrl-C handler.
@@ -61,6 +65,17 @@ enum Message {
 
 /// Runs `twofold watch` until Ctrl-C; returns the exit code.
 pub(super) fn run(settings: &Settings<'_>) -> u8 {
+    let page = match settings.serve.map(LivePage::start).transpose() {
+        Ok(page) => page,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return super::EXIT_USAGE_OR_IO;
+        }
+    };
+    if let Some(page) = &page {
+        // First, so that a browser can be opened while the first build runs.
+        eprintln!("live page at {}", page.url());
+    }
     let (sender, receiver) = mpsc::channel();
     let interrupt = sender.clone();
     if let Err(e) = ctrlc::set_handler(move || {
@@ -81,7 +96,7 @@ pub(super) fn run(settings: &Settings<'_>) -> u8 {
             handler(sender),
             RecommendedCache::new(),
         ) {
-            Ok(debouncer) => serve(debouncer, &receiver, settings),
+            Ok(debouncer) => watch(debouncer, &receiver, settings, page.as_ref()),
             Err(e) => cannot_watch(&e),
         }
     } else {
@@ -90,7 +105,7 @@ pub(super) fn run(settings: &Settings<'_>) -> u8 {
             handler(sender),
             RecommendedCache::new(),
         ) {
-            Ok(debouncer) => serve(debouncer, &receiver, settings),
+            Ok(debouncer) => watch(debouncer, &receiver, settings, page.as_ref()),
             Err(e) => cannot_watch(&e),
         }
     }
@@ -119,11 +134,13 @@ fn handler(sender: Sender<Message>) -> impl FnMut(DebounceEventResult) + Send + 
     }
 }
 
-/// The loop: first build, then one rebuild per batch of relevant changes, until Ctrl-C.
-fn serve<T: Watcher>(
+/// The loop: first build, then one rebuild per batch of relevant changes, until Ctrl-C; each
+/// shown on the live page when there is one.
+fn watch<T: Watcher>(
     debouncer: Debouncer<T, RecommendedCache>,
     receiver: &Receiver<Message>,
     settings: &Settings<'_>,
+    page: Option<&LivePage>,
 ) -> u8 {
     let manifest = build::manifest_file(settings.manifest);
     let mut interest = Interest::new(&manifest, settings);
@@ -132,8 +149,9 @@ fn serve<T: Watcher>(
     // The manifest's folder is watched before the first build reads it, so a save during that
     // build is not lost; the folders that build finds are watched after it.
     folders.update(interest.folders());
-    let (attempt, elapsed) = try_build(settings);
+    let (attempt, elapsed) = try_build(settings, page);
     let line = summary_line(&attempt, elapsed, None);
+    show(page, &attempt, &line);
     interest.learn(attempt);
     folders.update(interest.folders());
     if folders.watched.is_empty() {
@@ -173,8 +191,9 @@ fn serve<T: Watcher>(
             continue;
         }
         let names: Vec<String> = changed.iter().map(|p| interest.name(p)).collect();
-        let (attempt, elapsed) = try_build(settings);
+        let (attempt, elapsed) = try_build(settings, page);
         let line = summary_line(&attempt, elapsed, Some(&names));
+        show(page, &attempt, &line);
         interest.learn(attempt);
         folders.update(interest.folders());
         eprintln!("{line}");
@@ -198,12 +217,25 @@ enum Attempt {
         out_dir: PathBuf,
         /// Every file it read.
         inputs: Vec<PathBuf>,
+        /// Every file it wrote (or found written), relative to `out_dir`.
+        outputs: Vec<PathBuf>,
     },
     /// Failed (the problem was printed); nothing was written.
     Failed {
         /// Every file it read before it failed; none when it panicked.
         inputs: Vec<PathBuf>,
+        /// The problem, as printed but without colours.
+        error: String,
     },
+}
+
+/// Shows a finished build on the live page.
+fn show(page: Option<&LivePage>, attempt: &Attempt, line: &str) {
+    match (page, attempt) {
+        (Some(page), Attempt::Built { out_dir, outputs, .. }) => page.built(out_dir, outputs, line),
+        (Some(page), Attempt::Failed { error, .. }) => page.failed(error, line),
+        (None, _) => {}
+    }
 }
 
 /// A successful build as its summary line tells it.
@@ -230,14 +262,21 @@ impl Figures {
 }
 
 /// Builds and writes, printing problems as `build` does; a panic is reported, not fatal.
-fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
+fn try_build(settings: &Settings<'_>, page: Option<&LivePage>) -> (Attempt, Duration) {
     let started = Instant::now();
+    if let Some(page) = page {
+        page.building();
+    }
     let result = std::panic::catch_unwind(AssertUnwindSafe(|| {
-        let options = build::PipelineOptions { progress: !settings.quiet, skip_if_fresh: true };
+        let options = build::PipelineOptions {
+            progress: !settings.quiet,
+            skip_if_fresh: true,
+            preview: page.is_some(),
+        };
         let run = build::run_pipeline(settings.manifest, settings.out, settings.cache, options);
         let (project, build) = match run.outcome {
             BuildOutcome::Built { project, build } => (project, build),
-            BuildOutcome::UpToDate { project, report, .. } => {
+            BuildOutcome::UpToDate { project, report, last } => {
                 // Nothing changed (a save that put back what was built last): the outputs stand.
                 let figures =
                     Figures { built: 0, stages: report.stages.len(), sheets: report.build.sheets };
@@ -245,12 +284,15 @@ fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
                     figures,
                     out_dir: project.out_dir.clone(),
                     inputs: run.inputs,
+                    outputs: last.outputs(),
                 };
             }
-            BuildOutcome::Failed(_) => return Attempt::Failed { inputs: run.inputs },
+            BuildOutcome::Failed(failure) => {
+                return Attempt::Failed { inputs: run.inputs, error: failure.text };
+            }
         };
-        if build::keep(&project, &run.files, &run.cache, &build).is_err() {
-            return Attempt::Failed { inputs: run.inputs };
+        if let Err(failure) = build::keep(&project, &run.files, &run.cache, &build) {
+            return Attempt::Failed { inputs: run.inputs, error: failure.text };
         }
         if !settings.quiet {
             for w in &build.warnings {
@@ -263,11 +305,17 @@ fn try_build(settings: &Settings<'_>) -> (Attempt, Duration) {
             stages: stages.len(),
             sheets: build.report.build.sheets,
         };
-        Attempt::Built { figures, out_dir: project.out_dir.clone(), inputs: run.inputs }
+        Attempt::Built {
+            figures,
+            out_dir: project.out_dir.clone(),
+            inputs: run.inputs,
+            outputs: build.outputs.iter().map(|o| o.path.clone()).collect(),
+        }
     }));
     let attempt = result.unwrap_or_else(|_| {
-        eprintln!("internal error: the build panicked (a bug); still watching");
-        Attempt::Failed { inputs: Vec::new() }
+        let error = "internal error: the build panicked (a bug); still watching";
+        eprintln!("{error}");
+        Attempt::Failed { inputs: Vec::new(), error: error.into() }
     });
     (attempt, started.elapsed())
 }
@@ -310,7 +358,7 @@ impl Interest {
                 self.inputs.clear();
                 inputs
             }
-            Attempt::Failed { inputs } => inputs,
+            Attempt::Failed { inputs, .. } => inputs,
         };
         self.inputs.insert(self.manifest.clone());
         self.inputs.extend(inputs.iter().map(|p| resolved(p)));
@@ -430,16 +478,28 @@ mod tests {
     use super::*;
 
     fn settings(manifest: &Path) -> Settings<'_> {
-        Settings { manifest, out: None, cache: CacheChoice::Default, poll: false, quiet: true }
+        Settings {
+            manifest,
+            out: None,
+            cache: CacheChoice::Default,
+            poll: false,
+            quiet: true,
+            serve: None,
+        }
     }
 
     #[test]
     fn the_summary_line_says_what_changed_what_was_built_and_the_sheets() {
         let figures = Figures { built: 3, stages: 14, sheets: 23 };
-        let built = Attempt::Built { figures, out_dir: PathBuf::new(), inputs: Vec::new() };
+        let built = Attempt::Built {
+            figures,
+            out_dir: PathBuf::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+        };
         let line = summary_line(&built, Duration::from_millis(41), Some(&["mesh.obj".into()]));
         assert_eq!(line, "rebuilt after mesh.obj changed: 3 of 14 stages built, 41 ms, 23 sheets");
-        let failed = Attempt::Failed { inputs: Vec::new() };
+        let failed = Attempt::Failed { inputs: Vec::new(), error: String::new() };
         let line = summary_line(&failed, Duration::ZERO, Some(&["twofold.toml".into()]));
         assert_eq!(line, "build failed after twofold.toml changed; the last good outputs are kept");
         let one = Figures { built: 0, stages: 8, sheets: 1 };
@@ -458,6 +518,7 @@ mod tests {
         interest.learn(Attempt::Built {
             figures: Figures { built: 1, stages: 1, sheets: 1 },
             out_dir: dir.path().join("out"),
+            outputs: Vec::new(),
             inputs: vec![manifest.clone(), dir.path().join("mesh.obj")],
         });
         assert_eq!(interest.relevant(&base.join("mesh.obj")), Some(base.join("mesh.obj")));
@@ -478,14 +539,15 @@ mod tests {
         let built = |inputs: Vec<PathBuf>| Attempt::Built {
             figures: Figures { built: 1, stages: 1, sheets: 1 },
             out_dir: dir.path().join("out"),
+            outputs: Vec::new(),
             inputs,
         };
         interest.learn(built(vec![manifest.clone(), dir.path().join("a.obj")]));
         // A broken manifest reads nothing else: a.obj stays watched.
-        interest.learn(Attempt::Failed { inputs: vec![manifest.clone()] });
+        interest.learn(Attempt::Failed { inputs: vec![manifest.clone()], error: String::new() });
         assert!(interest.relevant(&base.join("a.obj")).is_some());
         // A panicked build reads nothing: the manifest stays watched.
-        interest.learn(Attempt::Failed { inputs: Vec::new() });
+        interest.learn(Attempt::Failed { inputs: Vec::new(), error: String::new() });
         assert!(interest.relevant(&manifest).is_some());
         // The model now names b.obj: a.obj is no longer of interest.
         interest.learn(built(vec![manifest.clone(), dir.path().join("b.obj")]));
@@ -503,6 +565,7 @@ mod tests {
         interest.learn(Attempt::Built {
             figures: Figures { built: 1, stages: 1, sheets: 1 },
             out_dir: dir.path().join("cuts"),
+            outputs: Vec::new(),
             inputs: vec![manifest.clone(), dir.path().join("cuts/mesh.obj")],
         });
         assert_eq!(interest.relevant(&base.join("cuts/mesh.obj")), None);

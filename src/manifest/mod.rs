@@ -430,6 +430,14 @@ impl Output {
     pub fn has(&self, format: OutputFormat) -> bool {
         self.formats.contains(&format)
     }
+
+    /// Asks for `format` too, keeping the list in [`OutputFormat::ALL`] order.
+    pub fn add(&mut self, format: OutputFormat) {
+        if !self.has(format) {
+            self.formats.push(format);
+            self.formats.sort();
+        }
+    }
 }
 
 /// A sheet file format, `[output] formats`.

@@ -39,6 +39,14 @@ impl Remembered {
     pub fn report(&self) -> Option<Report> {
         serde_json::from_str(&self.report).ok()
     }
+
+    /// The paths of the build's outputs, relative to its output directory, `report.json`
+    /// among them.
+    pub fn outputs(&self) -> Vec<PathBuf> {
+        let mut paths: Vec<PathBuf> = self.outputs.iter().map(|(p, _)| p.clone()).collect();
+        paths.push("report.json".into());
+        paths
+    }
 }
 
 /// Where a project's memory is kept: its manifest and output directory (two builds of one

@@ -643,6 +643,9 @@ pub fn finish(
     );
     // The assembly sheet shows the sheets' estimates, so it is drawn once they are known.
     report.build.cutting = report::cutting(project, &nesting, &sheets.sheets);
+    for ((model, assembly), built) in report.models.iter_mut().zip(&plan.models).zip(&models) {
+        model.assembly = output::AssemblyReport::of(assembly, plan.order.name(), &built.labels);
+    }
     let summary = report::sheets_summary(&nesting, &sheets.sheets, &report, material);
     let assembly = assembly_sheet_stage(&mut runner, project, (&plan, plan_hash), &summary);
     stages.push(sheets.run);
@@ -669,6 +672,7 @@ fn preview_file(project: &Project, models: &[ModelBuild]) -> Option<OutputFile> 
     let shells: Vec<render::PreviewModel<'_>> = models
         .iter()
         .map(|m| render::PreviewModel {
+            name: &m.name,
             mesh: &m.mesh,
             dual: &m.dual,
             strips: &m.strips,

@@ -92,6 +92,8 @@ pub(super) fn report(
                         PerLayer { a: of(Layer::A), b: of(Layer::B) }
                     },
                     repairs: output::RepairReport::new(&m.repairs),
+                    // Known once the plan is made (`finish`).
+                    assembly: output::AssemblyReport::default(),
                 }
             })
             .collect(),

@@ -31,6 +31,8 @@
 //! - `dxf`: DXF sheets read back with the `dxf` crate (millimetres, layers per operation,
 //!   the SVG's lengths), and no DXF unless `[output] formats` asks for it.
 //! - `watch`: `twofold watch` on real file changes: one rebuild per save, broken saves, Ctrl-C.
+//! - `live_page`: `twofold watch --serve` over raw HTTP: the page, the state, the outputs, the
+//!   event stream across good and broken saves, and every path leading elsewhere refused.
 //! - `preview`: `preview.glb` read back with the `gltf` crate: a node per strip, its faces at
 //!   its layer's offset positions, its folds as lines, its card's colour.
 // Tests fail loudly on any unexpected error; unwrap is the clearest way to say so here.
@@ -45,6 +47,7 @@ mod dxf;
 mod examples;
 mod incremental;
 mod lettering;
+mod live_page;
 mod material;
 mod mesh_mutations;
 mod meshes;

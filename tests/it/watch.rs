@@ -17,17 +17,17 @@ use crate::common::{copy_example, snapshot};
 const DEADLINE: Duration = Duration::from_secs(10);
 
 /// A running `twofold watch`, killed when dropped (a failed test leaves no process behind).
-struct Watch {
+pub(crate) struct Watch {
     child: Child,
     lines: Receiver<String>,
     /// Every line of stderr so far, for failure messages.
-    log: Vec<String>,
+    pub(crate) log: Vec<String>,
     /// The summary lines so far: `first build…`, `rebuilt after…`, `build failed after…`.
     outcomes: Vec<String>,
 }
 
 impl Watch {
-    fn start(dir: &Path, extra: &[&str]) -> Watch {
+    pub(crate) fn start(dir: &Path, extra: &[&str]) -> Watch {
         let mut child = Command::new(env!("CARGO_BIN_EXE_twofold"))
             .args(["watch", "twofold.toml"])
             .args(extra)
@@ -51,7 +51,7 @@ impl Watch {
     }
 
     /// Waits for the next summary line and returns it.
-    fn next_outcome(&mut self) -> String {
+    pub(crate) fn next_outcome(&mut self) -> String {
         let deadline = Instant::now() + DEADLINE;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
@@ -80,6 +80,24 @@ impl Watch {
         let start = self.log.iter().rposition(|l| l == outcome).unwrap_or(0);
         let before = self.log[..start].iter().rposition(|l| is_outcome(l)).map_or(0, |i| i + 1);
         self.log[before..=start].join("\n")
+    }
+
+    /// Waits for the line that gives the live page's address (`--serve`) and returns the
+    /// address.
+    pub(crate) fn page_address(&mut self) -> String {
+        let deadline = Instant::now() + DEADLINE;
+        loop {
+            let left = deadline.saturating_duration_since(Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(line) => {
+                    self.log.push(line.clone());
+                    if let Some(url) = line.strip_prefix("live page at ") {
+                        return url.to_string();
+                    }
+                }
+                Err(_) => panic!("no live page address; stderr:\n{}", self.log.join("\n")),
+            }
+        }
     }
 
     fn is_running(&mut self) -> bool {

@@ -2,7 +2,8 @@
 //! strip named by its tag text, so any glTF viewer (Blender, a browser) shows where each strip
 //! goes on the model.
 //!
-//! Each strip's node has one mesh of two primitives: its faces as triangles (fans of each
+//! Each strip's node has one mesh of two primitives (and `extras` naming its model, layer and
+//! strip id, for viewers that show the assembly order): its faces as triangles (fans of each
 //! face, from the layer's offset positions) in its layer card's colour, shaded per strip so
 //! neighbours differ, and its folds as lines. Units are metres, as glTF asks (the mesh's
 //! millimetres over 1000), axes as in the mesh file. The JSON is written with sorted keys and
@@ -22,6 +23,8 @@ use super::parse_color;
 /// One model's shell to show: its mesh, final strips with their tag texts, and offset layers.
 #[derive(Clone, Copy, Debug)]
 pub struct PreviewModel<'a> {
+    /// The model's name (each node's `extras.model`).
+    pub name: &'a str,
     /// The mesh the strips' faces and the offsets' vertices refer to.
     pub mesh: &'a Mesh,
     /// Its dual graph (the folds' edges).
@@ -73,7 +76,15 @@ pub fn preview(models: &[PreviewModel<'_>], materials: &[Material; 2]) -> Vec<u8
                 }
                 file.meshes.push(json!({ "primitives": primitives }));
                 let mesh = file.meshes.len() - 1;
-                file.nodes.push(json!({ "name": model.labels[layer.index()][k], "mesh": mesh }));
+                file.nodes.push(json!({
+                    "name": model.labels[layer.index()][k],
+                    "mesh": mesh,
+                    "extras": {
+                        "model": model.name,
+                        "layer": layer.letter(),
+                        "strip": layer.strip_id(k),
+                    },
+                }));
             }
         }
     }
