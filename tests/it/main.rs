@@ -31,6 +31,9 @@
 //! - `dxf`: DXF sheets read back with the `dxf` crate (millimetres, layers per operation,
 //!   the SVG's lengths), and no DXF unless `[output] formats` asks for it.
 //! - `watch`: `twofold watch` on real file changes: one rebuild per save, broken saves, Ctrl-C.
+//! - `browser`: the live page in headless Chromium (over `cdp`, a small DevTools-protocol
+//!   client): sheets, the 3D view, a save followed without reload, a broken save's error, an
+//!   assembly step; screenshots in `target/tmp/live-page/`.
 //! - `live_page`: `twofold watch --serve` over raw HTTP: the page, the state, the outputs, the
 //!   event stream across good and broken saves, and every path leading elsewhere refused.
 //! - `preview`: `preview.glb` read back with the `gltf` crate: a node per strip, its faces at
@@ -39,6 +42,8 @@
 #![allow(clippy::unwrap_used)]
 
 mod assembly_order;
+mod browser;
+mod cdp;
 mod cli;
 mod common;
 mod coverage;
