@@ -9,22 +9,30 @@
 //! folder. On the loopback address (the default) it also answers only requests that name a
 //! loopback host, so that a web page elsewhere cannot reach it through a DNS name of its own.
 //!
-//! The watch loop publishes; each request runs on a thread of its own (an event stream lives
-//! as long as its page), so a slow client never holds up a build.
+//! The watch loop publishes; each connection runs on a thread of its own (an event stream lives
+//! as long as its page), so a slow client never holds up a build. The HTTP is the little a page
+//! on this machine needs, written here on `std::net`: `GET` and `HEAD`, one request per
+//! connection, every body sent whole with its length. (tiny_http 0.12 was tried first: under
+//! load its connection pool left a connection accepted but never read, and a page's sixth file
+//! never came.)
 
-use std::io::Write;
-use std::net::{IpAddr, SocketAddr};
+use std::io::{Read, Write};
+use std::net::{IpAddr, SocketAddr, TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
 use std::time::Duration;
-
-use tiny_http::{Header, Method, Request, Response, Server};
 
 /// The port `--serve` listens on unless `--port` says otherwise.
 pub(super) const DEFAULT_PORT: u16 = 8321;
 
 /// How often an idle event stream sends a comment, so that a page gone away is noticed.
 const KEEP_ALIVE: Duration = Duration::from_secs(15);
+
+/// How long a client may take to send its request.
+const REQUEST_TIMEOUT: Duration = Duration::from_secs(10);
+
+/// The longest request head read; a page's requests are a few hundred bytes.
+const REQUEST_LIMIT: usize = 16 * 1024;
 
 /// The page's own files: URL path, content type, bytes.
 const PAGE: [(&str, &str, &str); 4] = [
@@ -91,23 +99,28 @@ pub(super) struct LivePage {
 impl LivePage {
     /// Listens on `address` (port 0: any free port) and answers in the background.
     pub fn start(address: SocketAddr) -> Result<LivePage, String> {
-        let server = Server::http(address)
-            .map_err(|e| format!("cannot serve the live page on {address}: {e}"))?;
-        let local = server
-            .server_addr()
-            .to_ip()
-            .ok_or_else(|| format!("cannot serve the live page on {address}"))?;
+        let cannot = |e: std::io::Error| {
+            format!(
+                "cannot serve the live page on {address}: {e}; choose another port with \
+                 `--port N` (`--port 0`: any free port)"
+            )
+        };
+        let listener = TcpListener::bind(address).map_err(cannot)?;
+        let local = listener.local_addr().map_err(cannot)?;
         let shared = Arc::new(Shared::default());
-        let hosts = allowed_hosts(local);
+        let hosts: Arc<Option<Vec<String>>> = Arc::new(allowed_hosts(local));
         let serving = Arc::clone(&shared);
         std::thread::spawn(move || {
-            for request in server.incoming_requests() {
-                let shared = Arc::clone(&serving);
-                let hosts = hosts.clone();
-                std::thread::spawn(move || answer(request, &shared, hosts.as_deref()));
+            // A failed accept (the client gave up, too many open files) concerns that client.
+            for stream in listener.incoming().flatten() {
+                let (shared, hosts) = (Arc::clone(&serving), Arc::clone(&hosts));
+                std::thread::spawn(move || connection(stream, &shared, hosts.as_deref()));
             }
         });
+        // Every address (`--bind 0.0.0.0`) includes this machine's own: the address to open here.
         let host = match local.ip() {
+            IpAddr::V4(ip) if ip.is_unspecified() => "127.0.0.1".to_string(),
+            IpAddr::V6(ip) if ip.is_unspecified() => "[::1]".to_string(),
             IpAddr::V6(ip) => format!("[{ip}]"),
             IpAddr::V4(ip) => ip.to_string(),
         };
@@ -177,60 +190,115 @@ fn allowed_hosts(local: SocketAddr) -> Option<Vec<String>> {
     Some(["127.0.0.1", "localhost", "[::1]"].iter().map(|host| format!("{host}:{port}")).collect())
 }
 
-/// Answers one request.
-fn answer(request: Request, shared: &Shared, hosts: Option<&[String]>) {
-    if let Some(hosts) = hosts {
-        let host = request
-            .headers()
-            .iter()
-            .find(|h| h.field.equiv("Host"))
-            .map(|h| h.value.as_str().to_ascii_lowercase());
-        if !host.is_some_and(|h| hosts.contains(&h)) {
-            return respond(request, text(403, "this server answers only to its loopback address"));
+/// A request as the page sends it: what the server looks at.
+#[derive(Debug, PartialEq)]
+struct Request {
+    method: String,
+    /// The path and query, as sent.
+    target: String,
+    /// The `Host` header, lower-case.
+    host: Option<String>,
+}
+
+/// Reads a request's head: its request line and headers, up to the blank line.
+fn read_request(stream: &mut TcpStream) -> Option<Request> {
+    stream.set_read_timeout(Some(REQUEST_TIMEOUT)).ok()?;
+    // A page that stops reading is given up on, never waited for.
+    stream.set_write_timeout(Some(REQUEST_TIMEOUT)).ok()?;
+    let mut head = Vec::new();
+    let mut chunk = [0; 1024];
+    while !head.windows(4).any(|w| w == b"\r\n\r\n") {
+        let n = stream.read(&mut chunk).ok()?;
+        if n == 0 || head.len() + n > REQUEST_LIMIT {
+            return None;
         }
+        head.extend_from_slice(&chunk[..n]);
     }
-    if !matches!(request.method(), Method::Get | Method::Head) {
-        return respond(request, text(405, "only GET and HEAD"));
+    parse_request(std::str::from_utf8(&head).ok()?)
+}
+
+/// `GET /path HTTP/1.1`, then `Field: value` lines.
+fn parse_request(head: &str) -> Option<Request> {
+    let mut lines = head.split("\r\n");
+    let mut first = lines.next()?.split(' ');
+    let (method, target, version) = (first.next()?, first.next()?, first.next()?);
+    if first.next().is_some() || !version.starts_with("HTTP/1.") {
+        return None;
     }
-    let path = request.url().split(['?', '#']).next().unwrap_or_default().to_string();
-    if let Some(&(_, kind, body)) = PAGE.iter().find(|(p, ..)| *p == path) {
-        return respond(request, bytes(200, kind, body.as_bytes().to_vec()));
+    let host = lines.find_map(|line| {
+        let (field, value) = line.split_once(':')?;
+        field.eq_ignore_ascii_case("host").then(|| value.trim().to_ascii_lowercase())
+    });
+    Some(Request { method: method.into(), target: target.into(), host })
+}
+
+/// Answers one connection's request.
+fn connection(mut stream: TcpStream, shared: &Shared, hosts: Option<&[String]>) {
+    let Some(request) = read_request(&mut stream) else {
+        return send(&mut stream, &text(400, "not an HTTP request"), false);
+    };
+    let head_only = request.method == "HEAD";
+    if let Some(hosts) = hosts
+        && !request.host.as_ref().is_some_and(|h| hosts.contains(h))
+    {
+        let refusal = text(403, "this server answers only to its loopback address");
+        return send(&mut stream, &refusal, head_only);
     }
-    match path.as_str() {
-        "/api/state" => {
-            let json = state_json(&shared.lock().state);
-            respond(request, bytes(200, "application/json", json.into_bytes()));
-        }
-        "/api/events" => events(request, shared),
-        _ => match path.strip_prefix("/out/") {
-            Some(rest) => {
-                let response = output(rest, shared);
-                respond(request, response);
-            }
-            None => respond(request, text(404, "not found")),
-        },
+    if !matches!(request.method.as_str(), "GET" | "HEAD") {
+        return send(&mut stream, &text(405, "only GET and HEAD"), head_only);
     }
+    let path = request.target.split(['?', '#']).next().unwrap_or_default();
+    if path == "/api/events" && !head_only {
+        return events(stream, shared);
+    }
+    let answer = if let Some(&(_, kind, body)) = PAGE.iter().find(|(p, ..)| *p == path) {
+        bytes(200, kind, body.as_bytes().to_vec())
+    } else if path == "/api/state" {
+        bytes(200, "application/json", state_json(&shared.lock().state).into_bytes())
+    } else if let Some(rest) = path.strip_prefix("/out/") {
+        output(rest, shared)
+    } else {
+        text(404, "not found")
+    };
+    send(&mut stream, &answer, head_only);
 }
 
 fn state_json(state: &State) -> String {
     serde_json::to_string(state).unwrap_or_default()
 }
 
-type Answer = Response<std::io::Cursor<Vec<u8>>>;
-
-fn respond(request: Request, response: Answer) {
-    // The page went away: nothing to do.
-    let _ = request.respond(response);
+/// A response: status, content type, body.
+#[derive(Debug)]
+struct Answer {
+    status: u16,
+    kind: &'static str,
+    body: Vec<u8>,
 }
 
-fn bytes(status: u16, kind: &str, body: Vec<u8>) -> Answer {
-    let mut response = Response::from_data(body).with_status_code(status);
-    for (field, value) in [("Content-Type", kind), ("Cache-Control", "no-store")] {
-        if let Ok(header) = Header::from_bytes(field, value) {
-            response.add_header(header);
-        }
-    }
-    response
+/// Writes a response and closes the connection (one request each).
+fn send(stream: &mut TcpStream, answer: &Answer, head_only: bool) {
+    let reason = match answer.status {
+        200 => "OK",
+        400 => "Bad Request",
+        403 => "Forbidden",
+        404 => "Not Found",
+        _ => "Method Not Allowed",
+    };
+    let head = format!(
+        "HTTP/1.1 {} {reason}\r\nContent-Type: {}\r\nContent-Length: {}\r\n\
+         Cache-Control: no-store\r\nX-Content-Type-Options: nosniff\r\nConnection: close\r\n\r\n",
+        answer.status,
+        answer.kind,
+        answer.body.len()
+    );
+    let body: &[u8] = if head_only { &[] } else { &answer.body };
+    // The page went away: nothing to do.
+    let _ = stream.write_all(head.as_bytes()).and_then(|()| stream.write_all(body));
+    let _ = stream.flush();
+}
+
+fn bytes(status: u16, kind: &'static str, body: Vec<u8>) -> Answer {
+    Answer { status, kind, body }
 }
 
 fn text(status: u16, message: &str) -> Answer {
@@ -302,8 +370,7 @@ fn content_type(file: &Path) -> &'static str {
 }
 
 /// `/api/events`: the state now, then again at every publication, until the page goes away.
-fn events(request: Request, shared: &Shared) {
-    let mut writer = request.into_writer();
+fn events(mut writer: TcpStream, shared: &Shared) {
     let head = "HTTP/1.1 200 OK\r\nContent-Type: text/event-stream\r\nCache-Control: no-store\r\n\
                 Connection: close\r\n\r\n";
     if writer.write_all(head.as_bytes()).is_err() {
@@ -359,6 +426,20 @@ mod tests {
             "%c0%ae%c0%ae/x",
         ] {
             assert_eq!(requested(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_request_head_gives_its_method_target_and_host() {
+        let head =
+            "GET /out/report.json?g=2 HTTP/1.1\r\nhost: LocalHost:8321\r\nAccept: */*\r\n\r\n";
+        let request = parse_request(head).unwrap();
+        assert_eq!(request.method, "GET");
+        assert_eq!(request.target, "/out/report.json?g=2");
+        assert_eq!(request.host.as_deref(), Some("localhost:8321"));
+        assert_eq!(parse_request("GET / HTTP/1.0\r\n\r\n").unwrap().host, None);
+        for bad in ["", "GET /\r\n\r\n", "GET / SPDY/3\r\n\r\n", "GET / x HTTP/1.1\r\n\r\n"] {
+            assert_eq!(parse_request(bad), None, "{bad:?}");
         }
     }
 

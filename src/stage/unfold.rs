@@ -67,7 +67,7 @@ use crate::stage::offset::OffsetMeshes;
 use crate::stage::strips::{Strip, StripSets};
 
 /// Bump when nets change for the same inputs.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// The nets of both layers of one model, parallel to the strip sets' layers.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -143,13 +143,17 @@ pub fn unfold(
                 fold_neighbours[f.index()].retain(|x| x != c);
                 fold_neighbours[g.index()].retain(|x| x != c);
             }
+            let (first, last) =
+                (layer.strip_id(strips.len()), layer.strip_id(strips.len() + parts.len() - 2));
+            let new = if first == last {
+                format!("new strip {first}")
+            } else {
+                format!("new strips {first} to {last}")
+            };
             warnings.push(Diagnostic::warning(format!(
-                "strip {} overlapped itself after thickness compensation and was cut in {} \
-                 (new strips {} to {})",
+                "strip {} overlapped itself after thickness compensation and was cut in {} ({new})",
                 layer.strip_id(k),
                 parts.len(),
-                layer.strip_id(strips.len()),
-                layer.strip_id(strips.len() + parts.len() - 2),
             )));
             let mut parts = parts.into_iter();
             strips[k] = parts.next().expect("a split keeps the root's part");

@@ -39,13 +39,29 @@ fn screenshots() -> PathBuf {
     dir
 }
 
+/// What the page shows, for a failure's message.
+const PAGE_STATE: &str = "JSON.stringify({
+    hooks: window.twofold,
+    summary: document.getElementById('summary')?.innerText,
+    notices: [...document.querySelectorAll('.notice, #error')].filter(e => !e.hidden).map(e => e.innerText),
+    sheets: document.querySelectorAll('#sheets .sheet').length,
+    loaded: performance.getEntriesByType('resource').map(e => e.name.replace(location.origin, '')),
+})";
+
 /// Waits until the page has shown build `generation` (rendered, nothing loading).
-fn shown(browser: &mut Browser, generation: u64) {
+fn shown(browser: &mut Browser, generation: u64, watch: &mut Watch) {
     let ready = format!(
         "window.twofold && twofold.ready && twofold.generation === {generation} \
          && document.querySelectorAll('#sheets .sheet svg').length > 0"
     );
-    browser.wait_for(&ready, SHOWN).unwrap_or_else(|e| panic!("build {generation} not shown: {e}"));
+    if let Err(e) = browser.wait_for(&ready, SHOWN) {
+        let page = browser.evaluate(PAGE_STATE);
+        watch.drain();
+        panic!(
+            "build {generation} not shown: {e}\nthe page: {page:?}\nlog: {}",
+            watch.log.join("\n")
+        );
+    }
 }
 
 fn eval(browser: &mut Browser, expression: &str) -> Value {
@@ -101,7 +117,7 @@ fn the_live_page_shows_the_build_follows_the_saves_and_the_assembly_steps() {
     watch.next_outcome();
     let mut browser = Browser::launch(1400, 1000).expect("Chromium starts");
     browser.navigate(&url).unwrap();
-    shown(&mut browser, 1);
+    shown(&mut browser, 1, &mut watch);
 
     // Every sheet of the build, each with its drawing, layer and size.
     assert_eq!(sheets_shown(&mut browser), sheets_built(&out), "every sheet appears");
@@ -122,9 +138,12 @@ fn the_live_page_shows_the_build_follows_the_saves_and_the_assembly_steps() {
     let good = std::fs::read_to_string(&manifest).unwrap();
     let a3 = good.replacen("sheet = \"A4\"", "sheet = \"A3\"", 1);
     assert_ne!(a3, good);
+    let saved = std::time::Instant::now();
     std::fs::write(&manifest, &a3).unwrap();
     watch.next_outcome();
-    shown(&mut browser, 2);
+    shown(&mut browser, 2, &mut watch);
+    // Not asserted (no timed tests): the figure for the issue's "within a second".
+    eprintln!("save to page updated: {} ms", saved.elapsed().as_millis());
     assert_eq!(eval(&mut browser, "window.notReloaded === true"), true, "no reload");
     assert_eq!(sheets_shown(&mut browser), sheets_built(&out), "the new sheets");
     let widths = eval(

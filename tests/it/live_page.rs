@@ -203,4 +203,40 @@ fn a_port_in_use_is_a_clear_error() {
     let run = crate::common::twofold(project.path(), &["watch", "--serve", "--port", &port]);
     assert_eq!(run.code, Some(2), "{}", run.stderr);
     assert!(run.stderr.contains("cannot serve the live page on 127.0.0.1:"), "{}", run.stderr);
+    assert!(run.stderr.contains("--port"), "a hint: {}", run.stderr);
+}
+
+/// This machine's address on its network, if it has one (the route a datagram would take; no
+/// packet is sent).
+fn network_address() -> Option<std::net::IpAddr> {
+    let socket = std::net::UdpSocket::bind("0.0.0.0:0").ok()?;
+    socket.connect("192.0.2.1:9").ok()?;
+    let ip = socket.local_addr().ok()?.ip();
+    (!ip.is_loopback() && !ip.is_unspecified()).then_some(ip)
+}
+
+#[test]
+fn the_page_is_on_loopback_unless_bind_says_otherwise() {
+    let Some(ip) = network_address() else {
+        eprintln!("this machine has no network address: nothing to reach the page from");
+        return;
+    };
+    let project = copy_example("hypar-110");
+    let mut watch = Watch::start(project.path(), &["--serve", "--port", "0", "--quiet"]);
+    let port = authority(&watch.page_address()).rsplit(':').next().unwrap().to_string();
+    watch.next_outcome();
+    let outside = format!("{ip}:{port}");
+    assert!(TcpStream::connect(&outside).is_err(), "{outside} answers by default");
+    drop(watch);
+
+    let mut watch =
+        Watch::start(project.path(), &["--serve", "--port", "0", "--bind", "0.0.0.0", "--quiet"]);
+    let url = watch.page_address();
+    let port = authority(&url).rsplit(':').next().unwrap().to_string();
+    watch.next_outcome();
+    let outside = format!("{ip}:{port}");
+    let (status, state) = get(&outside, "/api/state");
+    assert_eq!(status, 200, "--bind 0.0.0.0 answers on {outside}");
+    let state: serde_json::Value = serde_json::from_slice(&state).unwrap();
+    assert_eq!(state["status"], "ok");
 }

@@ -100,6 +100,13 @@ impl Watch {
         }
     }
 
+    /// Takes in the lines printed so far.
+    pub(crate) fn drain(&mut self) {
+        while let Ok(line) = self.lines.try_recv() {
+            self.log.push(line);
+        }
+    }
+
     fn is_running(&mut self) -> bool {
         self.child.try_wait().expect("the child can be polled").is_none()
     }

@@ -83,7 +83,8 @@ async function load(s) {
   window.twofold.ready = false;
   const url = (path) => `/out/${path.split('/').map(encodeURIComponent).join('/')}?g=${gen}`;
   const get = async (path, as) => {
-    const r = await fetch(url(path), { cache: 'no-store' });
+    // A file that does not come within 20 s is asked for again (the catch below).
+    const r = await fetch(url(path), { cache: 'no-store', signal: AbortSignal.timeout(20000) });
     if (!r.ok) throw new Error(`${path}: HTTP ${r.status}`);
     return r[as]();
   };
@@ -293,6 +294,14 @@ function initViewer() {
   page.viewer.setLayer('A', $('layer-a').checked);
   page.viewer.setLayer('B', $('layer-b').checked);
   page.viewer.setExplode($('explode').value / 100);
+  // The up axis is the mesh's convention, not the build's: remembered across visits.
+  const up = $('up-axis');
+  up.value = localStorage.getItem('twofold.up') === 'y' ? 'y' : 'z';
+  page.viewer.setUp(up.value);
+  up.addEventListener('change', () => {
+    localStorage.setItem('twofold.up', up.value);
+    page.viewer.setUp(up.value);
+  });
 }
 
 function renderShell(layout, glb) {

@@ -154,6 +154,7 @@ class ShellViewer {
     this.states = [];          // per strip: 'normal' | 'highlight' | 'hidden'
     this.layers = { A: true, B: true };
     this.explode = 0;          // fraction of the model's size
+    this.upAxis = 'z';         // the mesh axis drawn upwards
     this.camera = null;        // {yaw, pitch, dist, pan}: dist and pan in units of the scene radius
     this.scene = { centre: [0, 0, 0], radius: 1 };
     this.drawnTriangles = 0;
@@ -265,6 +266,15 @@ class ShellViewer {
   setStates(states) { this.states = states; this.render(); }
   setLayer(layer, on) { this.layers[layer] = on; this.render(); }
   setExplode(fraction) { this.explode = fraction; this.render(); }
+  /** Which mesh axis points up: 'z' (most CAD, the examples) or 'y' (glTF, Blender's OBJ). */
+  setUp(axis) { this.upAxis = axis === 'y' ? 'y' : 'z'; this.render(); }
+
+  /** The up axis and two horizontal axes after it (right-handed). */
+  _basis() {
+    return this.upAxis === 'y'
+      ? { e1: [1, 0, 0], e2: [0, 0, -1], up: [0, 1, 0] }
+      : { e1: [1, 0, 0], e2: [0, 1, 0], up: [0, 0, 1] };
+  }
 
   /** The strip's offset: its model's shift plus, exploded, a move away from the model's centre
       along (strip centroid − model centre), by `explode` times the model's size. */
@@ -277,7 +287,9 @@ class ShellViewer {
   _eye() {
     const c = this.camera, r = this.scene.radius;
     const target = V.add(this.scene.centre, V.scale(c.pan, r));
-    const dir = [Math.cos(c.pitch) * Math.cos(c.yaw), Math.cos(c.pitch) * Math.sin(c.yaw), Math.sin(c.pitch)];
+    const { e1, e2, up } = this._basis();
+    const dir = V.add(V.scale(e1, Math.cos(c.pitch) * Math.cos(c.yaw)),
+      V.add(V.scale(e2, Math.cos(c.pitch) * Math.sin(c.yaw)), V.scale(up, Math.sin(c.pitch))));
     return { target, dir, eye: V.add(target, V.scale(dir, c.dist * r)) };
   }
 
@@ -295,9 +307,10 @@ class ShellViewer {
 
     const { eye, target, dir } = this._eye(), r = this.scene.radius, c = this.camera;
     const near = Math.max(r * 0.01, (c.dist - 1.5) * r), far = (c.dist + 2 + this.explode * 4) * r;
-    const viewProj = multiply(perspective(FOVY, w / h, near, far), lookAt(eye, target, [0, 0, 1]));
+    const vertical = this._basis().up;
+    const viewProj = multiply(perspective(FOVY, w / h, near, far), lookAt(eye, target, vertical));
     // a headlight, a little above and to the left of the eye
-    const right = V.norm(V.cross([0, 0, 1], dir)), up = V.cross(dir, right);
+    const right = V.norm(V.cross(vertical, dir)), up = V.cross(dir, right);
     const light = V.norm(V.add(dir, V.add(V.scale(up, 0.45), V.scale(right, -0.3))));
 
     gl.useProgram(pr.p);
@@ -387,7 +400,7 @@ class ShellViewer {
       drag.x = e.clientX; drag.y = e.clientY;
       if (drag.pan) {
         const { dir } = this._eye();
-        const right = V.norm(V.cross([0, 0, 1], dir)), up = V.cross(dir, right);
+        const right = V.norm(V.cross(this._basis().up, dir)), up = V.cross(dir, right);
         const k = (2 * Math.tan(FOVY / 2) * c.dist) / cv.clientHeight;   // scene radii per pixel at the target
         c.pan = V.add(c.pan, V.add(V.scale(right, -dx * k), V.scale(up, dy * k)));
       } else {
