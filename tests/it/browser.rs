@@ -210,6 +210,17 @@ fn the_live_page_shows_the_build_follows_the_saves_and_the_assembly_steps() {
     assert!(0 < partial && partial < all, "steps 1 to 3 only: {partial} of {all} triangles");
     browser.screenshot(&pictures.join("4-assembly-step-3.png")).unwrap();
 
+    // Another save: the page keeps the chosen step (and its highlight) across the reload.
+    let spaced = a3.replacen("spacing = 2.0", "spacing = 2.5", 1);
+    assert_ne!(spaced, a3);
+    std::fs::write(&manifest, &spaced).unwrap();
+    watch.next_outcome();
+    shown(&mut browser, 5, &mut watch);
+    let info = eval(&mut browser, "document.getElementById('step-info').innerText");
+    assert!(info.as_str().unwrap().starts_with("Step 3 of"), "the step is kept: {info}");
+    let kept = eval(&mut browser, "document.querySelectorAll('#sheets .highlight').length > 0");
+    assert_eq!(kept, true, "and its highlight");
+
     assert_eq!(browser.console_errors(), Vec::<String>::new(), "no errors in the page");
     eprintln!("screenshots in {}", pictures.display());
 }
