@@ -43,7 +43,7 @@ const PAGE: [(&str, &str, &str); 4] = [
 ];
 
 /// What the page is told about the builds (`/api/state` and every event).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 struct State {
     /// Finished build attempts, good or failed; the page reloads when it changes.
     generation: u64,
@@ -59,6 +59,21 @@ struct State {
     outputs_generation: u64,
     /// The files of the last good build, relative to its output folder, sorted.
     outputs: Vec<String>,
+}
+
+impl Default for State {
+    /// Before the first build ends.
+    fn default() -> Self {
+        State {
+            generation: 0,
+            status: "none",
+            building: false,
+            summary: String::new(),
+            error: None,
+            outputs_generation: 0,
+            outputs: Vec::new(),
+        }
+    }
 }
 
 /// The state and where the last good build's outputs are.
