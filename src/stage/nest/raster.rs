@@ -278,14 +278,16 @@ impl FreeSpace {
             return None;
         }
         let mut best: Option<(f64, (i32, i32))> = None;
-        let mut allowed: Vec<(i32, i32)> = Vec::new();
-        let mut next: Vec<(i32, i32)> = Vec::new();
+        let mut scratch = (Vec::new(), Vec::new());
+        // The shape's row that ruled out the last shift at the last height: tested first at the
+        // next, where it most likely rules them all out again.
+        let mut lead = None;
         let mut dy = -shape.bottom;
-        'rows: while dy <= rows - height - shape.bottom {
+        while dy <= rows - height - shape.bottom {
             let base = shape.bottom + dy;
             let top = f64::from(base + height);
-            // Shifts in x that keep every run free, as inclusive ranges; only those that would
-            // beat the best so far.
+            // Shifts in x that keep the shape on the sheet; only those that would beat the best
+            // so far.
             let mut most = self.columns - right;
             if let Some((score, _)) = best {
                 if top + lean * f64::from(right - left) >= score {
@@ -294,68 +296,100 @@ impl FreeSpace {
                 let bound = (score - top) / lean - f64::from(right);
                 most = most.min(bound.ceil() as i32 - 1);
             }
-            allowed.clear();
-            allowed.push((-left, most));
-            for &k in &shape.order {
-                let k = k as usize;
-                let row = (base + k as i32) as usize;
-                // A row too narrow for the shape's row over it rules out every shift that puts
-                // a row at least as wide there: skip past them.
-                let room = self.widest[row];
-                if room < shape.widest[k] {
-                    let mut first = k;
-                    while first > 0 && shape.widest[first - 1] > room {
-                        first -= 1;
-                    }
-                    dy += (k - first) as i32 + 1;
-                    continue 'rows;
+            match self.test(shape, base, (-left, most), lead, &mut scratch) {
+                Test::Skip(rows) => {
+                    dy += rows;
+                    continue;
                 }
-                let free = &self.free[row];
-                for &(a, b) in &shape.rows[k] {
-                    next.clear();
-                    // Free runs that can hold [a, b) at a shift of at least the first allowed.
-                    let first = allowed[0].0;
-                    let start = free.partition_point(|&(_, f1)| f1 - b < first);
-                    let mut i = 0;
-                    for &(f0, f1) in &free[start..] {
-                        let (lo, hi) = (f0 - a, f1 - b);
-                        if lo > allowed[allowed.len() - 1].1 {
-                            break;
-                        }
-                        if hi < lo {
-                            continue;
-                        }
-                        while i < allowed.len() && allowed[i].1 < lo {
-                            i += 1;
-                        }
-                        let mut j = i;
-                        while j < allowed.len() && allowed[j].0 <= hi {
-                            let (s, e) = (allowed[j].0.max(lo), allowed[j].1.min(hi));
-                            if s <= e {
-                                next.push((s, e));
-                            }
-                            j += 1;
-                        }
+                Test::Blocked(k) => lead = k,
+                Test::Free(dx) => {
+                    let score = top + lean * f64::from(right + dx);
+                    if best.is_none_or(|(s, _)| score < s) {
+                        best = Some((score, (dx, dy)));
                     }
-                    std::mem::swap(&mut allowed, &mut next);
-                    if allowed.is_empty() {
-                        break;
-                    }
-                }
-                if allowed.is_empty() {
-                    break;
-                }
-            }
-            if let Some(&(dx, _)) = allowed.first() {
-                let score = top + lean * f64::from(right + dx);
-                if best.is_none_or(|(s, _)| score < s) {
-                    best = Some((score, (dx, dy)));
                 }
             }
             dy += 1;
         }
         best.map(|(score, shift)| (shift, score))
     }
+
+    /// Tests `shape` with its bottom row on row `base` at the shifts in x of `range`
+    /// (inclusive), its rows in the order of [`spread`] after `lead`; `scratch` holds two
+    /// buffers of shift ranges.
+    fn test(
+        &self,
+        shape: &Cells,
+        base: i32,
+        range: (i32, i32),
+        lead: Option<u32>,
+        (allowed, next): &mut (Shifts, Shifts),
+    ) -> Test {
+        // Shifts in x that keep every run tested free, as inclusive ranges.
+        allowed.clear();
+        allowed.push(range);
+        let order = shape.order.iter().copied().filter(|&k| Some(k) != lead);
+        for k in lead.into_iter().chain(order) {
+            let k = k as usize;
+            let row = (base + k as i32) as usize;
+            // A row too narrow for the shape's row over it rules out every shift that puts a
+            // row at least as wide there: skip past them.
+            let room = self.widest[row];
+            if room < shape.widest[k] {
+                let mut first = k;
+                while first > 0 && shape.widest[first - 1] > room {
+                    first -= 1;
+                }
+                return Test::Skip((k - first) as i32 + 1);
+            }
+            let free = &self.free[row];
+            for &(a, b) in &shape.rows[k] {
+                next.clear();
+                // Free runs that can hold [a, b) at a shift of at least the first allowed.
+                let first = allowed[0].0;
+                let start = free.partition_point(|&(_, f1)| f1 - b < first);
+                let mut i = 0;
+                for &(f0, f1) in &free[start..] {
+                    let (lo, hi) = (f0 - a, f1 - b);
+                    if lo > allowed[allowed.len() - 1].1 {
+                        break;
+                    }
+                    if hi < lo {
+                        continue;
+                    }
+                    while i < allowed.len() && allowed[i].1 < lo {
+                        i += 1;
+                    }
+                    let mut j = i;
+                    while j < allowed.len() && allowed[j].0 <= hi {
+                        let (s, e) = (allowed[j].0.max(lo), allowed[j].1.min(hi));
+                        if s <= e {
+                            next.push((s, e));
+                        }
+                        j += 1;
+                    }
+                }
+                std::mem::swap(allowed, next);
+                if allowed.is_empty() {
+                    return Test::Blocked(Some(k as u32));
+                }
+            }
+        }
+        Test::Free(allowed[0].0)
+    }
+}
+
+/// Shifts in x as sorted disjoint inclusive ranges.
+type Shifts = Vec<(i32, i32)>;
+
+/// What testing a shape at one height found.
+enum Test {
+    /// No shift fits at this height, nor at the next so many - 1.
+    Skip(i32),
+    /// No shift fits; the shape's row that ruled out the last.
+    Blocked(Option<u32>),
+    /// The least shift in x that fits.
+    Free(i32),
 }
 
 /// The indices `0..n` in an order that spreads them: the ends and the middle first, then the
@@ -406,6 +440,98 @@ fn subtract(free: &mut Vec<(i32, i32)>, a: i32, b: i32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl FreeSpace {
+        /// [`FreeSpace::lowest`] as first written, testing the rows in the order of [`spread`]
+        /// alone, for comparison: the free position of `shape` with the least `top + lean · right` (in cells), ties to the
+        /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
+        fn lowest_in_order(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
+            let height = shape.height();
+            let (left, right) = (shape.left(), shape.right());
+            let rows = self.free.len() as i32;
+            if height == 0 || right - left > self.columns || height > rows {
+                return None;
+            }
+            let mut best: Option<(f64, (i32, i32))> = None;
+            let mut allowed: Vec<(i32, i32)> = Vec::new();
+            let mut next: Vec<(i32, i32)> = Vec::new();
+            let mut dy = -shape.bottom;
+            'rows: while dy <= rows - height - shape.bottom {
+                let base = shape.bottom + dy;
+                let top = f64::from(base + height);
+                // Shifts in x that keep every run free, as inclusive ranges; only those that would
+                // beat the best so far.
+                let mut most = self.columns - right;
+                if let Some((score, _)) = best {
+                    if top + lean * f64::from(right - left) >= score {
+                        break;
+                    }
+                    let bound = (score - top) / lean - f64::from(right);
+                    most = most.min(bound.ceil() as i32 - 1);
+                }
+                allowed.clear();
+                allowed.push((-left, most));
+                for &k in &shape.order {
+                    let k = k as usize;
+                    let row = (base + k as i32) as usize;
+                    // A row too narrow for the shape's row over it rules out every shift that puts
+                    // a row at least as wide there: skip past them.
+                    let room = self.widest[row];
+                    if room < shape.widest[k] {
+                        let mut first = k;
+                        while first > 0 && shape.widest[first - 1] > room {
+                            first -= 1;
+                        }
+                        dy += (k - first) as i32 + 1;
+                        continue 'rows;
+                    }
+                    let free = &self.free[row];
+                    for &(a, b) in &shape.rows[k] {
+                        next.clear();
+                        // Free runs that can hold [a, b) at a shift of at least the first allowed.
+                        let first = allowed[0].0;
+                        let start = free.partition_point(|&(_, f1)| f1 - b < first);
+                        let mut i = 0;
+                        for &(f0, f1) in &free[start..] {
+                            let (lo, hi) = (f0 - a, f1 - b);
+                            if lo > allowed[allowed.len() - 1].1 {
+                                break;
+                            }
+                            if hi < lo {
+                                continue;
+                            }
+                            while i < allowed.len() && allowed[i].1 < lo {
+                                i += 1;
+                            }
+                            let mut j = i;
+                            while j < allowed.len() && allowed[j].0 <= hi {
+                                let (s, e) = (allowed[j].0.max(lo), allowed[j].1.min(hi));
+                                if s <= e {
+                                    next.push((s, e));
+                                }
+                                j += 1;
+                            }
+                        }
+                        std::mem::swap(&mut allowed, &mut next);
+                        if allowed.is_empty() {
+                            break;
+                        }
+                    }
+                    if allowed.is_empty() {
+                        break;
+                    }
+                }
+                if let Some(&(dx, _)) = allowed.first() {
+                    let score = top + lean * f64::from(right + dx);
+                    if best.is_none_or(|(s, _)| score < s) {
+                        best = Some((score, (dx, dy)));
+                    }
+                }
+                dy += 1;
+            }
+            best.map(|(score, shift)| (shift, score))
+        }
+    }
 
     fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
         vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
@@ -494,6 +620,24 @@ mod tests {
         polygon
     }
 
+    /// A random shape of cells: a row of one or two runs for each seed, from row `bottom`.
+    fn random_cells(seeds: &[(u8, u8, u8, u8)], bottom: i32) -> Cells {
+        let rows = seeds
+            .iter()
+            .map(|&(a, w, gap, w2)| {
+                let a = i32::from(a % 40);
+                let b = a + 1 + i32::from(w % 30);
+                let mut runs = vec![(a, b)];
+                if gap % 3 == 0 {
+                    let c = b + 1 + i32::from(gap % 7);
+                    runs.push((c, c + 1 + i32::from(w2 % 9)));
+                }
+                runs
+            })
+            .collect();
+        Cells::new(bottom, rows)
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::test_runner::Config {
             cases: 64,
@@ -570,6 +714,49 @@ mod tests {
                             );
                         }
                     }
+                }
+            }
+        }
+
+        /// The search that tests first the row that ruled out the last height finds exactly
+        /// what the search in the plain order finds, on sheets filled with random shapes, some
+        /// taken off again, for every lean.
+        #[test]
+        fn the_lead_row_changes_no_position(
+            columns in 1i32..150,
+            rows in 1i32..90,
+            placed in proptest::collection::vec(
+                (
+                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
+                    -3i32..80,
+                    -3i32..120,
+                ),
+                0..14,
+            ),
+            taken in 0usize..4,
+            tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
+        ) {
+            let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
+            let mut space = FreeSpace::new(&grid);
+            let mut shapes: Vec<Cells> = placed
+                .iter()
+                .map(|(seeds, dx, dy)| random_cells(seeds, *dy).shifted((*dx, 0)))
+                .collect();
+            for shape in &shapes {
+                space.occupy(shape);
+            }
+            for _ in 0..taken.min(shapes.len()) {
+                let gone = shapes.remove(shapes.len() / 2);
+                space.rebuild(gone.bottom..gone.bottom + gone.rows.len() as i32, shapes.iter());
+            }
+            // The shape, and its first rows alone (smaller, so fitting more often).
+            for rows in [tried.len(), tried.len().div_ceil(2), 3] {
+                let shape = random_cells(&tried[..rows.min(tried.len())], 0);
+                for lean in [1e-3, 0.1, 10.0] {
+                    proptest::prop_assert_eq!(
+                        space.lowest(&shape, lean),
+                        space.lowest_in_order(&shape, lean)
+                    );
                 }
             }
         }
