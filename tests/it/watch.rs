@@ -52,20 +52,27 @@ impl Watch {
 
     /// Waits for the next summary line and returns it.
     pub(crate) fn next_outcome(&mut self) -> String {
+        let line = self.next_line("summary line", |line| is_outcome(line).then(|| line.into()));
+        self.outcomes.push(line.clone());
+        line
+    }
+
+    /// Waits for the next line of stderr that `wanted` takes, and returns what it gives; every
+    /// line read goes to the log. `what` names it in the failure.
+    fn next_line(&mut self, what: &str, wanted: impl Fn(&str) -> Option<String>) -> String {
         let deadline = Instant::now() + DEADLINE;
         loop {
             let left = deadline.saturating_duration_since(Instant::now());
             match self.lines.recv_timeout(left) {
                 Ok(line) => {
-                    let outcome = is_outcome(&line);
-                    self.log.push(line.clone());
-                    if outcome {
-                        self.outcomes.push(line.clone());
-                        return line;
+                    let found = wanted(&line);
+                    self.log.push(line);
+                    if let Some(found) = found {
+                        return found;
                     }
                 }
                 Err(RecvTimeoutError::Timeout) => {
-                    panic!("no summary line within {DEADLINE:?}; stderr:\n{}", self.log.join("\n"))
+                    panic!("no {what} within {DEADLINE:?}; stderr:\n{}", self.log.join("\n"))
                 }
                 Err(RecvTimeoutError::Disconnected) => {
                     panic!("twofold watch exited; stderr:\n{}", self.log.join("\n"))
@@ -85,19 +92,9 @@ impl Watch {
     /// Waits for the line that gives the live page's address (`--serve`) and returns the
     /// address.
     pub(crate) fn page_address(&mut self) -> String {
-        let deadline = Instant::now() + DEADLINE;
-        loop {
-            let left = deadline.saturating_duration_since(Instant::now());
-            match self.lines.recv_timeout(left) {
-                Ok(line) => {
-                    self.log.push(line.clone());
-                    if let Some(url) = line.strip_prefix("live page at ") {
-                        return url.to_string();
-                    }
-                }
-                Err(_) => panic!("no live page address; stderr:\n{}", self.log.join("\n")),
-            }
-        }
+        self.next_line("live page address", |line| {
+            line.strip_prefix("live page at ").map(str::to_string)
+        })
     }
 
     /// Takes in the lines printed so far.

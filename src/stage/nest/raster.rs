@@ -271,6 +271,12 @@ impl FreeSpace {
     /// The free position of `shape` with the least `top + lean · right` (in cells), ties to the
     /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
     pub fn lowest(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
+        self.search(shape, lean, true)
+    }
+
+    /// [`FreeSpace::lowest`]; `lead_first`: test first at each height the shape's row that ruled
+    /// out the last (the answer is the same either way, only sooner).
+    fn search(&self, shape: &Cells, lean: f64, lead_first: bool) -> Option<((i32, i32), f64)> {
         let height = shape.height();
         let (left, right) = (shape.left(), shape.right());
         let rows = self.free.len() as i32;
@@ -301,7 +307,8 @@ impl FreeSpace {
                     dy += rows;
                     continue;
                 }
-                Test::Blocked(k) => lead = k,
+                Test::Blocked(k) if lead_first => lead = k,
+                Test::Blocked(_) => {}
                 Test::Free(dx) => {
                     let score = top + lean * f64::from(right + dx);
                     if best.is_none_or(|(s, _)| score < s) {
@@ -440,98 +447,6 @@ fn subtract(free: &mut Vec<(i32, i32)>, a: i32, b: i32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    impl FreeSpace {
-        /// [`FreeSpace::lowest`] as first written, testing the rows in the order of [`spread`]
-        /// alone, for comparison: the free position of `shape` with the least `top + lean · right` (in cells), ties to the
-        /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
-        fn lowest_in_order(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
-            let height = shape.height();
-            let (left, right) = (shape.left(), shape.right());
-            let rows = self.free.len() as i32;
-            if height == 0 || right - left > self.columns || height > rows {
-                return None;
-            }
-            let mut best: Option<(f64, (i32, i32))> = None;
-            let mut allowed: Vec<(i32, i32)> = Vec::new();
-            let mut next: Vec<(i32, i32)> = Vec::new();
-            let mut dy = -shape.bottom;
-            'rows: while dy <= rows - height - shape.bottom {
-                let base = shape.bottom + dy;
-                let top = f64::from(base + height);
-                // Shifts in x that keep every run free, as inclusive ranges; only those that would
-                // beat the best so far.
-                let mut most = self.columns - right;
-                if let Some((score, _)) = best {
-                    if top + lean * f64::from(right - left) >= score {
-                        break;
-                    }
-                    let bound = (score - top) / lean - f64::from(right);
-                    most = most.min(bound.ceil() as i32 - 1);
-                }
-                allowed.clear();
-                allowed.push((-left, most));
-                for &k in &shape.order {
-                    let k = k as usize;
-                    let row = (base + k as i32) as usize;
-                    // A row too narrow for the shape's row over it rules out every shift that puts
-                    // a row at least as wide there: skip past them.
-                    let room = self.widest[row];
-                    if room < shape.widest[k] {
-                        let mut first = k;
-                        while first > 0 && shape.widest[first - 1] > room {
-                            first -= 1;
-                        }
-                        dy += (k - first) as i32 + 1;
-                        continue 'rows;
-                    }
-                    let free = &self.free[row];
-                    for &(a, b) in &shape.rows[k] {
-                        next.clear();
-                        // Free runs that can hold [a, b) at a shift of at least the first allowed.
-                        let first = allowed[0].0;
-                        let start = free.partition_point(|&(_, f1)| f1 - b < first);
-                        let mut i = 0;
-                        for &(f0, f1) in &free[start..] {
-                            let (lo, hi) = (f0 - a, f1 - b);
-                            if lo > allowed[allowed.len() - 1].1 {
-                                break;
-                            }
-                            if hi < lo {
-                                continue;
-                            }
-                            while i < allowed.len() && allowed[i].1 < lo {
-                                i += 1;
-                            }
-                            let mut j = i;
-                            while j < allowed.len() && allowed[j].0 <= hi {
-                                let (s, e) = (allowed[j].0.max(lo), allowed[j].1.min(hi));
-                                if s <= e {
-                                    next.push((s, e));
-                                }
-                                j += 1;
-                            }
-                        }
-                        std::mem::swap(&mut allowed, &mut next);
-                        if allowed.is_empty() {
-                            break;
-                        }
-                    }
-                    if allowed.is_empty() {
-                        break;
-                    }
-                }
-                if let Some(&(dx, _)) = allowed.first() {
-                    let score = top + lean * f64::from(right + dx);
-                    if best.is_none_or(|(s, _)| score < s) {
-                        best = Some((score, (dx, dy)));
-                    }
-                }
-                dy += 1;
-            }
-            best.map(|(score, shift)| (shift, score))
-        }
-    }
 
     fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
         vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
@@ -755,7 +670,7 @@ mod tests {
                 for lean in [1e-3, 0.1, 10.0] {
                     proptest::prop_assert_eq!(
                         space.lowest(&shape, lean),
-                        space.lowest_in_order(&shape, lean)
+                        space.search(&shape, lean, false)
                     );
                 }
             }
