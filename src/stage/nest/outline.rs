@@ -10,6 +10,8 @@
 //! between two corners by the meeting point of its neighbours), cheapest first, within an area
 //! budget: fewer edges make every collision query faster.
 
+use std::collections::BTreeSet;
+
 use crate::geom::orient;
 
 use i_overlay::core::fill_rule::FillRule;
@@ -66,109 +68,282 @@ pub(super) fn grown_outline(faces: &[Vec<DVec2>], clearance: f64) -> Vec<DVec2> 
     simplify(outline, SIMPLIFY_BUDGET)
 }
 
-/// A move that grows a counter-clockwise polygon: the vertices `first..=last` (cyclic indices,
-/// one or two of them) replaced by `point` (or by nothing), adding the triangle between them.
+/// Grows a simple counter-clockwise polygon into one with fewer vertices, adding at most
+/// `budget` times its area; every move keeps it simple and contains the old polygon.
+///
+/// Each round makes the valid move that adds least (ties to the earlier vertex, a dent before
+/// a corner). The moves are kept in order and only those around the last change are measured
+/// again, so a round costs the validity checks it makes, not a pass over every move.
+fn simplify(polygon: Vec<DVec2>, budget: f64) -> Vec<DVec2> {
+    let mut allowance = signed_area(&polygon) * budget;
+    if polygon.len() <= 4 {
+        return polygon;
+    }
+    let mut ring = Ring::new(polygon);
+    let mut moves = Moves::default();
+    for v in 0..ring.points.len() {
+        moves.measure(&ring, v);
+    }
+    while ring.live > 4 {
+        let chosen = moves.in_order().take_while(|m| m.added <= allowance).find(|m| ring.valid(m));
+        let Some(chosen) = chosen else { break };
+        allowance -= chosen.added;
+        for v in ring.removed(&chosen).into_iter().flatten() {
+            moves.forget(&ring, v);
+        }
+        let changed = ring.apply(&chosen);
+        // Dents look one vertex either way, corners one back and two ahead.
+        let before = changed[0].expect("a move has a vertex before it");
+        moves.measure_corner(&ring, ring.prev[before]);
+        for v in changed.into_iter().flatten() {
+            moves.measure(&ring, v);
+        }
+    }
+    ring.polygon()
+}
+
+/// The moves of a [`Ring`], per vertex and in the order they are tried.
+#[derive(Default)]
+struct Moves {
+    dents: Vec<Option<Move>>,
+    corners: Vec<Option<Move>>,
+    /// (added area as ordered bits, rank, kind, vertex) of every move.
+    order: BTreeSet<(i64, usize, Kind, usize)>,
+}
+
+impl Moves {
+    /// Measures both moves of vertex `v` again.
+    fn measure(&mut self, ring: &Ring, v: usize) {
+        self.measure_dent(ring, v);
+        self.measure_corner(ring, v);
+    }
+
+    fn measure_dent(&mut self, ring: &Ring, v: usize) {
+        let m = ring.dent(v);
+        self.replace(ring, v, Kind::Dent, m);
+    }
+
+    fn measure_corner(&mut self, ring: &Ring, v: usize) {
+        let m = ring.corner(v);
+        self.replace(ring, v, Kind::Corner, m);
+    }
+
+    /// Drops the moves of a vertex about to be removed.
+    fn forget(&mut self, ring: &Ring, v: usize) {
+        self.replace(ring, v, Kind::Dent, None);
+        self.replace(ring, v, Kind::Corner, None);
+    }
+
+    fn replace(&mut self, ring: &Ring, v: usize, kind: Kind, m: Option<Move>) {
+        let slots = match kind {
+            Kind::Dent => &mut self.dents,
+            Kind::Corner => &mut self.corners,
+        };
+        if slots.len() <= v {
+            slots.resize(v + 1, None);
+        }
+        let key = |m: &Move| (ordered(m.added), ring.rank[v], kind, v);
+        if let Some(old) = slots[v].take() {
+            self.order.remove(&key(&old));
+        }
+        if let Some(m) = m {
+            self.order.insert(key(&m));
+            slots[v] = Some(m);
+        }
+    }
+
+    /// Every move, least added area first.
+    fn in_order(&self) -> impl Iterator<Item = Move> + '_ {
+        self.order.iter().map(|&(_, _, kind, v)| match kind {
+            Kind::Dent => self.dents[v].expect("ordered moves are measured"),
+            Kind::Corner => self.corners[v].expect("ordered moves are measured"),
+        })
+    }
+}
+
+/// `x` as an integer with the order of [`f64::total_cmp`].
+fn ordered(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+/// A move that grows a counter-clockwise polygon: the vertex `first` (a dent) or the vertices
+/// `first` and the one after it (a corner) replaced by `point` (or by nothing), adding the
+/// triangle between them.
 #[derive(Clone, Copy, Debug)]
 struct Move {
     first: usize,
-    count: usize,
+    kind: Kind,
     point: Option<DVec2>,
     added: f64,
 }
 
-/// Grows a simple counter-clockwise polygon into one with fewer vertices, adding at most
-/// `budget` times its area; every move keeps it simple and contains the old polygon.
-fn simplify(mut polygon: Vec<DVec2>, budget: f64) -> Vec<DVec2> {
-    let mut allowance = signed_area(&polygon) * budget;
-    loop {
+/// The two kinds of move; at equal added area and position a dent is tried first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Kind {
+    Dent,
+    Corner,
+}
+
+/// A polygon being simplified: its vertices as a doubly linked ring, so a move changes only its
+/// neighbourhood. `rank` orders the vertices as the polygon lists them (a corner's new point
+/// takes the place, and the rank, of the first vertex it replaces), which is how moves of
+/// equal area are ordered.
+struct Ring {
+    points: Vec<DVec2>,
+    next: Vec<usize>,
+    prev: Vec<usize>,
+    rank: Vec<usize>,
+    alive: Vec<bool>,
+    live: usize,
+}
+
+impl Ring {
+    fn new(polygon: Vec<DVec2>) -> Ring {
         let n = polygon.len();
-        if n <= 4 {
-            return polygon;
+        Ring {
+            points: polygon,
+            next: (0..n).map(|i| (i + 1) % n).collect(),
+            prev: (0..n).map(|i| (i + n - 1) % n).collect(),
+            rank: (0..n).collect(),
+            alive: vec![true; n],
+            live: n,
         }
-        let mut moves: Vec<Move> = (0..n).filter_map(|i| dent(&polygon, i)).collect();
-        moves.extend((0..n).filter_map(|i| corner(&polygon, i)));
-        moves.sort_by(|a, b| a.added.total_cmp(&b.added).then(a.first.cmp(&b.first)));
-        let Some(chosen) =
-            moves.into_iter().take_while(|m| m.added <= allowance).find(|m| valid(&polygon, m))
-        else {
-            return polygon;
+    }
+
+    /// The live vertices, in no particular order.
+    fn vertices(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.points.len()).filter(|&v| self.alive[v])
+    }
+
+    /// Dropping vertex `v` where the outline turns right or goes straight (a dent): the polygon
+    /// gains the triangle of `v` and its neighbours.
+    fn dent(&self, v: usize) -> Option<Move> {
+        let (a, p, b) = (self.points[self.prev[v]], self.points[v], self.points[self.next[v]]);
+        let turn = orient(a, p, b);
+        (turn <= 0.0).then_some(Move {
+            first: v,
+            kind: Kind::Dent,
+            point: None,
+            added: -turn / 2.0,
+        })
+    }
+
+    /// Replacing the edge from vertex `v` to the next, both corners (left turns), by the point
+    /// where the edges before and after it meet when extended: the polygon gains the triangle
+    /// of the edge and that point.
+    fn corner(&self, v: usize) -> Option<Move> {
+        let w = self.next[v];
+        let (a, p, q, b) =
+            (self.points[self.prev[v]], self.points[v], self.points[w], self.points[self.next[w]]);
+        if orient(a, p, q) <= 0.0 || orient(p, q, b) <= 0.0 {
+            return None;
+        }
+        // p + s (p − a) = q + t (q − b) with s, t > 0: the extensions meet beyond both corners.
+        let d1 = p - a;
+        let d2 = q - b;
+        let denominator = d1.perp_dot(d2);
+        if denominator == 0.0 {
+            return None;
+        }
+        let s = (q - p).perp_dot(d2) / denominator;
+        let t = (q - p).perp_dot(d1) / denominator;
+        if !(s > 0.0 && t > 0.0) {
+            return None;
+        }
+        let point = p + d1 * s;
+        let added = orient(p, point, q).abs() / 2.0;
+        Some(Move { first: v, kind: Kind::Corner, point: Some(point), added })
+    }
+
+    /// The vertices a move removes.
+    fn removed(&self, m: &Move) -> [Option<usize>; 2] {
+        match m.kind {
+            Kind::Dent => [Some(m.first), None],
+            Kind::Corner => [Some(m.first), Some(self.next[m.first])],
+        }
+    }
+
+    /// Whether the move keeps the polygon simple: the triangle it adds holds no other vertex,
+    /// and its new edges cross no other edge.
+    fn valid(&self, m: &Move) -> bool {
+        let before = self.prev[m.first];
+        let last = match m.kind {
+            Kind::Dent => m.first,
+            Kind::Corner => self.next[m.first],
         };
-        allowance -= chosen.added;
-        polygon = apply(&polygon, &chosen);
-    }
-}
-
-/// Dropping vertex `i` where the outline turns right or goes straight (a dent): the polygon
-/// gains the triangle of `i` and its neighbours.
-fn dent(polygon: &[DVec2], i: usize) -> Option<Move> {
-    let n = polygon.len();
-    let (a, v, b) = (polygon[(i + n - 1) % n], polygon[i], polygon[(i + 1) % n]);
-    let turn = orient(a, v, b);
-    (turn <= 0.0).then_some(Move { first: i, count: 1, point: None, added: -turn / 2.0 })
-}
-
-/// Replacing the edge from vertex `i` to `i + 1`, both corners (left turns), by the point where
-/// the edges before and after it meet when extended: the polygon gains the triangle of the
-/// edge and that point.
-fn corner(polygon: &[DVec2], i: usize) -> Option<Move> {
-    let n = polygon.len();
-    let (a, v, w, b) =
-        (polygon[(i + n - 1) % n], polygon[i], polygon[(i + 1) % n], polygon[(i + 2) % n]);
-    if orient(a, v, w) <= 0.0 || orient(v, w, b) <= 0.0 {
-        return None;
-    }
-    // v + s (v − a) = w + t (w − b) with s, t > 0: the extensions meet beyond both corners.
-    let d1 = v - a;
-    let d2 = w - b;
-    let denominator = d1.perp_dot(d2);
-    if denominator == 0.0 {
-        return None;
-    }
-    let s = (w - v).perp_dot(d2) / denominator;
-    let t = (w - v).perp_dot(d1) / denominator;
-    if !(s > 0.0 && t > 0.0) {
-        return None;
-    }
-    let point = v + d1 * s;
-    let added = orient(v, point, w).abs() / 2.0;
-    Some(Move { first: i, count: 2, point: Some(point), added })
-}
-
-/// Whether the move keeps the polygon simple: the triangle it adds holds no other vertex, and
-/// its new edges cross no other edge.
-fn valid(polygon: &[DVec2], m: &Move) -> bool {
-    let n = polygon.len();
-    let before = (m.first + n - 1) % n;
-    let after = (m.first + m.count) % n;
-    let (a, b) = (polygon[before], polygon[after]);
-    let mut new_path = vec![a];
-    new_path.extend(m.point);
-    new_path.push(b);
-    // The region added: the dent's triangle, or the corner's.
-    let region = match m.point {
-        None => [a, polygon[m.first], b],
-        Some(x) => [polygon[m.first], x, polygon[(m.first + 1) % n]],
-    };
-    let region_ccw =
-        if signed_area(&region) < 0.0 { [region[2], region[1], region[0]] } else { region };
-    let touched: Vec<usize> = (0..=m.count + 1).map(|k| (before + k) % n).collect();
-    for (j, &p) in polygon.iter().enumerate() {
-        if !touched.contains(&j) && inside_or_on(&region_ccw, p) {
-            return false;
-        }
-    }
-    for j in 0..n {
-        let k = (j + 1) % n;
-        if touched.contains(&j) && touched.contains(&k) {
-            continue;
-        }
-        for pair in new_path.windows(2) {
-            if segments_cross(pair[0], pair[1], polygon[j], polygon[k]) {
+        let after = self.next[last];
+        let (a, b) = (self.points[before], self.points[after]);
+        let mut new_path = vec![a];
+        new_path.extend(m.point);
+        new_path.push(b);
+        // The region added: the dent's triangle, or the corner's.
+        let region = match m.point {
+            None => [a, self.points[m.first], b],
+            Some(x) => [self.points[m.first], x, self.points[last]],
+        };
+        let region_ccw =
+            if signed_area(&region) < 0.0 { [region[2], region[1], region[0]] } else { region };
+        let touched = [before, m.first, last, after];
+        for j in self.vertices() {
+            if !touched.contains(&j) && inside_or_on(&region_ccw, self.points[j]) {
                 return false;
             }
         }
+        for j in self.vertices() {
+            let k = self.next[j];
+            if touched.contains(&j) && touched.contains(&k) {
+                continue;
+            }
+            for pair in new_path.windows(2) {
+                if segments_cross(pair[0], pair[1], self.points[j], self.points[k]) {
+                    return false;
+                }
+            }
+        }
+        true
     }
-    true
+
+    /// Makes the move; returns the vertices whose neighbours changed: the one before, the new
+    /// point (a corner's), the one after.
+    fn apply(&mut self, m: &Move) -> [Option<usize>; 3] {
+        let [first, second] = self.removed(m);
+        let first = first.expect("a move removes a vertex");
+        let last = second.unwrap_or(first);
+        let (before, after) = (self.prev[first], self.next[last]);
+        for v in [Some(first), second].into_iter().flatten() {
+            self.alive[v] = false;
+            self.live -= 1;
+        }
+        let middle = m.point.map(|point| {
+            let x = self.points.len();
+            self.points.push(point);
+            self.rank.push(self.rank[first]);
+            self.alive.push(true);
+            self.live += 1;
+            self.next.push(after);
+            self.prev.push(before);
+            x
+        });
+        let (left, right) = middle.map_or((after, before), |x| (x, x));
+        self.next[before] = left;
+        self.prev[after] = right;
+        [Some(before), middle, Some(after)]
+    }
+
+    /// The polygon, from its vertex of least rank.
+    fn polygon(&self) -> Vec<DVec2> {
+        let Some(start) = self.vertices().min_by_key(|&v| self.rank[v]) else { return Vec::new() };
+        let mut polygon = Vec::with_capacity(self.live);
+        let mut v = start;
+        loop {
+            polygon.push(self.points[v]);
+            v = self.next[v];
+            if v == start {
+                return polygon;
+            }
+        }
+    }
 }
 
 /// Whether `p` is inside or on the boundary of a counter-clockwise triangle.
@@ -199,22 +374,6 @@ fn segments_cross(a: DVec2, b: DVec2, c: DVec2, d: DVec2) -> bool {
         || (o2 == 0.0 && on(a, b, d))
         || (o3 == 0.0 && on(c, d, a))
         || (o4 == 0.0 && on(c, d, b))
-}
-
-/// The polygon after the move.
-fn apply(polygon: &[DVec2], m: &Move) -> Vec<DVec2> {
-    let n = polygon.len();
-    let removed: Vec<usize> = (0..m.count).map(|k| (m.first + k) % n).collect();
-    let mut result = Vec::with_capacity(n);
-    for (j, &p) in polygon.iter().enumerate() {
-        if j == m.first {
-            result.extend(m.point);
-        }
-        if !removed.contains(&j) {
-            result.push(p);
-        }
-    }
-    result
 }
 
 #[cfg(test)]
@@ -284,6 +443,66 @@ mod tests {
             DVec2::new(0.0, 10.0),
         ];
         assert_eq!(simplify(square, 0.0).len(), 4);
+    }
+
+    /// [`simplify`] as it reads, without its bookkeeping: every round measures every move of
+    /// the polygon afresh and makes the first valid one in order.
+    fn simplify_by_full_scan(polygon: Vec<DVec2>, budget: f64) -> Vec<DVec2> {
+        let mut allowance = signed_area(&polygon) * budget;
+        if polygon.len() <= 4 {
+            return polygon;
+        }
+        let mut ring = Ring::new(polygon);
+        while ring.live > 4 {
+            let mut moves: Vec<Move> = ring.vertices().filter_map(|v| ring.dent(v)).collect();
+            moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
+            let key = |m: &Move| (ordered(m.added), ring.rank[m.first], m.kind);
+            moves.sort_by_key(key);
+            let chosen =
+                moves.into_iter().take_while(|m| m.added <= allowance).find(|m| ring.valid(m));
+            let Some(chosen) = chosen else { break };
+            allowance -= chosen.added;
+            ring.apply(&chosen);
+        }
+        ring.polygon()
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::test_runner::Config {
+            cases: 128,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x0c7a_9012),
+            failure_persistence: None,
+            ..proptest::test_runner::Config::default()
+        })]
+
+        /// On random star-shaped polygons (simple, counter-clockwise), the simplification that
+        /// measures only the moves a change touches makes the same moves as measuring all of
+        /// them every round, only grows the polygon and keeps to its budget.
+        #[test]
+        fn simplifying_by_local_updates_equals_the_full_scan(
+            radii in proptest::collection::vec(5.0f64..10.0, 5..80),
+            snap in 0u32..3,
+            budget in 0.0f64..0.3,
+        ) {
+            let n = radii.len();
+            let polygon: Vec<DVec2> = radii
+                .iter()
+                .enumerate()
+                .map(|(k, &r)| {
+                    // Snapped radii make collinear runs and equal areas: the ties of the order.
+                    let r = if snap > 0 { (r * f64::from(snap)).round() / f64::from(snap) } else { r };
+                    let t = Rotation::turn(k as u32, n as u32);
+                    DVec2::new(r * t.cos, r * t.sin)
+                })
+                .collect();
+            let simple = simplify(polygon.clone(), budget);
+            proptest::prop_assert_eq!(&simple, &simplify_by_full_scan(polygon.clone(), budget));
+            proptest::prop_assert!(
+                signed_area(&simple) <= signed_area(&polygon) * (1.0 + budget) + 1e-9
+            );
+            proptest::prop_assert!(contains(&simple, &polygon));
+        }
     }
 
     #[test]
