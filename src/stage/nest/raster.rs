@@ -222,6 +222,11 @@ impl FreeSpace {
         }
     }
 
+    /// Rows of the sheet.
+    pub fn rows(&self) -> i32 {
+        self.free.len() as i32
+    }
+
     /// Marks the cells `shape` covers as used.
     pub fn occupy(&mut self, shape: &Cells) {
         for (k, runs) in shape.rows.iter().enumerate() {
@@ -271,12 +276,31 @@ impl FreeSpace {
     /// The free position of `shape` with the least `top + lean · right` (in cells), ties to the
     /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
     pub fn lowest(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
-        self.search(shape, lean, true)
+        self.search(shape, lean, true, 0..self.free.len() as i32)
     }
 
-    /// [`FreeSpace::lowest`]; `lead_first`: test first at each height the shape's row that ruled
-    /// out the last (the answer is the same either way, only sooner).
-    fn search(&self, shape: &Cells, lean: f64, lead_first: bool) -> Option<((i32, i32), f64)> {
+    /// [`FreeSpace::lowest`] among the positions where the shape meets the sheet's `rows`:
+    /// the same answer where it has no room that misses them (as when they are the rows of a
+    /// piece taken off a sheet that had no room for it).
+    pub fn lowest_meeting(
+        &self,
+        shape: &Cells,
+        lean: f64,
+        rows: std::ops::Range<i32>,
+    ) -> Option<((i32, i32), f64)> {
+        self.search(shape, lean, true, rows)
+    }
+
+    /// [`FreeSpace::lowest`] among the positions that meet `meeting`; `lead_first`: test first
+    /// at each height the shape's row that ruled out the last (the answer is the same either
+    /// way, only sooner).
+    fn search(
+        &self,
+        shape: &Cells,
+        lean: f64,
+        lead_first: bool,
+        meeting: std::ops::Range<i32>,
+    ) -> Option<((i32, i32), f64)> {
         let height = shape.height();
         let (left, right) = (shape.left(), shape.right());
         let rows = self.free.len() as i32;
@@ -288,8 +312,10 @@ impl FreeSpace {
         // The shape's row that ruled out the last shift at the last height: tested first at the
         // next, where it most likely rules them all out again.
         let mut lead = None;
-        let mut dy = -shape.bottom;
-        while dy <= rows - height - shape.bottom {
+        // The shape's rows `base..base + height` meet `meeting` and lie on the sheet.
+        let mut dy = (-shape.bottom).max(meeting.start - height + 1 - shape.bottom);
+        let last = (rows - height - shape.bottom).min(meeting.end - 1 - shape.bottom);
+        while dy <= last {
             let base = shape.bottom + dy;
             let top = f64::from(base + height);
             // Shifts in x that keep the shape on the sheet; only those that would beat the best
@@ -670,7 +696,59 @@ mod tests {
                 for lean in [1e-3, 0.1, 10.0] {
                     proptest::prop_assert_eq!(
                         space.lowest(&shape, lean),
-                        space.search(&shape, lean, false)
+                        space.search(&shape, lean, false, 0..grid.rows)
+                    );
+                }
+            }
+        }
+
+        /// Where a sheet has no room for a shape, taking a piece off gives it room only where
+        /// it meets the rows that piece freed: the search of those rows alone finds what the
+        /// whole search finds. Shapes tried: the piece itself and its halves (which then fit),
+        /// and a random one.
+        #[test]
+        fn room_after_a_piece_comes_off_meets_its_rows(
+            columns in 1i32..60,
+            rows in 1i32..60,
+            placed in proptest::collection::vec(
+                (
+                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
+                    -3i32..50,
+                    -3i32..50,
+                ),
+                1..14,
+            ),
+            gone in 0usize..14,
+            tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
+        ) {
+            let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
+            let mut space = FreeSpace::new(&grid);
+            let mut shapes: Vec<Cells> = placed
+                .iter()
+                .map(|(seeds, dx, dy)| random_cells(seeds, *dy).shifted((*dx, 0)))
+                .collect();
+            for shape in &shapes {
+                space.occupy(shape);
+            }
+            let off = shapes.remove(gone % shapes.len());
+            let freed = off.bottom..off.bottom + off.rows.len() as i32;
+            let mut after = space.clone();
+            after.rebuild(freed.clone(), shapes.iter());
+            let half = off.rows.len().div_ceil(2);
+            let tries = [
+                Cells::new(0, off.rows.clone()),
+                Cells::new(0, off.rows[..half].to_vec()),
+                Cells::new(0, off.rows[half..].to_vec()),
+                random_cells(&tried, 0),
+            ];
+            for shape in &tries {
+                for lean in [1e-3, 0.1, 10.0] {
+                    if space.lowest(shape, lean).is_some() {
+                        continue;
+                    }
+                    proptest::prop_assert_eq!(
+                        after.lowest(shape, lean),
+                        after.lowest_meeting(shape, lean, freed.clone())
                     );
                 }
             }

@@ -23,12 +23,15 @@
 //!   another sheet (emptier sheets first), directly or into the room a smaller piece of that
 //!   sheet leaves when it moves on; what cannot move is nested afresh together with another
 //!   sheet's pieces on one sheet. Every move is a search of the same kind, so it is checked like
-//!   any placement; a budget of searches per part bounds the work.
+//!   any placement; a budget of searches per part bounds the work. A sheet remembers the parts
+//!   its raster had no room for: they are not searched there again until a piece comes off,
+//!   and then only at positions that meet the rows that piece freed (the answer is the same).
 //! - **Effort.** `effort` whole nests are made, the first in order of decreasing area and the
 //!   others in orders perturbed by the seed; the one with fewest sheets (then the most compact)
 //!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
 //!   their results picked by index, so the outcome is the same on every machine and thread count.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
 
@@ -178,6 +181,18 @@ struct SheetState {
     free: FreeSpace,
     /// The next hazard's number.
     hazards: usize,
+    /// Which state of the free cells this is: a new number whenever a piece is taken off (the
+    /// free cells grow); placing pieces (they shrink) keeps it.
+    generation: u32,
+    /// The next new generation's number.
+    generations: u32,
+    /// Per part, the generation in which the raster found no room for it in any orientation
+    /// (`u32::MAX`: none known). Free cells only shrink within a generation, so a part with no
+    /// room stays without: it is not searched again.
+    no_room: Vec<u32>,
+    /// The generation before the last piece was taken off, and the rows that piece freed: a
+    /// part with no room then can have room now only where it meets those rows.
+    freed: Option<(u32, Range<i32>)>,
 }
 
 impl SheetState {
@@ -187,6 +202,36 @@ impl SheetState {
 
     fn holds(&self, part: usize) -> bool {
         self.pieces.iter().any(|p| p.part == part)
+    }
+
+    /// Where the raster may have room for `part`: nowhere (`None`), only where it meets some
+    /// rows, or anywhere.
+    fn room_for(&self, part: usize) -> Option<Range<i32>> {
+        let anywhere = 0..self.free.rows();
+        match self.no_room.get(part) {
+            Some(&g) if g == self.generation => None,
+            Some(&g) => match &self.freed {
+                Some((before, rows)) if *before == g => Some(rows.clone()),
+                _ => Some(anywhere),
+            },
+            None => Some(anywhere),
+        }
+    }
+
+    /// Notes that the raster has no room for `part` as the sheet is.
+    fn full_for(&mut self, part: usize) {
+        if self.no_room.len() <= part {
+            self.no_room.resize(part + 1, u32::MAX);
+        }
+        self.no_room[part] = self.generation;
+    }
+
+    /// Its free cells have grown in `rows` (a piece was taken off): what had no room may have
+    /// some there now.
+    fn grown(&mut self, rows: Range<i32>) {
+        self.freed = Some((self.generation, rows));
+        self.generation = self.generations;
+        self.generations += 1;
     }
 }
 
@@ -610,9 +655,13 @@ impl Nester<'_> {
                     return false;
                 }
                 *budget -= 1;
+                // A piece taken off and put back leaves the free cells as they were.
+                let generations = |s: &SheetState| (s.generation, s.freed.clone());
+                let (before_j, before_from) = (generations(&sheets[j]), generations(&sheets[from]));
                 let ejected = self.take(&mut sheets[j], q);
                 if !self.place(&mut sheets[j], part, attempt) {
                     self.restore(&mut sheets[j], ejected);
+                    (sheets[j].generation, sheets[j].freed) = before_j;
                     continue;
                 }
                 let moved = self.take(&mut sheets[from], part);
@@ -634,6 +683,8 @@ impl Nester<'_> {
                 self.take(&mut sheets[j], part);
                 self.restore(&mut sheets[j], ejected);
                 self.restore(&mut sheets[from], moved);
+                (sheets[j].generation, sheets[j].freed) = before_j;
+                (sheets[from].generation, sheets[from].freed) = before_from;
             }
         }
         false
@@ -653,6 +704,10 @@ impl Nester<'_> {
             area: 0.0,
             free: FreeSpace::new(&self.grid),
             hazards: 0,
+            generation: 0,
+            generations: 1,
+            no_room: Vec::new(),
+            freed: None,
         }
     }
 
@@ -661,15 +716,20 @@ impl Nester<'_> {
     /// the exact check kept.
     fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, tally: Tally) {
         for &part in queue {
+            let Some(rows) = sheet.room_for(part) else { continue };
             let orientations = &self.parts[part].orientations;
             let mut found: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
                 .into_par_iter()
                 .filter_map(|o| {
                     let lean = f64::from(attempt.lean);
-                    let (shift, score) = sheet.free.lowest(&orientations[o].cells, lean)?;
+                    let (shift, score) =
+                        sheet.free.lowest_meeting(&orientations[o].cells, lean, rows.clone())?;
                     Some((score, o, shift))
                 })
                 .collect();
+            if found.is_empty() {
+                sheet.full_for(part);
+            }
             found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             for (_, o, shift) in found {
                 let settled = self.settle(sheet, part, o, shift);
@@ -759,7 +819,8 @@ impl Nester<'_> {
         sheet.area -= self.parts[piece.part].area;
         let cells = &piece.footprint.cells;
         let rows = cells.bottom..cells.bottom + cells.rows.len() as i32;
-        sheet.free.rebuild(rows, sheet.pieces.iter().map(|p| &p.footprint.cells));
+        sheet.free.rebuild(rows.clone(), sheet.pieces.iter().map(|p| &p.footprint.cells));
+        sheet.grown(rows);
         piece
     }
 
