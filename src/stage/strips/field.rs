@@ -797,44 +797,6 @@ mod tests {
         assert!((fine - coarse).abs() <= 1e-9 * fine.abs(), "{fine} vs {coarse}");
     }
 
-    /// Times the field on a saddle grid of 2 n² faces (n from `FIELD_GRID`, 224 if unset: the
-    /// 100k-face corpus grid; 707 gives a million faces), or on an icosphere of `FIELD_ICO`
-    /// subdivisions (4: 5120 faces): `cargo test --release time_field -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn time_field() {
-        let var = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<usize>().ok());
-        let mesh = match var("FIELD_ICO") {
-            Some(k) => shapes::icosphere(k as u32, 80.0).to_mesh(),
-            None => {
-                let n = var("FIELD_GRID").unwrap_or(224);
-                shapes::saddle_grid(n, 2.0, 2.0 * n as f64).to_mesh()
-            }
-        };
-        let dual = dual_graph(&mesh);
-        let clock = std::time::Instant::now();
-        let solver = Solver::new(&mesh, &dual);
-        let hierarchy = Hierarchy::new(solver.operator());
-        let built = clock.elapsed();
-        let (z, steps) = inverse_iteration(
-            &hierarchy.levels[0].op,
-            &|r| hierarchy.cycle(0, r),
-            &solver.mass,
-            solver.start(),
-            CG_TOLERANCE,
-        );
-        let solved = clock.elapsed();
-        let sizes: Vec<usize> = hierarchy.levels.iter().map(|l| l.op.len()).collect();
-        eprintln!(
-            "{} faces: set-up {:.0} ms (levels {sizes:?}), solve {:.0} ms, CG iterations per \
-             step {steps:?}, rayleigh {:.4e}",
-            mesh.face_count(),
-            built.as_secs_f64() * 1e3,
-            (solved - built).as_secs_f64() * 1e3,
-            rayleigh(&solver, &z)
-        );
-    }
-
     #[test]
     fn a_flat_grid_gets_a_parallel_field() {
         let mesh = shapes::hypar_triangular(10).to_mesh();
