@@ -83,10 +83,20 @@ impl Motion {
 #[derive(Clone, Debug)]
 struct Patch {
     faces: Vec<FaceId>,
-    points: Vec<Vec<DVec2>>,
+    /// Every face's points, face after face: face `k`'s are `points[starts[k]..starts[k + 1]]`
+    /// (one allocation per patch, not per face).
+    points: Vec<DVec2>,
+    starts: Vec<u32>,
     grid: HashMap<(i64, i64), Vec<u32>>,
     bounds: Bounds,
     hull: Vec<DVec2>,
+}
+
+impl Patch {
+    /// The points of its `k`-th face.
+    fn face(&self, k: usize) -> &[DVec2] {
+        &self.points[self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
 }
 
 /// Two patches about to be joined across a connection: the small one moves by `motion`.
@@ -123,9 +133,15 @@ impl<'m> Patches<'m> {
             if fit_rotation_any_angle(&hull, rules.width, rules.height).is_none() {
                 return Err((f, bounds.size()));
             }
-            let mut patch =
-                Patch { faces: vec![f], points: vec![], grid: HashMap::new(), bounds, hull };
-            insert(&mut patch, f, points, rules.cell);
+            let mut patch = Patch {
+                faces: vec![f],
+                points: Vec::with_capacity(points.len()),
+                starts: vec![0],
+                grid: HashMap::new(),
+                bounds,
+                hull,
+            };
+            insert(&mut patch, f, &points, rules.cell);
             patches.push(Some(patch));
         }
         let n = mesh.face_count() as u32;
@@ -159,10 +175,10 @@ impl<'m> Patches<'m> {
         }
         let (big, small) = (self.patch(big_id), self.patch(small_id));
 
-        let moved_faces: Vec<Vec<DVec2>> =
-            small.points.iter().map(|pts| pts.iter().map(|&p| moved(p)).collect()).collect();
-        for (k, points) in moved_faces.iter().enumerate() {
-            if self.collides(big, small.faces[k], points) {
+        let moved_points: Vec<DVec2> = small.points.iter().map(|&p| moved(p)).collect();
+        for (k, &face) in small.faces.iter().enumerate() {
+            let points = &moved_points[small.starts[k] as usize..small.starts[k + 1] as usize];
+            if self.collides(big, face, points) {
                 return false;
             }
         }
@@ -171,10 +187,11 @@ impl<'m> Patches<'m> {
         let small = self.patches[small_id as usize].take().expect("small patch is alive");
         let cell = self.rules.cell;
         let big = self.patches[big_id as usize].as_mut().expect("big patch is alive");
-        for (face, points) in small.faces.into_iter().zip(moved_faces) {
+        for (k, &face) in small.faces.iter().enumerate() {
             self.owner[face.index()] = big_id;
             self.slot[face.index()] = big.faces.len() as u32;
             big.faces.push(face);
+            let points = &moved_points[small.starts[k] as usize..small.starts[k + 1] as usize];
             insert(big, face, points, cell);
         }
         big.bounds = bounds;
@@ -198,8 +215,8 @@ impl<'m> Patches<'m> {
         };
         let big = self.patch(big_id);
         let small = self.patch(small_id);
-        let fb_points = &big.points[self.slot[fb.index()] as usize];
-        let fs_points = &small.points[self.slot[fs.index()] as usize];
+        let fb_points = big.face(self.slot[fb.index()] as usize);
+        let fs_points = small.face(self.slot[fs.index()] as usize);
         // The rigid motion taking the small patch's copy of the edge onto the big one's.
         let motion = Motion::across(self.mesh, self.dual, c, (fb, fb_points), (fs, fs_points))?;
         let mut joint_points = big.hull.clone();
@@ -213,7 +230,7 @@ impl<'m> Patches<'m> {
         let clearance = self.rules.clearance;
         let collides_with = |k: u32| {
             let gap = gap(self.mesh, face, patch.faces[k as usize], clearance);
-            !convex_separated_by(points, &patch.points[k as usize], gap)
+            !convex_separated_by(points, patch.face(k as usize), gap)
         };
         if patch.grid.is_empty() {
             return (0..patch.faces.len() as u32).any(collides_with);
@@ -240,7 +257,7 @@ impl<'m> Patches<'m> {
 
     /// Face `f` laid flat, in its patch's frame (every face of a patch in one frame).
     pub fn placed(&self, f: FaceId) -> &[DVec2] {
-        &self.patch(self.owner(f)).points[self.slot[f.index()] as usize]
+        self.patch(self.owner(f)).face(self.slot[f.index()] as usize)
     }
 
     /// The live patches' faces, each sorted, patches ordered by their smallest face.
@@ -268,16 +285,17 @@ fn cell_of(p: DVec2, cell: f64) -> (i64, i64) {
 /// theirs (most patches are single faces, and a grid per face would be most of their memory).
 const GRID_FROM: usize = 16;
 
-fn insert(patch: &mut Patch, face: FaceId, points: Vec<DVec2>, cell: f64) {
+fn insert(patch: &mut Patch, face: FaceId, points: &[DVec2], cell: f64) {
     debug_assert_eq!(patch.faces.last(), Some(&face));
-    patch.points.push(points);
-    let faces = patch.points.len();
+    patch.points.extend_from_slice(points);
+    patch.starts.push(patch.points.len() as u32);
+    let faces = patch.faces.len();
     if faces < GRID_FROM {
         return;
     }
     let first = if patch.grid.is_empty() { 0 } else { faces - 1 };
     for k in first..faces {
-        let b = Bounds::of(patch.points[k].iter().copied());
+        let b = Bounds::of(patch.face(k).iter().copied());
         let (lo, hi) = (cell_of(b.min, cell), cell_of(b.max, cell));
         for gx in lo.0..=hi.0 {
             for gy in lo.1..=hi.1 {
