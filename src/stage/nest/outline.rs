@@ -285,14 +285,26 @@ impl Ring {
         let region_ccw =
             if signed_area(&region) < 0.0 { [region[2], region[1], region[0]] } else { region };
         let touched = [before, m.first, last, after];
+        // Bounding boxes first: a point outside the region's cannot be in it or on it, an edge
+        // whose box misses the new path's cannot meet it (exactly so, in floating point too).
+        let (lo, hi) = bounds(&region_ccw);
+        let outside =
+            |p: DVec2, lo: DVec2, hi: DVec2| p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y;
         for j in self.vertices() {
-            if !touched.contains(&j) && inside_or_on(&region_ccw, self.points[j]) {
+            let p = self.points[j];
+            if !outside(p, lo, hi) && !touched.contains(&j) && inside_or_on(&region_ccw, p) {
                 return false;
             }
         }
+        let (path_lo, path_hi) = bounds(&new_path);
         for j in self.vertices() {
             let k = self.next[j];
-            if touched.contains(&j) && touched.contains(&k) {
+            let (p, q) = (self.points[j], self.points[k]);
+            let apart = p.x.max(q.x) < path_lo.x
+                || p.x.min(q.x) > path_hi.x
+                || p.y.max(q.y) < path_lo.y
+                || p.y.min(q.y) > path_hi.y;
+            if apart || (touched.contains(&j) && touched.contains(&k)) {
                 continue;
             }
             for pair in new_path.windows(2) {
@@ -344,6 +356,13 @@ impl Ring {
             }
         }
     }
+}
+
+/// The least and greatest coordinates of some points.
+fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
+    points
+        .iter()
+        .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)))
 }
 
 /// Whether `p` is inside or on the boundary of a counter-clockwise triangle.
