@@ -268,10 +268,7 @@ impl Ring {
     /// and its new edges cross no other edge.
     fn valid(&self, m: &Move) -> bool {
         let before = self.prev[m.first];
-        let last = match m.kind {
-            Kind::Dent => m.first,
-            Kind::Corner => self.next[m.first],
-        };
+        let last = self.removed(m)[1].unwrap_or(m.first);
         let after = self.next[last];
         let (a, b) = (self.points[before], self.points[after]);
         let mut new_path = vec![a];

@@ -561,6 +561,22 @@ mod tests {
         polygon
     }
 
+    /// A random shape's seeds ([`random_cells`]) and its shift in x and y.
+    type Placed = (Vec<(u8, u8, u8, u8)>, i32, i32);
+
+    /// A sheet of `grid` with random shapes placed (overlapping as they come), and the shapes.
+    fn filled(grid: &Grid, placed: &[Placed]) -> (FreeSpace, Vec<Cells>) {
+        let mut space = FreeSpace::new(grid);
+        let shapes: Vec<Cells> = placed
+            .iter()
+            .map(|(seeds, dx, dy)| random_cells(seeds, *dy).shifted((*dx, 0)))
+            .collect();
+        for shape in &shapes {
+            space.occupy(shape);
+        }
+        (space, shapes)
+    }
+
     /// A random shape of cells: a row of one or two runs for each seed, from row `bottom`.
     fn random_cells(seeds: &[(u8, u8, u8, u8)], bottom: i32) -> Cells {
         let rows = seeds
@@ -678,14 +694,7 @@ mod tests {
             tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
         ) {
             let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
-            let mut space = FreeSpace::new(&grid);
-            let mut shapes: Vec<Cells> = placed
-                .iter()
-                .map(|(seeds, dx, dy)| random_cells(seeds, *dy).shifted((*dx, 0)))
-                .collect();
-            for shape in &shapes {
-                space.occupy(shape);
-            }
+            let (mut space, mut shapes) = filled(&grid, &placed);
             for _ in 0..taken.min(shapes.len()) {
                 let gone = shapes.remove(shapes.len() / 2);
                 space.rebuild(gone.bottom..gone.bottom + gone.rows.len() as i32, shapes.iter());
@@ -722,14 +731,7 @@ mod tests {
             tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
         ) {
             let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
-            let mut space = FreeSpace::new(&grid);
-            let mut shapes: Vec<Cells> = placed
-                .iter()
-                .map(|(seeds, dx, dy)| random_cells(seeds, *dy).shifted((*dx, 0)))
-                .collect();
-            for shape in &shapes {
-                space.occupy(shape);
-            }
+            let (space, mut shapes) = filled(&grid, &placed);
             let off = shapes.remove(gone % shapes.len());
             let freed = off.bottom..off.bottom + off.rows.len() as i32;
             let mut after = space.clone();

@@ -656,8 +656,8 @@ impl Nester<'_> {
                 }
                 *budget -= 1;
                 // A piece taken off and put back leaves the free cells as they were.
-                let generations = |s: &SheetState| (s.generation, s.freed.clone());
-                let (before_j, before_from) = (generations(&sheets[j]), generations(&sheets[from]));
+                let state = |s: &SheetState| (s.generation, s.freed.clone());
+                let (before_j, before_from) = (state(&sheets[j]), state(&sheets[from]));
                 let ejected = self.take(&mut sheets[j], q);
                 if !self.place(&mut sheets[j], part, attempt) {
                     self.restore(&mut sheets[j], ejected);
