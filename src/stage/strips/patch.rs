@@ -9,6 +9,7 @@
 //! millimetre.
 
 use std::collections::HashMap;
+use std::sync::Arc;
 
 use crate::flat;
 use crate::geom::{
@@ -80,6 +81,7 @@ impl Motion {
     }
 }
 
+/// A patch of two or more faces, laid flat in one frame.
 #[derive(Clone, Debug)]
 struct Patch {
     faces: Vec<FaceId>,
@@ -88,7 +90,6 @@ struct Patch {
     points: Vec<DVec2>,
     starts: Vec<u32>,
     grid: HashMap<(i64, i64), Vec<u32>>,
-    bounds: Bounds,
     hull: Vec<DVec2>,
 }
 
@@ -96,6 +97,78 @@ impl Patch {
     /// The points of its `k`-th face.
     fn face(&self, k: usize) -> &[DVec2] {
         &self.points[self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
+}
+
+/// Every face laid flat alone, as a patch of one face: shared by every copy of the patches,
+/// so a copy costs a few bytes per face until its faces are joined.
+#[derive(Debug)]
+struct Singles {
+    /// Face `f` itself, at index `f` (a patch's faces are a slice).
+    faces: Vec<FaceId>,
+    /// Face `f`'s points are `points[starts[f]..starts[f + 1]]`.
+    points: Vec<DVec2>,
+    starts: Vec<u32>,
+    /// Face `f`'s convex hull is `hulls[hull_starts[f]..hull_starts[f + 1]]`.
+    hulls: Vec<DVec2>,
+    hull_starts: Vec<u32>,
+}
+
+/// What a patch id stands for: its face alone (as [`Singles`] has it), faces joined, or
+/// nothing (joined into another patch).
+#[derive(Clone, Debug)]
+enum Slot {
+    Single,
+    Joined(Box<Patch>),
+    Gone,
+}
+
+/// A patch as its joins read it, one face alone or joined.
+#[derive(Clone, Copy)]
+struct View<'a> {
+    faces: &'a [FaceId],
+    /// The points face `k`'s are in: `points[starts[k]..starts[k + 1]]`.
+    points: &'a [DVec2],
+    starts: &'a [u32],
+    /// The collision grid (`None`: check every face).
+    grid: Option<&'a HashMap<(i64, i64), Vec<u32>>>,
+    hull: &'a [DVec2],
+}
+
+impl<'a> View<'a> {
+    /// The points of its `k`-th face.
+    fn face(&self, k: usize) -> &'a [DVec2] {
+        &self.points[self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
+
+    /// Every face's points, face after face.
+    fn all_points(&self) -> &'a [DVec2] {
+        &self.points[self.starts[0] as usize..self.starts[self.faces.len()] as usize]
+    }
+}
+
+/// Patch `id` as `slot` has it.
+fn view<'a>(singles: &'a Singles, id: u32, slot: &'a Slot) -> View<'a> {
+    let i = id as usize;
+    match slot {
+        Slot::Single => {
+            let hull = singles.hull_starts[i] as usize..singles.hull_starts[i + 1] as usize;
+            View {
+                faces: &singles.faces[i..=i],
+                points: &singles.points,
+                starts: &singles.starts[i..i + 2],
+                grid: None,
+                hull: &singles.hulls[hull],
+            }
+        }
+        Slot::Joined(patch) => View {
+            faces: &patch.faces,
+            points: &patch.points,
+            starts: &patch.starts,
+            grid: Some(&patch.grid),
+            hull: &patch.hull,
+        },
+        Slot::Gone => unreachable!("owners point at live patches"),
     }
 }
 
@@ -115,7 +188,9 @@ pub struct Patches<'m> {
     rules: PatchRules,
     owner: Vec<u32>,
     slot: Vec<u32>,
-    patches: Vec<Option<Patch>>,
+    singles: Arc<Singles>,
+    /// Per patch id (a face's own id is its patch's while it is alone).
+    patches: Vec<Slot>,
 }
 
 impl<'m> Patches<'m> {
@@ -125,33 +200,36 @@ impl<'m> Patches<'m> {
         dual: &'m DualGraph,
         rules: PatchRules,
     ) -> Result<Self, (FaceId, DVec2)> {
-        let mut patches = Vec::with_capacity(mesh.face_count());
+        let n = mesh.face_count();
+        let mut singles = Singles {
+            faces: mesh.face_ids().collect(),
+            points: Vec::with_capacity(3 * n),
+            starts: Vec::with_capacity(n + 1),
+            hulls: Vec::with_capacity(3 * n),
+            hull_starts: Vec::with_capacity(n + 1),
+        };
+        singles.starts.push(0);
+        singles.hull_starts.push(0);
         for f in mesh.face_ids() {
             let points = flat::place_root(mesh, mesh.vertices(), f);
             let hull = convex_hull(&points);
-            let bounds = Bounds::of(points.iter().copied());
             if fit_rotation_any_angle(&hull, rules.width, rules.height).is_none() {
-                return Err((f, bounds.size()));
+                return Err((f, Bounds::of(points.iter().copied()).size()));
             }
-            let mut patch = Patch {
-                faces: vec![f],
-                points: Vec::with_capacity(points.len()),
-                starts: vec![0],
-                grid: HashMap::new(),
-                bounds,
-                hull,
-            };
-            insert(&mut patch, f, &points, rules.cell);
-            patches.push(Some(patch));
+            singles.points.extend_from_slice(&points);
+            singles.starts.push(singles.points.len() as u32);
+            singles.hulls.extend_from_slice(&hull);
+            singles.hull_starts.push(singles.hulls.len() as u32);
         }
-        let n = mesh.face_count() as u32;
+        let n = n as u32;
         Ok(Patches {
             mesh,
             dual,
             rules,
             owner: (0..n).collect(),
             slot: vec![0; n as usize],
-            patches,
+            singles: Arc::new(singles),
+            patches: vec![Slot::Single; n as usize],
         })
     }
 
@@ -166,8 +244,7 @@ impl<'m> Patches<'m> {
         let Some(join) = self.join_across(c) else { return false };
         let Join { big_id, small_id, motion, hull } = join;
         let moved = |p: DVec2| motion.apply(p);
-        let bounds = Bounds::of(hull.iter().copied());
-        let size = bounds.size();
+        let size = Bounds::of(hull.iter().copied()).size();
         let (w_fit, h_fit) = (self.rules.width, self.rules.height);
         let quick = (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
         if !quick && fit_rotation(&hull, w_fit, h_fit).is_none() {
@@ -175,26 +252,44 @@ impl<'m> Patches<'m> {
         }
         let (big, small) = (self.patch(big_id), self.patch(small_id));
 
-        let moved_points: Vec<DVec2> = small.points.iter().map(|&p| moved(p)).collect();
+        let first = small.starts[0] as usize;
+        let moved_points: Vec<DVec2> = small.all_points().iter().map(|&p| moved(p)).collect();
+        // Face `k` of the small patch, moved.
+        let moved_face = |small: &View<'_>, k: usize| {
+            &moved_points[small.starts[k] as usize - first..small.starts[k + 1] as usize - first]
+        };
         for (k, &face) in small.faces.iter().enumerate() {
-            let points = &moved_points[small.starts[k] as usize..small.starts[k + 1] as usize];
-            if self.collides(big, face, points) {
+            if self.collides(big, face, moved_face(&small, k)) {
                 return false;
             }
         }
 
-        // Commit: move the small patch's faces into the big one.
-        let small = self.patches[small_id as usize].take().expect("small patch is alive");
+        // Commit: move the small patch's faces into the big one (made a patch of its own
+        // first, if its face was alone).
+        let singles = Arc::clone(&self.singles);
+        let small_slot = std::mem::replace(&mut self.patches[small_id as usize], Slot::Gone);
+        let small = view(&singles, small_id, &small_slot);
+        if matches!(self.patches[big_id as usize], Slot::Single) {
+            let alone = view(&singles, big_id, &Slot::Single);
+            let patch = Patch {
+                faces: alone.faces.to_vec(),
+                points: alone.all_points().to_vec(),
+                starts: vec![0, alone.all_points().len() as u32],
+                grid: HashMap::new(),
+                hull: Vec::new(),
+            };
+            self.patches[big_id as usize] = Slot::Joined(Box::new(patch));
+        }
         let cell = self.rules.cell;
-        let big = self.patches[big_id as usize].as_mut().expect("big patch is alive");
+        let Slot::Joined(big) = &mut self.patches[big_id as usize] else {
+            unreachable!("the big patch is joined now")
+        };
         for (k, &face) in small.faces.iter().enumerate() {
             self.owner[face.index()] = big_id;
             self.slot[face.index()] = big.faces.len() as u32;
             big.faces.push(face);
-            let points = &moved_points[small.starts[k] as usize..small.starts[k + 1] as usize];
-            insert(big, face, points, cell);
+            insert(big, face, moved_face(&small, k), cell);
         }
-        big.bounds = bounds;
         big.hull = hull;
         true
     }
@@ -219,22 +314,22 @@ impl<'m> Patches<'m> {
         let fs_points = small.face(self.slot[fs.index()] as usize);
         // The rigid motion taking the small patch's copy of the edge onto the big one's.
         let motion = Motion::across(self.mesh, self.dual, c, (fb, fb_points), (fs, fs_points))?;
-        let mut joint_points = big.hull.clone();
+        let mut joint_points = big.hull.to_vec();
         joint_points.extend(small.hull.iter().map(|&p| motion.apply(p)));
         let hull = convex_hull(&joint_points);
         Some(Join { big_id, small_id, motion, hull })
     }
 
     /// Whether face `face` at `points` would collide with any face of `patch`.
-    fn collides(&self, patch: &Patch, face: FaceId, points: &[DVec2]) -> bool {
+    fn collides(&self, patch: View<'_>, face: FaceId, points: &[DVec2]) -> bool {
         let clearance = self.rules.clearance;
         let collides_with = |k: u32| {
             let gap = gap(self.mesh, face, patch.faces[k as usize], clearance);
             !convex_separated_by(points, patch.face(k as usize), gap)
         };
-        if patch.grid.is_empty() {
+        let Some(grid) = patch.grid.filter(|g| !g.is_empty()) else {
             return (0..patch.faces.len() as u32).any(collides_with);
-        }
+        };
         let b = Bounds::of(points.iter().copied());
         let (lo, hi) = (
             cell_of(b.min - clearance, self.rules.cell),
@@ -242,7 +337,7 @@ impl<'m> Patches<'m> {
         );
         for gx in lo.0..=hi.0 {
             for gy in lo.1..=hi.1 {
-                let Some(bucket) = patch.grid.get(&(gx, gy)) else { continue };
+                let Some(bucket) = grid.get(&(gx, gy)) else { continue };
                 if bucket.iter().any(|&k| collides_with(k)) {
                     return true;
                 }
@@ -251,8 +346,8 @@ impl<'m> Patches<'m> {
         false
     }
 
-    fn patch(&self, id: u32) -> &Patch {
-        self.patches[id as usize].as_ref().expect("owners point at live patches")
+    fn patch(&self, id: u32) -> View<'_> {
+        view(&self.singles, id, &self.patches[id as usize])
     }
 
     /// Face `f` laid flat, in its patch's frame (every face of a patch in one frame).
@@ -262,12 +357,10 @@ impl<'m> Patches<'m> {
 
     /// The live patches' faces, each sorted, patches ordered by their smallest face.
     pub fn groups(&self) -> Vec<Vec<FaceId>> {
-        let mut groups: Vec<Vec<FaceId>> = self
-            .patches
-            .iter()
-            .flatten()
-            .map(|p| {
-                let mut faces = p.faces.clone();
+        let mut groups: Vec<Vec<FaceId>> = (0..self.patches.len())
+            .filter(|&i| !matches!(self.patches[i], Slot::Gone))
+            .map(|i| {
+                let mut faces = self.patch(i as u32).faces.to_vec();
                 faces.sort_unstable();
                 faces
             })
