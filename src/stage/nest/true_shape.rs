@@ -17,7 +17,8 @@
 //!   least top + lean × right edge (attempts cycle through leans for rows, columns and between),
 //!   over the whole sheet, holes between pieces included; the collision engine then slides it down and
 //!   left as far as it goes. The part that opens a sheet tries each of its orientations with a
-//!   short look-ahead fill of the next few parts and keeps the one that fills most.
+//!   short look-ahead fill of the next few parts and keeps the one that fills most (the first
+//!   orientation alone when its fill holds every one of those parts: none can hold more).
 //! - **Improvement.** After the constructive fill, while the nest takes more sheets than the
 //!   area bound, the least filled sheet is emptied: each of its pieces (largest first) moves onto
 //!   another sheet (emptier sheets first), directly or into the room a smaller piece of that
@@ -555,32 +556,34 @@ impl Nester<'_> {
     fn open(&self, queue: &[usize], attempt: &Attempt, tally: Tally) -> Option<SheetState> {
         let (&opener, rest) = queue.split_first()?;
         let empty = self.empty_sheet();
-        let mut openings: Vec<SheetState> = (0..self.parts[opener].orientations.len())
-            .filter_map(|o| {
-                let candidate = self.search(&empty, opener, o, attempt)?;
-                let mut sheet = empty.clone();
-                self.commit(&mut sheet, opener, candidate).then_some(sheet)
-            })
-            .collect();
-        if openings.len() < 2 {
-            let mut sheet = openings.pop()?;
-            self.fill(&mut sheet, rest, attempt, tally);
-            return Some(sheet);
-        }
+        let opening = |o: usize| {
+            let candidate = self.search(&empty, opener, o, attempt)?;
+            let mut sheet = empty.clone();
+            self.commit(&mut sheet, opener, candidate).then_some(sheet)
+        };
+        let orientations = self.parts[opener].orientations.len();
+        let (first, mut sheet) = (0..orientations).find_map(|o| Some((o, opening(o)?)))?;
         // Each opening filled from the next few parts; the one that holds most goes on from
-        // there (the look-ahead is the start of its fill).
+        // there (the look-ahead is the start of its fill), ties to the earlier orientation. The
+        // first opening's trial runs alone: when it holds every part, no other can hold more,
+        // and the others are not tried.
         let ahead = rest.len().min(LOOKAHEAD);
-        let mut trials: Vec<SheetState> = openings
-            .into_par_iter()
-            .map(|mut sheet| {
-                self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
-                sheet
-            })
-            .collect();
-        // The first of the best, so ties go to the earlier orientation.
-        let best = (0..trials.len())
-            .fold(0, |best, k| if trials[k].area > trials[best].area { k } else { best });
-        let mut sheet = trials.swap_remove(best);
+        self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
+        if sheet.pieces.len() <= ahead {
+            let others: Vec<SheetState> = (first + 1..orientations)
+                .into_par_iter()
+                .filter_map(|o| {
+                    let mut sheet = opening(o)?;
+                    self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
+                    Some(sheet)
+                })
+                .collect();
+            for trial in others {
+                if trial.area > sheet.area {
+                    sheet = trial;
+                }
+            }
+        }
         self.fill(&mut sheet, &rest[ahead..], attempt, tally);
         Some(sheet)
     }
