@@ -466,44 +466,130 @@ fn check_sheet_overlaps(
         )
         .collect();
     let boxes: Vec<Bounds> = ccw.iter().map(|p| Bounds::of(p.iter().copied())).collect();
-    let mut order: Vec<usize> = (0..ccw.len()).collect();
-    order.sort_by(|&i, &j| boxes[i].min.x.total_cmp(&boxes[j].min.x).then(i.cmp(&j)));
-    let reach = spacing.max(0.0);
-    let mut open: Vec<usize> = Vec::new();
     let mut found = 0;
-    for &i in &order {
-        open.retain(|&j| boxes[j].max.x + reach > boxes[i].min.x);
-        for &j in &open {
-            if boxes[j].max.y + reach <= boxes[i].min.y || boxes[i].max.y + reach <= boxes[j].min.y
-            {
-                continue;
+    for (i, j) in near_pairs(&boxes, spacing.max(0.0)) {
+        let different_pieces = polygons[i].0 != polygons[j].0;
+        // Faces of one piece sharing a mesh vertex may be placed along different fold paths
+        // and so touch only up to rounding; every other pair is tested exactly.
+        let share = !different_pieces && polygons[i].1.iter().any(|v| polygons[j].1.contains(v));
+        let bad = if net_faces_overlap(&ccw[i], &ccw[j], share) {
+            Some("overlap")
+        } else if different_pieces
+            && spacing > 0.0
+            && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
+            && boundary_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
+        {
+            Some("are closer than the spacing")
+        } else {
+            None
+        };
+        if let Some(what) = bad {
+            found += 1;
+            if found <= 5 {
+                errors.push(format!(
+                    "sheet {sheet}: faces of pieces {} and {} {what}",
+                    polygons[i].0, polygons[j].0
+                ));
             }
-            let different_pieces = polygons[i].0 != polygons[j].0;
-            // Faces of one piece sharing a mesh vertex may be placed along different fold paths
-            // and so touch only up to rounding; every other pair is tested exactly.
-            let share =
-                !different_pieces && polygons[i].1.iter().any(|v| polygons[j].1.contains(v));
-            let bad = if net_faces_overlap(&ccw[i], &ccw[j], share) {
-                Some("overlap")
-            } else if different_pieces
-                && spacing > 0.0
-                && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
-                && boundary_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
-            {
-                Some("are closer than the spacing")
-            } else {
-                None
-            };
-            if let Some(what) = bad {
-                found += 1;
-                if found <= 5 {
-                    errors.push(format!(
-                        "sheet {sheet}: faces of pieces {} and {} {what}",
-                        polygons[i].0, polygons[j].0
-                    ));
+        }
+    }
+}
+
+/// The pairs `(i, j)`, `i < j`, of boxes closer than `reach` in both x and y (each grown by
+/// `reach` meets the other), in order. A grid of square cells buckets the boxes grown by half
+/// the reach; a pair is taken in the first cell (by row, then column) both meet, so once. The
+/// cells are about as large as most boxes, so a box meets few cells and a cell holds few
+/// boxes: the work grows with the boxes, not with their pairs.
+fn near_pairs(boxes: &[Bounds], reach: f64) -> Vec<(usize, usize)> {
+    let half = reach / 2.0;
+    let mut extents: Vec<f64> =
+        boxes.iter().map(|b| b.size().x.max(b.size().y)).filter(|e| e.is_finite()).collect();
+    extents.sort_by(f64::total_cmp);
+    // Nine boxes in ten span at most two cells each way; larger ones span more.
+    let typical = extents.get(extents.len() * 9 / 10).copied().unwrap_or(0.0);
+    let cell = (typical + reach).max(1e-3);
+    let origin = boxes.iter().fold(DVec2::splat(f64::INFINITY), |m, b| m.min(b.min));
+    let range = |b: &Bounds| {
+        let lo = ((b.min - half - origin) / cell).floor();
+        let hi = ((b.max + half - origin) / cell).floor();
+        // Cell indices fit an i64 for any sheet a build can have; a NaN box meets none.
+        (lo.x as i64, lo.y as i64, hi.x as i64, hi.y as i64)
+    };
+    let ranges: Vec<(i64, i64, i64, i64)> = boxes.iter().map(range).collect();
+    let mut members: Vec<((i64, i64), usize)> = Vec::new();
+    for (i, &(x0, y0, x1, y1)) in ranges.iter().enumerate() {
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                members.push(((y, x), i));
+            }
+        }
+    }
+    members.sort_unstable();
+    let near = |a: &Bounds, b: &Bounds| {
+        a.max.x + reach > b.min.x
+            && b.max.x + reach > a.min.x
+            && a.max.y + reach > b.min.y
+            && b.max.y + reach > a.min.y
+    };
+    let mut pairs = Vec::new();
+    for group in members.chunk_by(|a, b| a.0 == b.0) {
+        let (y, x) = group[0].0;
+        for (k, &(_, i)) in group.iter().enumerate() {
+            for &(_, j) in &group[k + 1..] {
+                let (a, b) = (ranges[i], ranges[j]);
+                // The first cell both meet.
+                if (a.1.max(b.1), a.0.max(b.0)) == (y, x) && near(&boxes[i], &boxes[j]) {
+                    pairs.push((i.min(j), i.max(j)));
                 }
             }
         }
-        open.push(i);
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random boxes of mixed sizes, with a tiny generator of its own.
+    fn boxes(seed: u64, n: usize) -> Vec<Bounds> {
+        let mut state = seed;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let min = DVec2::new(unit() * 200.0, unit() * 120.0);
+                // Most small, some large, a few degenerate.
+                let scale = if unit() < 0.1 { 60.0 } else { 4.0 };
+                let size = DVec2::new(unit() * scale, unit() * scale) * f64::from(unit() > 0.05);
+                Bounds { min, max: min + size }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn near_pairs_are_every_pair_of_boxes_within_reach() {
+        for (seed, n, reach) in [(1, 300, 2.0), (2, 500, 0.0), (3, 200, 10.0), (4, 1, 2.0)] {
+            let boxes = boxes(seed, n);
+            let mut all = Vec::new();
+            for i in 0..n {
+                for j in i + 1..n {
+                    let (a, b) = (&boxes[i], &boxes[j]);
+                    if a.max.x + reach > b.min.x
+                        && b.max.x + reach > a.min.x
+                        && a.max.y + reach > b.min.y
+                        && b.max.y + reach > a.min.y
+                    {
+                        all.push((i, j));
+                    }
+                }
+            }
+            assert!(n < 2 || !all.is_empty());
+            assert_eq!(near_pairs(&boxes, reach), all, "seed {seed}");
+        }
+        assert!(near_pairs(&[], 2.0).is_empty());
     }
 }
