@@ -36,6 +36,11 @@ const MAX_VIEW_HEIGHT: f64 = 170.0;
 /// Vertical space between blocks, mm.
 const GAP: f64 = 6.0;
 
+/// Faces whose edges are shorter than this on the page (on average, mm) are not drawn: their
+/// thin lines (0.15 mm) would run together into grey, and a model of a million faces would
+/// fill the assembly sheet's files with hundreds of megabytes of it.
+const MIN_DRAWN_EDGE: f64 = 1.0;
+
 /// Colours.
 const BLACK: [u8; 3] = [0, 0, 0];
 const WHITE: [u8; 3] = [255, 255, 255];
@@ -492,22 +497,27 @@ fn drawings(
     (nodes, bottom)
 }
 
-/// Faces (thin grey), seams (black), unconnected connections (warning colour) and strip labels
-/// (haloed) of one view, mapped onto the page.
+/// Faces (thin grey, unless too small to draw: [`MIN_DRAWN_EDGE`]), seams (black), unconnected
+/// connections (warning colour) and strip labels (haloed) of one view, mapped onto the page.
 fn view_paths(
     view: &LayerView,
     unconnected: &[[DVec2; 2]],
     map: &dyn Fn(DVec2) -> DVec2,
 ) -> Vec<Node> {
     let mut nodes = Vec::new();
-    let faces: Vec<Polyline> = view
-        .faces
-        .iter()
-        .filter(|f| f.len() >= 2)
-        .map(|f| Polyline { points: f.iter().map(|&p| map(p)).collect(), closed: f.len() >= 3 })
-        .collect();
-    let thin = Pen { color: FACE_GREY, width: 0.15, dash: Vec::new(), round: true };
-    push_path(&mut nodes, thin, faces);
+    let drawn = view.faces.iter().filter(|f| f.len() >= 2);
+    // Faces drawn smaller than the lines between them would be: left out, the strips' seams and
+    // tags still show.
+    let (edges, count) = drawn
+        .clone()
+        .fold((0.0, 0usize), |(sum, n), f| (sum + map(f[0]).distance(map(f[1])), n + 1));
+    if count > 0 && edges / count as f64 >= MIN_DRAWN_EDGE {
+        let faces: Vec<Polyline> = drawn
+            .map(|f| Polyline { points: f.iter().map(|&p| map(p)).collect(), closed: f.len() >= 3 })
+            .collect();
+        let thin = Pen { color: FACE_GREY, width: 0.15, dash: Vec::new(), round: true };
+        push_path(&mut nodes, thin, faces);
+    }
     let segments = |segments: &[[DVec2; 2]]| -> Vec<Polyline> {
         segments.iter().map(|&[a, b]| Polyline::open(vec![map(a), map(b)])).collect()
     };
