@@ -628,6 +628,29 @@ mod tests {
         }
     }
 
+    #[test]
+    fn faces_too_small_on_the_page_are_left_out_but_seams_stay() {
+        let square = view([v(0.0, 0.0), v(40.0, 30.0)], &[("A1", v(28.0, 8.0))]);
+        let pens = |scale: f64| -> Vec<[u8; 3]> {
+            view_paths(&square, &[], &|p| p * scale)
+                .iter()
+                .filter_map(|n| match n {
+                    Node::Path(path) => Some(path.pen.color),
+                    Node::Group(_) => None,
+                })
+                .collect()
+        };
+        // Faces whose edges measured (40 and 50 mm) average 45 mm: drawn at full size and at
+        // 1/40 (1.125 mm on the page)...
+        assert!(pens(1.0).contains(&FACE_GREY));
+        assert!(pens(1.0 / 40.0).contains(&FACE_GREY));
+        // ... not at 1/50 (0.9 mm); the seams and the label are drawn either way.
+        let small = pens(1.0 / 50.0);
+        assert!(!small.contains(&FACE_GREY), "{small:?}");
+        assert!(small.contains(&BLACK));
+        assert_eq!(small.len(), pens(1.0).len() - 1);
+    }
+
     fn plan(steps: Vec<Step>, unconnected: Vec<[DVec2; 2]>) -> AssemblyPlan {
         plan_in(Order::Zigzag, steps, unconnected)
     }
