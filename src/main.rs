@@ -3,6 +3,12 @@
 
 use std::process::ExitCode;
 
+/// Many small, short-lived allocations on several threads: mimalloc serves them with less work
+/// and returns more of the memory than the system allocator (the library leaves the choice to
+/// the program).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     twofold::cli::main()
 }
