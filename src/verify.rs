@@ -505,9 +505,16 @@ fn near_pairs(boxes: &[Bounds], reach: f64) -> Vec<(usize, usize)> {
     let mut extents: Vec<f64> =
         boxes.iter().map(|b| b.size().x.max(b.size().y)).filter(|e| e.is_finite()).collect();
     extents.sort_by(f64::total_cmp);
-    // Nine boxes in ten span at most two cells each way; larger ones span more.
+    // Nine boxes in ten span at most two cells each way; larger ones span more, and where a
+    // few are much larger than the rest the cells grow until the boxes meet at most 16 each
+    // on average.
     let typical = extents.get(extents.len() * 9 / 10).copied().unwrap_or(0.0);
-    let cell = (typical + reach).max(1e-3);
+    let mut cell = (typical + reach).max(1e-3);
+    let memberships =
+        |cell: f64| -> f64 { extents.iter().map(|e| ((e + reach) / cell + 2.0).powi(2)).sum() };
+    while memberships(cell) > 16.0 * boxes.len() as f64 {
+        cell *= 2.0;
+    }
     let origin = boxes.iter().fold(DVec2::splat(f64::INFINITY), |m, b| m.min(b.min));
     let range = |b: &Bounds| {
         let lo = ((b.min - half - origin) / cell).floor();

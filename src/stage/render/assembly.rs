@@ -506,8 +506,8 @@ fn view_paths(
 ) -> Vec<Node> {
     let mut nodes = Vec::new();
     let drawn = view.faces.iter().filter(|f| f.len() >= 2);
-    // Faces drawn smaller than the lines between them would be: left out, the strips' seams and
-    // tags still show.
+    // Faces too small on the page to tell apart are left out; the strips' seams and tags still
+    // show.
     let (edges, count) = drawn
         .clone()
         .fold((0.0, 0usize), |(sum, n), f| (sum + map(f[0]).distance(map(f[1])), n + 1));
