@@ -35,7 +35,7 @@ use std::collections::BTreeMap;
 pub use lettering::{EDGE_CLEARANCE, Lettering, TEXT_CLEARANCE, Text, lettering};
 
 /// Bump when the drawings change for the same inputs (cache keys).
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// One drawing in every format asked for, from the same page.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
