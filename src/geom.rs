@@ -87,17 +87,27 @@ fn separated_along_edges(p: &[DVec2], q: &[DVec2], gap: f64) -> bool {
 /// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
 pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
     let mut pts: Vec<DVec2> = points.to_vec();
-    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    pts.dedup();
-    if pts.len() < 3 {
-        return pts;
+    let mut hull = Vec::with_capacity(pts.len() + 1);
+    convex_hull_into(&mut pts, &mut hull);
+    hull
+}
+
+/// [`convex_hull`] of `points` into `hull` (cleared first), for loops that reuse their
+/// buffers; `points` is left sorted and without duplicates.
+pub fn convex_hull_into(points: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
+    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.dedup();
+    hull.clear();
+    let n = points.len();
+    if n < 3 {
+        hull.extend_from_slice(points);
+        return;
     }
-    let mut hull: Vec<DVec2> = Vec::with_capacity(pts.len() + 1);
+    hull.reserve(n + 1);
     for pass in 0..2 {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &DVec2>> =
-            if pass == 0 { Box::new(pts.iter()) } else { Box::new(pts.iter().rev()) };
-        for &p in iter {
+        for k in 0..n {
+            let p = points[if pass == 0 { k } else { n - 1 - k }];
             while hull.len() >= start + 2
                 && orient(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
             {
@@ -107,7 +117,6 @@ pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
         }
         hull.pop();
     }
-    hull
 }
 
 /// An exact rotation by a unit direction: `(cos, sin)` of the angle, never computed by trig.

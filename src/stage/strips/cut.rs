@@ -19,7 +19,7 @@
 //! the programme cuts elsewhere, at the price of a connection folded in neither layer (each
 //! such cut counts before anything else).
 
-use crate::geom::{DVec2, convex_hull};
+use crate::geom::{DVec2, convex_hull, convex_hull_into};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
@@ -202,11 +202,16 @@ pub(super) struct Footprint {
 }
 
 pub(super) fn footprint(hull: &[DVec2], width: f64, height: f64) -> Footprint {
+    footprint_with(hull, width, height, &mut Vec::new())
+}
+
+/// [`footprint`] with a buffer of its own to reuse (`clean`).
+fn footprint_with(hull: &[DVec2], width: f64, height: f64, clean: &mut Vec<DVec2>) -> Footprint {
     let (long, short) = (width.max(height), width.min(height));
     // A point this close to the one before it (a hull's rounding twin) makes an edge with no
     // trustworthy direction, and stalls the calipers: it is dropped.
     let scale = hull.iter().map(|p| p.distance(hull[0])).fold(0.0, f64::max);
-    let mut clean: Vec<DVec2> = Vec::with_capacity(hull.len());
+    clean.clear();
     for &p in hull {
         if clean.last().is_none_or(|q| q.distance(p) > 1e-9 * scale) {
             clean.push(p);
@@ -436,13 +441,18 @@ impl Pieces {
             let mut from = vec![Vec::new(); m];
             let mut reached = vec![false; m];
             reached[0] = true;
+            // Buffers reused by every piece: the hull so far with the next segment's, the
+            // hull, the footprint's.
+            let (mut cloud, mut hull, mut clean) = (Vec::new(), Vec::new(), Vec::new());
             for i in 0..m - 1 {
-                let mut hull: Vec<DVec2> = Vec::new();
+                hull.clear();
                 for j in i + 1..m {
-                    hull.extend_from_slice(&segments[j - 1]);
-                    hull = convex_hull(&hull);
+                    cloud.clear();
+                    cloud.extend_from_slice(&hull);
+                    cloud.extend_from_slice(&segments[j - 1]);
+                    convex_hull_into(&mut cloud, &mut hull);
                     let single = cuts[j] - cuts[i] == 1;
-                    let print = footprint(&hull, rules.width, rules.height);
+                    let print = footprint_with(&hull, rules.width, rules.height, &mut clean);
                     if let Some(area) = print.area.or(single.then_some(0.0)) {
                         from[i].push((j, area));
                         reached[j] |= reached[i];
