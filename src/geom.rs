@@ -310,6 +310,38 @@ mod tests {
         vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
     }
 
+    fn v(x: f64, y: f64) -> DVec2 {
+        DVec2::new(x, y)
+    }
+
+    #[test]
+    fn convex_hull_keeps_corners_counter_clockwise_and_reused_buffers_change_nothing() {
+        // Corners, edge midpoints (collinear), an interior point and a duplicate.
+        let mut points = square(0.0, 0.0, 2.0);
+        points.extend([v(1.0, 0.0), v(2.0, 1.0), v(1.0, 1.0), v(0.0, 0.0)]);
+        points.reverse();
+        assert_eq!(convex_hull(&points), square(0.0, 0.0, 2.0));
+        assert_eq!(convex_hull(&[v(1.0, 1.0), v(1.0, 1.0)]), vec![v(1.0, 1.0)]);
+        // Random clouds through one pair of dirty buffers equal fresh hulls.
+        let mut state = 11u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut cloud, mut hull) = (vec![v(9.0, 9.0)], vec![v(-9.0, 3.0)]);
+        for n in 0..40 {
+            let points: Vec<DVec2> = (0..n).map(|_| v(unit().round(), unit() * 3.0)).collect();
+            cloud.clear();
+            cloud.extend_from_slice(&points);
+            convex_hull_into(&mut cloud, &mut hull);
+            let fresh = convex_hull(&points);
+            assert_eq!(hull, fresh, "{points:?}");
+            if fresh.len() >= 3 {
+                assert!(signed_area(&fresh) > 0.0);
+            }
+        }
+    }
+
     #[test]
     fn touching_squares_do_not_overlap() {
         assert!(!convex_interiors_overlap(&square(0.0, 0.0, 1.0), &square(1.0, 0.0, 1.0)));
