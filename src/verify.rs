@@ -519,7 +519,8 @@ fn near_pairs(boxes: &[Bounds], reach: f64) -> Vec<(usize, usize)> {
     let range = |b: &Bounds| {
         let lo = ((b.min - half - origin) / cell).floor();
         let hi = ((b.max + half - origin) / cell).floor();
-        // Cell indices fit an i64 for any sheet a build can have; a NaN box meets none.
+        // Cell indices fit an i64 for any sheet a build can have (the faces' points were
+        // checked finite before they came here).
         (lo.x as i64, lo.y as i64, hi.x as i64, hi.y as i64)
     };
     let ranges: Vec<(i64, i64, i64, i64)> = boxes.iter().map(range).collect();
