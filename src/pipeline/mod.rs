@@ -470,14 +470,21 @@ fn status(cached: bool) -> StageStatus {
 
 /// The cache key of strip selection: its version, the mesh and every option it reads.
 fn strips_key(mesh_hash: Key, options: &StripOptions) -> StageKey {
+    // Taken apart field by field, so an option added to selection cannot be left out of its key.
+    let StripOptions {
+        printable_width,
+        printable_height,
+        seed_face,
+        algorithm,
+        shape,
+        direction,
+        economy,
+    } = options;
     StageKey::new("strips", strips::VERSION)
         .input("mesh", mesh_hash)
-        .option("[paper] sheet and margin", &(options.printable_width, options.printable_height))
-        .option("seed_face", &options.seed_face.map(|f| f.0))
-        .option(
-            "[strips]",
-            &(options.algorithm.name(), options.shape.name(), options.direction.name()),
-        )
+        .option("[paper] sheet and margin", &(printable_width, printable_height))
+        .option("seed_face", &seed_face.map(|f| f.0))
+        .option("[strips]", &(algorithm.name(), shape.name(), direction.name(), economy.name()))
 }
 
 /// What strip selection reads from the project, for one model.

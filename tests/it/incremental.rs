@@ -134,6 +134,32 @@ fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
 }
 
 #[test]
+fn every_strips_option_is_part_of_the_strips_key() {
+    // Each `[strips]` key picks other strips on this hypar; edited into the manifest of a
+    // cached project, it must select them again, to what a build without the cache gives.
+    let project = copy_example("hypar-342");
+    let dir = project.path();
+    build(dir, &[]);
+    for (key, value) in [("economy", "\"sheets\""), ("algorithm", "\"paper\"")] {
+        let path = dir.join("twofold.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let text = match text.find("[strips]\n") {
+            Some(at) => format!("{}[strips]\n{key} = {value}\n{}", &text[..at], &text[at + 9..]),
+            None => format!("{text}\n[strips]\n{key} = {value}\n"),
+        };
+        std::fs::write(&path, text).unwrap();
+        let cached = build(dir, &[]);
+        assert_eq!(strips_status(&cached), ["built"], "{key} changed");
+        let run =
+            twofold(dir, &["build", "twofold.toml", "--quiet", "--no-cache", "--out", "fresh"]);
+        assert_eq!(run.code, Some(0), "{}", run.stderr);
+        let fresh: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.join("fresh/report.json")).unwrap()).unwrap();
+        assert_eq!(cached["models"][0]["strips"], fresh["models"][0]["strips"], "{key}");
+    }
+}
+
+#[test]
 fn explain_says_which_input_changed() {
     let project = copy_example("hypar-110");
     let dir = project.path();
