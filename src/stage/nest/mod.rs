@@ -103,7 +103,7 @@ pub struct Nesting {
 }
 
 /// Bump when placements change for the same inputs.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// Which packer lays the strips out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]

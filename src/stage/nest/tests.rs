@@ -42,7 +42,7 @@ fn l_shape(s: f64, origin: DVec2) -> Net {
 }
 
 /// A bar `length` × `width` made of `n` squares-ish quads, along x.
-fn bar(length: f64, width: f64, n: usize) -> Net {
+pub(super) fn bar(length: f64, width: f64, n: usize) -> Net {
     let step = length / n as f64;
     net((0..n)
         .map(|k| {
@@ -57,7 +57,7 @@ fn bar(length: f64, width: f64, n: usize) -> Net {
         .collect())
 }
 
-fn options(width: f64, height: f64, packer: Packer) -> NestOptions {
+pub(super) fn options(width: f64, height: f64, packer: Packer) -> NestOptions {
     NestOptions {
         width,
         height,
@@ -67,7 +67,7 @@ fn options(width: f64, height: f64, packer: Packer) -> NestOptions {
     }
 }
 
-fn items<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'a>> {
+pub(super) fn items<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'a>> {
     nets.iter()
         .enumerate()
         .map(|(k, net)| NestItem {
@@ -134,7 +134,7 @@ fn mixed_nets() -> Vec<Net> {
     nets
 }
 
-fn labels(n: usize) -> Vec<String> {
+pub(super) fn labels(n: usize) -> Vec<String> {
     (0..n).map(|k| format!("S{k}")).collect()
 }
 
@@ -187,6 +187,29 @@ fn bars_that_fit_only_diagonally_are_turned_and_share_a_sheet() {
     assert_eq!(nesting.sheets.len(), 2);
     for sheet in &nesting.sheets {
         assert!(sheet_is_valid(sheet, options.spacing, 0.0));
+    }
+}
+
+#[test]
+fn a_net_the_nester_cannot_take_gets_a_sheet_of_its_own_and_the_rest_still_nest() {
+    // A 139.99 × 99.99 plate fits the 140 × 100 printable area, but not with the spacing
+    // around it: the nester cannot take it; it goes on a sheet of its own as the shelves place
+    // it, and the L shapes still nest into each other.
+    let mut nets = vec![bar(139.99, 99.99, 4)];
+    nets.extend((0..6).map(|k| l_shape(20.0, DVec2::new(k as f64, 0.0))));
+    let labels = labels(nets.len());
+    let items: Vec<NestItem<'_>> = items(&nets, &labels)
+        .into_iter()
+        .map(|item| NestItem { layer: Layer::A, ..item })
+        .collect();
+    let options = options(150.0, 110.0, Packer::TrueShape);
+    let nesting = nest(&items, &options).unwrap();
+    assert_eq!(nesting.packers[0], Packer::TrueShape);
+    let plate = nesting.sheets.iter().find(|s| s.pieces.iter().any(|p| p.strip == 0)).unwrap();
+    assert_eq!(plate.pieces.len(), 1, "the plate is alone on its sheet");
+    assert_eq!(nesting.sheets.len(), 2);
+    for sheet in &nesting.sheets {
+        assert!(sheet_is_valid(sheet, options.spacing, 1e-6));
     }
 }
 

@@ -58,6 +58,13 @@ const CLEARANCE: f64 = 0.05;
 /// Directions scanned for a net that fits the sheet in none of its regular orientations.
 const SCAN_STEPS: u32 = 720;
 
+/// Raster cells a scanned direction leaves free across the sheet, where it can.
+const ROOM_CELLS: f64 = 4.0;
+
+/// What a grown outline leaves free of the container in each direction at least, mm: room for
+/// the f32 rounding of its points (about 1e-4 mm on a metre-wide sheet).
+const F32_SPARE: f64 = 1e-3;
+
 /// Smallest side of the raster's cells, mm: fine enough to find the gaps a spacing leaves
 /// between grown outlines.
 const CELL: f64 = 0.5;
@@ -295,8 +302,9 @@ enum Tally {
     Uncounted,
 }
 
-/// Nests one layer's nets; one plan per sheet, or `None` when some net cannot be nested (too
-/// tight a fit for the grown outline, or an outline jagua rejects): the shelves take over.
+/// Nests one layer's nets; one plan per sheet. A net that cannot be nested (too tight a fit for
+/// its grown outline, or an outline jagua rejects) takes a sheet of its own, placed as the
+/// shelves place it; `None` when even the shelves cannot place it.
 pub(super) fn pack(
     items: &[&NestItem<'_>],
     options: &NestOptions,
@@ -326,12 +334,33 @@ pub(super) fn pack(
     let longest = (room.x_max - room.x_min).max(room.y_max - room.y_min);
     let cell = (f64::from(longest) / CELLS_ALONG).max(CELL);
     let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), cell);
-    let parts: Option<Vec<Part>> =
+    let prepared: Vec<Option<Part>> =
         items.par_iter().map(|item| prepare(item, options, room, cell)).collect();
-    let parts = parts?;
+    // A net that cannot be nested goes on a sheet of its own, as the shelves place it; the
+    // others nest (one such net no longer sends the whole layer to the shelves).
+    let (mut kept, mut parts, mut alone) = (Vec::new(), Vec::new(), Vec::new());
+    for (k, part) in prepared.into_iter().enumerate() {
+        match part {
+            Some(part) => {
+                kept.push(k);
+                parts.push(part);
+            }
+            None => alone.push(k),
+        }
+    }
+    let mut lone_sheets: Vec<SheetPlan> = Vec::new();
+    for &k in &alone {
+        for plan in shelf::pack(&[items[k]], options).ok()? {
+            lone_sheets.push(plan.into_iter().map(|(_, placement)| (k, placement)).collect());
+        }
+    }
+    if parts.is_empty() {
+        return Some(lone_sheets);
+    }
+    let kept_items: Vec<&NestItem<'_>> = kept.iter().map(|&k| items[k]).collect();
     let area: f64 = parts.iter().map(|p| p.area).sum();
     let bound = (area / (printable.x * printable.y)).ceil() as usize;
-    let nester = Nester { items, parts, empty, room, grid, bound, options, report };
+    let nester = Nester { items: &kept_items, parts, empty, room, grid, bound, options, report };
 
     // Attempts run a few at a time, in parallel; a nest at the area bound ends the search, as
     // no later one can take fewer sheets. Fewest sheets, then the smallest total of the sheets'
@@ -352,7 +381,13 @@ pub(super) fn pack(
             break;
         }
     }
-    Some(best?.2.iter().map(SheetState::plan).collect())
+    let mut plans: Vec<SheetPlan> = best?
+        .2
+        .iter()
+        .map(|sheet| sheet.plan().into_iter().map(|(k, placement)| (kept[k], placement)).collect())
+        .collect();
+    plans.extend(lone_sheets);
+    Some(plans)
 }
 
 /// Sum over sheets of the area of the bounding box of the shapes on it.
@@ -380,7 +415,9 @@ fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect, cell: f64) ->
     let area = faces.iter().map(|f| signed_area(f).abs()).sum();
     let outline = outline::grown_outline(&faces, options.spacing / 2.0 + CLEARANCE);
     let mut result = Vec::new();
-    for rotation in orientations(item, options)? {
+    let room_size =
+        DVec2::new(f64::from(room.x_max - room.x_min), f64::from(room.y_max - room.y_min));
+    for rotation in orientations(item, options, &outline, room_size, cell)? {
         let turned: Vec<DVec2> = outline.iter().map(|&p| rotation.apply(p)).collect();
         let bounds = Bounds::of(turned.iter().copied());
         let shift = -(bounds.min + bounds.max) / 2.0;
@@ -416,15 +453,25 @@ fn vertices(shape: &SPolygon) -> Vec<DVec2> {
 /// to the ends and the middle of each window of directions (over a scan of 720) where it fits:
 /// a long strip fits around a sheet's diagonals, both of them, either way round, and at a
 /// window's end nearest the sheet's long side it lies flattest, leaving most room beside it.
-fn orientations(item: &NestItem<'_>, options: &NestOptions) -> Option<Vec<Rotation>> {
-    let printable = options.printable() - 2.0 * CLEARANCE;
+fn orientations(
+    item: &NestItem<'_>,
+    options: &NestOptions,
+    outline: &[DVec2],
+    room: DVec2,
+    cell: f64,
+) -> Option<Vec<Rotation>> {
     let points: Vec<DVec2> = item.net.faces.iter().flat_map(|f| f.points.iter().copied()).collect();
     let hull = convex_hull(&points);
     let size = |r: Rotation| Bounds::of(hull.iter().map(|&p| r.apply(p))).size();
-    let fits = |r: Rotation| {
-        let s = size(r);
-        s.x <= printable.x && s.y <= printable.y
+    // What must fit is the grown outline (its octagon corners reach further than the spacing
+    // along some directions), in the container, with room for the f32 rounding of its points.
+    let grown = convex_hull(outline);
+    let grown_size = |r: Rotation| Bounds::of(grown.iter().map(|&p| r.apply(p))).size();
+    let fits_within = |r: Rotation, spare: f64| {
+        let s = grown_size(r);
+        s.x <= room.x - spare && s.y <= room.y - spare
     };
+    let fits = |r: Rotation| fits_within(r, F32_SPARE);
     // The smallest bounding rectangle is aligned with a hull edge.
     let mut base = Rotation::IDENTITY;
     let mut best = f64::INFINITY;
@@ -449,9 +496,18 @@ fn orientations(item: &NestItem<'_>, options: &NestOptions) -> Option<Vec<Rotati
     if !regular.is_empty() {
         return Some(regular);
     }
-    let scan: Vec<bool> =
-        (0..SCAN_STEPS).map(|j| fits(base.then(Rotation::turn(j, SCAN_STEPS)))).collect();
-    let windows = windows(&scan);
+    // Scanned with room for the raster's cells to spare (they cover a shape's outline
+    // conservatively, a cell or more wider): at a window's very end a net fits the sheet by
+    // less than a cell, so the raster finds no place for it beside another, and a sheet holds
+    // one long strip where several fit flatter side by side. Without such room, the plain scan.
+    let roomy = |r: Rotation| fits_within(r, F32_SPARE + ROOM_CELLS * cell);
+    let scan = |fits: &dyn Fn(Rotation) -> bool| -> Vec<bool> {
+        (0..SCAN_STEPS).map(|j| fits(base.then(Rotation::turn(j, SCAN_STEPS)))).collect()
+    };
+    let mut windows = windows(&scan(&roomy));
+    if windows.is_empty() {
+        windows = self::windows(&scan(&fits));
+    }
     if windows.is_empty() {
         // Narrower than the scan: the shelf packer's own choice.
         return shelf::fitting_rotation(item, options.printable()).ok().map(|(r, _)| vec![r]);
@@ -949,6 +1005,29 @@ mod tests {
         assert_eq!(windows(&scan("0110001110")), vec![1, 2, 6, 7, 8]);
         assert_eq!(windows(&scan("0000000000")), Vec::<u32>::new());
         assert_eq!(windows(&scan("1111")), vec![0]);
+    }
+
+    #[test]
+    fn every_direction_tried_fits_the_grown_outline_in_the_container() {
+        // Bars that fit a 140 × 100 printable area only around a diagonal, up to nearly as
+        // long as it: at a window's ends the bar fits by a hair, its grown outline (octagon
+        // corners included) not at all, so the directions must be scanned with the outline.
+        use super::super::tests::{bar, items, labels, options};
+        for length in [150.0, 158.0, 162.0] {
+            let nets = vec![bar(length, 6.0, 12)];
+            let labels = labels(1);
+            let items = items(&nets, &labels);
+            let options = options(150.0, 110.0, super::super::Packer::TrueShape);
+            let room = options.printable() + DVec2::splat(options.spacing);
+            let faces: Vec<Vec<DVec2>> = nets[0].faces.iter().map(|f| f.points.clone()).collect();
+            let outline = outline::grown_outline(&faces, options.spacing / 2.0 + CLEARANCE);
+            let rotations = orientations(&items[0], &options, &outline, room, CELL).unwrap();
+            assert!(rotations.len() >= 2, "{length}: {} directions", rotations.len());
+            for r in rotations {
+                let size = Bounds::of(outline.iter().map(|&p| r.apply(p))).size();
+                assert!(size.x <= room.x && size.y <= room.y, "{length}: {size:?} in {room:?}");
+            }
+        }
     }
 
     #[test]
