@@ -231,20 +231,7 @@ fn number(out: &mut String, value: f64, decimals: u32) {
     let scale = 10i64.pow(decimals);
     // Beyond what a page needs (or NaN, which casts to 0): clamped, the file stays valid.
     let scaled = (value * scale as f64).round().clamp(-1e15, 1e15) as i64;
-    if scaled < 0 {
-        out.push('-');
-    }
-    let magnitude = scaled.unsigned_abs();
-    let (whole, mut fraction) = (magnitude / scale as u64, magnitude % scale as u64);
-    let _ = write!(out, "{whole}");
-    if fraction > 0 {
-        let mut digits = decimals as usize;
-        while fraction % 10 == 0 {
-            fraction /= 10;
-            digits -= 1;
-        }
-        let _ = write!(out, ".{fraction:0digits$}");
-    }
+    super::svg::push_scaled(out, scaled, decimals);
 }
 
 /// A PDF text string: a literal for printable ASCII (with `\`, `(` and `)` escaped), otherwise

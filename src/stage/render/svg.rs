@@ -69,8 +69,10 @@ fn write_path(out: &mut String, path: &Path, depth: usize) {
             if !data.is_empty() {
                 data.push(' ');
             }
-            let command = if i == 0 { 'M' } else { 'L' };
-            let _ = write!(data, "{command}{} {}", number(p.x), number(p.y));
+            data.push(if i == 0 { 'M' } else { 'L' });
+            push_number(&mut data, p.x);
+            data.push(' ');
+            push_number(&mut data, p.y);
         }
         if line.closed {
             data.push_str(" Z");
@@ -109,27 +111,56 @@ fn indent(out: &mut String, depth: usize) {
 
 /// A number with at most three decimals, trailing zeros and a negative zero removed.
 pub(super) fn number(value: f64) -> String {
+    let mut text = String::with_capacity(12);
+    push_number(&mut text, value);
+    text
+}
+
+/// [`number`] appended to `out`.
+fn push_number(out: &mut String, value: f64) {
     // Integer arithmetic instead of `format!("{:.3}")`: the same digits for every value the
     // sheets hold, several times faster (sheets are mostly numbers).
     let thousandths = (value * 1000.0).round();
     if !thousandths.is_finite() {
-        return "0".to_owned();
+        out.push('0');
+    } else if thousandths.abs() >= 1e15 {
+        let _ = write!(out, "{}", thousandths / 1000.0);
+    } else {
+        push_scaled(out, thousandths as i64, 3);
     }
-    if thousandths.abs() >= 1e15 {
-        return format!("{}", thousandths / 1000.0);
+}
+
+/// Appends `scaled / 10^decimals` in fixed decimals, trailing zeros (and a point with none
+/// after it) dropped, without the formatting machinery: sheets are mostly numbers.
+pub(super) fn push_scaled(out: &mut String, scaled: i64, decimals: u32) {
+    if scaled < 0 {
+        out.push('-');
     }
-    let n = thousandths as i64;
-    let (whole, fraction) = (n.unsigned_abs() / 1000, n.unsigned_abs() % 1000);
-    let mut text = String::with_capacity(12);
-    if n < 0 {
-        text.push('-');
+    let scale = 10u64.pow(decimals);
+    let magnitude = scaled.unsigned_abs();
+    push_digits(out, magnitude / scale, 1);
+    let mut fraction = magnitude % scale;
+    if fraction > 0 {
+        let mut digits = decimals as usize;
+        while fraction % 10 == 0 {
+            fraction /= 10;
+            digits -= 1;
+        }
+        out.push('.');
+        push_digits(out, fraction, digits);
     }
-    text.push_str(&whole.to_string());
-    if fraction != 0 {
-        let digits = format!(".{fraction:03}");
-        text.push_str(digits.trim_end_matches('0'));
+}
+
+/// Appends `value`'s decimal digits, zero-padded to at least `width`.
+fn push_digits(out: &mut String, mut value: u64, width: usize) {
+    let mut buffer = [b'0'; 20];
+    let mut start = buffer.len();
+    while value > 0 || buffer.len() - start < width {
+        start -= 1;
+        buffer[start] = b'0' + (value % 10) as u8;
+        value /= 10;
     }
-    text
+    out.push_str(std::str::from_utf8(&buffer[start..]).expect("ASCII digits"));
 }
 
 /// Text escaped for XML content and attributes.
@@ -172,6 +203,29 @@ mod tests {
             (3.100, "3.1"),
         ] {
             assert_eq!(number(value), text, "{value}");
+        }
+    }
+
+    #[test]
+    fn fixed_decimals_equal_rounding_and_trimming_a_formatted_number() {
+        // The digit writer against the formatting machinery, on values of every size and sign.
+        let mut state = 3u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let value = (unit() - 0.5) * 10f64.powi((unit() * 9.0) as i32);
+            for decimals in [3, 4] {
+                let scale = 10f64.powi(decimals as i32);
+                let scaled = (value * scale).round() as i64;
+                let mut text = String::new();
+                push_scaled(&mut text, scaled, decimals);
+                let formatted = format!("{:.*}", decimals as usize, scaled as f64 / scale);
+                let trimmed = formatted.trim_end_matches('0').trim_end_matches('.');
+                let expected = if trimmed == "-0" { "0" } else { trimmed };
+                assert_eq!(text, expected, "{scaled} at {decimals} decimals");
+            }
         }
     }
 
