@@ -142,7 +142,7 @@ pub(super) fn push_scaled(out: &mut String, scaled: i64, decimals: u32) {
     let mut fraction = magnitude % scale;
     if fraction > 0 {
         let mut digits = decimals as usize;
-        while fraction % 10 == 0 {
+        while fraction.is_multiple_of(10) {
             fraction /= 10;
             digits -= 1;
         }
