@@ -479,10 +479,11 @@ fn strips_key(mesh_hash: Key, options: &StripOptions) -> StageKey {
         shape,
         direction,
         economy,
+        spacing,
     } = options;
     StageKey::new("strips", strips::VERSION)
         .input("mesh", mesh_hash)
-        .option("[paper] sheet and margin", &(printable_width, printable_height))
+        .option("[paper] sheet, margin and spacing", &(printable_width, printable_height, spacing))
         .option("seed_face", &seed_face.map(|f| f.0))
         .option("[strips]", &(algorithm.name(), shape.name(), direction.name(), economy.name()))
 }
@@ -501,6 +502,7 @@ fn strip_options(
         shape: choice.shape,
         direction: choice.direction,
         economy: choice.economy,
+        spacing: project.paper.spacing,
     }
 }
 

@@ -192,14 +192,16 @@ fn by_default_grids_get_regular_rows_and_every_example_nests_near_its_area_bound
     // (example, algorithms allowed per model, most strips per layer, most sheets in all): the
     // Table 1 hypars on A3 in at most n rows per layer and one sheet each; issue 11: the sine
     // wave on its 812 x 508 bed and the icosphere on A3 in at most 4 sheets (8 + 2 and 4 + 4
-    // before), every layer within one sheet of its area bound at 60 % density.
+    // before), every layer within one sheet of its area bound at 60 % density; the icosphere's
+    // curled `cover` strips chosen for nesting into each other, 25 + 26 of them where `straight`
+    // gave 36 + 36 on the same sheets.
     let curved: &[&str] = &["regular", "cover", "straight"];
     let expected: [(&str, &[&[&str]], usize, usize); 6] = [
         ("hypar-110", &[&["regular"]], 10, 2),
         ("hypar-342", &[&["regular"]], 18, 2),
         ("hypar-930", &[&["regular"]], 30, 2),
         ("sine-wave", &[curved], 64, 4),
-        ("icosphere", &[curved], 45, 4),
+        ("icosphere", &[curved], 26, 4),
         ("two-models", &[&["regular"], curved], usize::MAX, 4),
     ];
     for (name, algorithms, most, sheets) in expected {

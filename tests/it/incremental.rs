@@ -73,10 +73,16 @@ fn each_edit_rebuilds_only_the_stages_that_read_what_it_changed() {
 
     assert_eq!(built(&build(dir, &[])), Vec::<String>::new(), "unchanged: every stage cached");
 
-    // Spacing is read by nesting only; the sheets it moves are drawn again, and the assembly
-    // sheet, which shows their cutting estimates (sums of lengths, changed in the last bits).
+    // Spacing is read by strip selection (its estimate of the sheets) and by nesting: the
+    // strips are selected again, to the same strips here, so the unfolding stays; the sheets it
+    // moves are drawn again, and the assembly sheet, which shows their cutting estimates (sums
+    // of lengths, changed in the last bits).
     edit(dir, "spacing = 2.0", "spacing = 3.0");
-    assert_eq!(built(&build(dir, &[])), ["nest", "layout", "sheets", "assembly sheet"], "spacing");
+    assert_eq!(
+        built(&build(dir, &[])),
+        ["hypar/strips", "sphere/strips", "nest", "layout", "sheets", "assembly sheet"],
+        "spacing"
+    );
 
     // Thickness is read by loading (a face must stay flat in both layers, issue 12) and by the
     // offsets; the meshes load the same, so the dual graph and the strips stay.

@@ -6,6 +6,7 @@
 //! (see `docs/architecture.md`). Both run per layer and the true-shape result is kept only when
 //! it uses no more sheets than the shelves.
 
+pub(crate) mod estimate;
 mod outline;
 mod raster;
 mod shelf;

@@ -68,9 +68,27 @@ impl Cells {
         Cells { bottom, rows, widest, columns: (left, right), order }
     }
 
+    /// The cells of several shapes together (each from [`Grid::cells`] on one grid).
+    pub fn union(parts: &[Cells]) -> Cells {
+        let Some(bottom) = parts.iter().filter(|c| !c.rows.is_empty()).map(|c| c.bottom).min()
+        else {
+            return Cells::new(0, Vec::new());
+        };
+        let top = parts.iter().map(|c| c.bottom + c.height()).max().unwrap_or(bottom);
+        let mut rows = vec![Vec::new(); (top - bottom) as usize];
+        for part in parts {
+            for (k, runs) in part.rows.iter().enumerate() {
+                rows[(part.bottom - bottom) as usize + k].extend_from_slice(runs);
+            }
+        }
+        for row in &mut rows {
+            merge(row);
+        }
+        Cells::new(bottom, rows)
+    }
+
     /// The same cells moved by `(dx, dy)`.
-    #[cfg(test)]
-    fn shifted(&self, (dx, dy): (i32, i32)) -> Cells {
+    pub fn shifted(&self, (dx, dy): (i32, i32)) -> Cells {
         let rows = self.rows.iter().map(|r| r.iter().map(|&(a, b)| (a + dx, b + dx)).collect());
         Cells::new(self.bottom + dy, rows.collect())
     }

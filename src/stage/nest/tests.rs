@@ -214,6 +214,35 @@ fn a_net_the_nester_cannot_take_gets_a_sheet_of_its_own_and_the_rest_still_nest(
 }
 
 #[test]
+fn the_sheets_estimate_counts_what_fits_and_finds_the_diagonals() {
+    use super::estimate::sheets;
+    let faces = |net: &Net| net.faces.iter().map(|f| f.points.clone()).collect::<Vec<_>>();
+    let pieces = |nets: &[Net]| nets.iter().map(faces).collect::<Vec<_>>();
+    let estimate = |nets: &[Net], width, height| {
+        let pieces = pieces(nets);
+        let refs: Vec<&[Vec<DVec2>]> = pieces.iter().map(|p| p.as_slice()).collect();
+        sheets(&refs, width, height, 2.0, usize::MAX)
+    };
+    // Four 90 × 90 plates on a 200 × 200 area, spaced 2 mm: one sheet; a fifth needs another.
+    let plates: Vec<Net> = (0..5).map(|_| bar(90.0, 90.0, 3)).collect();
+    assert_eq!(estimate(&plates[..4], 200.0, 200.0), 1);
+    assert_eq!(estimate(&plates, 200.0, 200.0), 2);
+    // 150 × 6 bars fit a 140 × 100 area only around a diagonal, two side by side.
+    let bars: Vec<Net> = (0..4).map(|_| bar(150.0, 6.0, 10)).collect();
+    assert_eq!(estimate(&bars, 140.0, 100.0), 2);
+    // A plate goes into an L's hollow (their rectangles would take two sheets).
+    let hollow = [l_shape(30.0, DVec2::ZERO), bar(24.0, 24.0, 1)];
+    assert_eq!(estimate(&hollow, 64.0, 64.0), 1);
+    assert_eq!(estimate(&[], 100.0, 100.0), 0);
+    // Asked whether nine plates fit one sheet, the fill gives up at the third sheet.
+    let many: Vec<Net> = (0..9).map(|_| bar(90.0, 90.0, 3)).collect();
+    let pieces = pieces(&many);
+    let refs: Vec<&[Vec<DVec2>]> = pieces.iter().map(|p| p.as_slice()).collect();
+    assert_eq!(sheets(&refs, 200.0, 200.0, 2.0, usize::MAX), 3);
+    assert_eq!(sheets(&refs, 200.0, 200.0, 2.0, 0), 2);
+}
+
+#[test]
 fn the_same_inputs_give_the_same_nest_on_any_number_of_threads() {
     let nets = mixed_nets();
     let labels = labels(nets.len());

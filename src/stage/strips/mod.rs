@@ -62,7 +62,7 @@ use sheet::{TooLarge, fit_size};
 pub use optimum::{Optimum, optimum, unconnected_lower_bound};
 
 /// Bump when the selection changes for the same inputs (it is part of the stage's cache key).
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
@@ -91,11 +91,13 @@ pub struct StripOptions {
     pub direction: Direction,
     /// What the strips economise on: sheets, strips, or a balance.
     pub economy: Economy,
+    /// Distance between pieces on the sheet, mm (what the sheets' estimate keeps them apart).
+    pub spacing: f64,
 }
 
 impl StripOptions {
     /// Options for a printable area and algorithm, everything else at the manifest's defaults
-    /// (chains, direction `u`, no seed face).
+    /// (chains, direction `u`, no seed face, `balanced`, spacing 2 mm).
     pub fn new(printable_width: f64, printable_height: f64, algorithm: Algorithm) -> Self {
         StripOptions {
             printable_width,
@@ -105,6 +107,7 @@ impl StripOptions {
             shape: Shape::Chain,
             direction: Direction::U,
             economy: Economy::Balanced,
+            spacing: 2.0,
         }
     }
 
@@ -342,7 +345,7 @@ pub fn select(
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         kept.push(sets);
     }
-    let mut best = first_best(dual, options, kept).expect("cover always runs or is the fallback");
+    let mut best = choose(mesh, dual, options, kept).expect("cover always runs or is the fallback");
     best.warnings.extend(notes);
     best.trials = trials;
     number::number(mesh, &mut best.layers);
@@ -420,7 +423,7 @@ fn attempt(
         .map(|sets| for_sheet(sets, &economy_costs(options)))
         .collect::<Result<_, _>>()
         .map_err(too_large)?;
-    let best = first_best(copy_dual, options, results).expect("a result");
+    let best = choose(mesh, copy_dual, options, results).expect("a result");
     Ok(Attempt::Sets(copy.restore(dual, best)))
 }
 
@@ -452,6 +455,76 @@ fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Str
         }
     }
     best.expect("an algorithm gives at least one result")
+}
+
+/// The selection kept of several (on `mesh`, whose dual graph is `dual`): the first best by
+/// [`first_best`]; in the `balanced` economy with chains, then, of those that leave no more
+/// connections unconnected and have at least [`MIN_SAVING`] fewer strips, the one with the
+/// fewest strips among those a quick nest ([`nest::estimate`](crate::stage::nest::estimate))
+/// finds taking no more sheets than it in either layer. Sheets predicted from the pieces' rectangles misjudge curled strips,
+/// which nest into each other: on the 1280-face icosphere `cover`'s 51 strips take the 2 + 2
+/// sheets `straight`'s 72 take, though their rectangles add up to more.
+fn choose(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+    results: Vec<StripSets>,
+) -> Option<StripSets> {
+    let strips = |s: &StripSets| s.layers[0].len() + s.layers[1].len();
+    let chains = |s: &StripSets| invariants::strips_are_chains(dual, s);
+    let eligible = options.economy == Economy::Balanced && options.shape == Shape::Chain;
+    let best = first_best(dual, options, results.clone())?;
+    let mut fewer: Vec<StripSets> = results
+        .into_iter()
+        .filter(|s| {
+            eligible
+                && s.unconnected.len() <= best.unconnected.len()
+                && (strips(s) as f64) <= (1.0 - MIN_SAVING) * strips(&best) as f64
+                && chains(s)
+        })
+        .collect();
+    if fewer.is_empty() || !chains(&best) {
+        return Some(best);
+    }
+    // Fewest strips first (ties in the order given): the first within the limit is kept.
+    fewer.sort_by_key(strips);
+    let limit = [0, 1].map(|l| estimated_sheets(mesh, dual, options, &best, l, usize::MAX));
+    let within = |s: &StripSets| {
+        (0..2).all(|l| estimated_sheets(mesh, dual, options, s, l, limit[l]) <= limit[l])
+    };
+    Some(fewer.into_iter().find(within).unwrap_or(best))
+}
+
+/// The share of strips a selection must save to replace the first best on the strength of the
+/// sheets' estimate ([`choose`]): the estimate can be a sheet off where a layer only just fits
+/// its sheets, a risk not worth a strip or two.
+const MIN_SAVING: f64 = 0.1;
+
+/// The sheets layer `l` of chains `sets` is estimated to take, laid flat as one piece per
+/// strip ([`nest::estimate`](crate::stage::nest::estimate)); above `cap` as soon as that is
+/// clear.
+fn estimated_sheets(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    options: &StripOptions,
+    sets: &StripSets,
+    l: usize,
+    cap: usize,
+) -> usize {
+    let mut folded = vec![false; dual.connections.len()];
+    for c in sets.layers[l].iter().flat_map(|s| &s.folds) {
+        folded[c.index()] = true;
+    }
+    let nets = merge::nets(mesh, dual, &folded);
+    let pieces: Vec<&[Vec<crate::geom::DVec2>]> =
+        nets.iter().map(|n| n.points.as_slice()).collect();
+    crate::stage::nest::estimate::sheets(
+        &pieces,
+        options.printable_width,
+        options.printable_height,
+        options.spacing,
+        cap,
+    )
 }
 
 /// The first best of several selections (on the mesh of `dual`): fewer unconnected
