@@ -461,38 +461,45 @@ fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Str
 /// [`first_best`]; in the `balanced` economy with chains, then, of those that leave no more
 /// connections unconnected and have at least [`MIN_SAVING`] fewer strips, the one with the
 /// fewest strips among those a quick nest ([`nest::estimate`](crate::stage::nest::estimate))
-/// finds taking no more sheets than it in either layer. Sheets predicted from the pieces' rectangles misjudge curled strips,
-/// which nest into each other: on the 1280-face icosphere `cover`'s 51 strips take the 2 + 2
-/// sheets `straight`'s 72 take, though their rectangles add up to more.
+/// finds taking no more sheets than it in either layer. Sheets predicted from the pieces'
+/// rectangles misjudge curled strips, which nest into each other: on the 1280-face icosphere
+/// `cover`'s 51 strips take the 2 + 2 sheets `straight`'s 72 take, though their rectangles add
+/// up to more.
 fn choose(
     mesh: &Mesh,
     dual: &DualGraph,
     options: &StripOptions,
-    results: Vec<StripSets>,
+    mut results: Vec<StripSets>,
 ) -> Option<StripSets> {
     let strips = |s: &StripSets| s.layers[0].len() + s.layers[1].len();
     let chains = |s: &StripSets| invariants::strips_are_chains(dual, s);
-    let eligible = options.economy == Economy::Balanced && options.shape == Shape::Chain;
-    let best = first_best(dual, options, results.clone())?;
-    let mut fewer: Vec<StripSets> = results
-        .into_iter()
-        .filter(|s| {
-            eligible
-                && s.unconnected.len() <= best.unconnected.len()
-                && (strips(s) as f64) <= (1.0 - MIN_SAVING) * strips(&best) as f64
-                && chains(s)
-        })
-        .collect();
-    if fewer.is_empty() || !chains(&best) {
-        return Some(best);
+    let best = first_best(dual, options, &results)?;
+    let mut chosen = best;
+    if options.economy == Economy::Balanced
+        && options.shape == Shape::Chain
+        && chains(&results[best])
+    {
+        let most = (1.0 - MIN_SAVING) * strips(&results[best]) as f64;
+        let mut fewer: Vec<usize> = (0..results.len())
+            .filter(|&k| {
+                let s = &results[k];
+                s.unconnected.len() <= results[best].unconnected.len()
+                    && strips(s) as f64 <= most
+                    && chains(s)
+            })
+            .collect();
+        if !fewer.is_empty() {
+            // Fewest strips first (ties in the order given): the first within the limit wins.
+            fewer.sort_by_key(|&k| strips(&results[k]));
+            let sheets = |k: usize, l: usize, cap: usize| {
+                estimated_sheets(mesh, dual, options, &results[k], l, cap)
+            };
+            let limit = [0, 1].map(|l| sheets(best, l, usize::MAX));
+            let within = |&k: &usize| (0..2).all(|l| sheets(k, l, limit[l]) <= limit[l]);
+            chosen = fewer.into_iter().find(within).unwrap_or(best);
+        }
     }
-    // Fewest strips first (ties in the order given): the first within the limit is kept.
-    fewer.sort_by_key(strips);
-    let limit = [0, 1].map(|l| estimated_sheets(mesh, dual, options, &best, l, usize::MAX));
-    let within = |s: &StripSets| {
-        (0..2).all(|l| estimated_sheets(mesh, dual, options, s, l, limit[l]) <= limit[l])
-    };
-    Some(fewer.into_iter().find(within).unwrap_or(best))
+    Some(results.swap_remove(chosen))
 }
 
 /// The share of strips a selection must save to replace the first best on the strength of the
@@ -527,16 +534,12 @@ fn estimated_sheets(
     )
 }
 
-/// The first best of several selections (on the mesh of `dual`): fewer unconnected
+/// Which of several selections is the first best (on the mesh of `dual`): fewer unconnected
 /// connections, then fewer strips that branch when chains were asked for, then what the
 /// economy asks for: the fewest sheets their pieces are predicted to take and then the fewest
 /// strips (`balanced`), the fewest sheets (`sheets`), or the fewest strips (`strips`, and
 /// trees); last, the least footprint.
-fn first_best(
-    dual: &DualGraph,
-    options: &StripOptions,
-    results: Vec<StripSets>,
-) -> Option<StripSets> {
+fn first_best(dual: &DualGraph, options: &StripOptions, results: &[StripSets]) -> Option<usize> {
     let (width, height) = fit_size(options);
     let sheet = width * height;
     let score = |s: &StripSets| {
@@ -556,11 +559,14 @@ fn first_best(
         let footprint = s.footprint[0] + s.footprint[1];
         (s.unconnected.len(), branching, first, second, footprint)
     };
-    results.into_iter().fold(None, |best, sets| match best {
-        Some(b) if score(&b).partial_cmp(&score(&sets)) != Some(std::cmp::Ordering::Greater) => {
+    (0..results.len()).fold(None, |best, k| match best {
+        Some(b)
+            if score(&results[b]).partial_cmp(&score(&results[k]))
+                != Some(std::cmp::Ordering::Greater) =>
+        {
             Some(b)
         }
-        _ => Some(sets),
+        _ => Some(k),
     })
 }
 
