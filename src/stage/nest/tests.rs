@@ -81,6 +81,11 @@ pub(super) fn items<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'
         .collect()
 }
 
+/// [`items`], every one in layer A.
+fn items_in_a<'a>(nets: &'a [Net], labels: &'a [String]) -> Vec<NestItem<'a>> {
+    items(nets, labels).into_iter().map(|item| NestItem { layer: Layer::A, ..item }).collect()
+}
+
 /// Everything a nesting must be: each item on exactly one sheet of its layer, sheets valid
 /// (inside the margins, `spacing` apart; exactly for the true-shape nester, whose own check is
 /// exact), each piece a rigid motion of its net that keeps the picture unmirrored, and no more
@@ -159,10 +164,7 @@ fn the_true_shape_nester_uses_fewer_sheets_where_shapes_interlock() {
     // four need two sheets; turned half a turn they pair into rectangles, and four fit one.
     let nets: Vec<Net> = (0..4).map(|_| triangle(100.0, 50.0, Rotation::IDENTITY)).collect();
     let labels = labels(nets.len());
-    let items: Vec<NestItem<'_>> = items(&nets, &labels)
-        .into_iter()
-        .map(|item| NestItem { layer: Layer::A, ..item })
-        .collect();
+    let items = items_in_a(&nets, &labels);
     let options = options(230.0, 70.0, Packer::TrueShape);
     let nesting = nest(&items, &options).unwrap();
     assert_eq!(nesting.shelf_sheets, [2, 0]);
@@ -177,10 +179,7 @@ fn bars_that_fit_only_diagonally_are_turned_and_share_a_sheet() {
     // bars fit side by side along a diagonal, which the shelves cannot see.
     let nets: Vec<Net> = (0..4).map(|_| bar(150.0, 6.0, 10)).collect();
     let labels = labels(nets.len());
-    let items: Vec<NestItem<'_>> = items(&nets, &labels)
-        .into_iter()
-        .map(|item| NestItem { layer: Layer::A, ..item })
-        .collect();
+    let items = items_in_a(&nets, &labels);
     let options = options(150.0, 110.0, Packer::TrueShape);
     let nesting = nest(&items, &options).unwrap();
     assert_eq!(nesting.shelf_sheets[0], 4);
@@ -198,10 +197,7 @@ fn a_net_the_nester_cannot_take_gets_a_sheet_of_its_own_and_the_rest_still_nest(
     let mut nets = vec![bar(139.99, 99.99, 4)];
     nets.extend((0..6).map(|k| l_shape(20.0, DVec2::new(k as f64, 0.0))));
     let labels = labels(nets.len());
-    let items: Vec<NestItem<'_>> = items(&nets, &labels)
-        .into_iter()
-        .map(|item| NestItem { layer: Layer::A, ..item })
-        .collect();
+    let items = items_in_a(&nets, &labels);
     let options = options(150.0, 110.0, Packer::TrueShape);
     let nesting = nest(&items, &options).unwrap();
     assert_eq!(nesting.packers[0], Packer::TrueShape);
