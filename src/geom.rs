@@ -243,6 +243,27 @@ impl Bounds {
     }
 }
 
+/// The rotation that lays a convex hull's smallest bounding rectangle along the axes, its long
+/// side along x (the rectangle is aligned with a hull edge; ties to the first edge).
+pub fn smallest_rectangle(hull: &[DVec2]) -> Rotation {
+    let size = |r: Rotation| Bounds::of(hull.iter().map(|&p| r.apply(p))).size();
+    let mut base = Rotation::IDENTITY;
+    let mut best = f64::INFINITY;
+    for i in 0..hull.len() {
+        let d = hull[(i + 1) % hull.len()] - hull[i];
+        if d.length_squared() == 0.0 {
+            continue;
+        }
+        let r = Rotation::aligning(d);
+        let s = size(r);
+        if s.x * s.y < best * (1.0 - 1e-12) {
+            best = s.x * s.y;
+            base = r;
+        }
+    }
+    if size(base).y > size(base).x { base.quarter_turn() } else { base }
+}
+
 /// Half the number of extra directions [`fit_rotation_any_angle`] tries (they span a half turn).
 const FAN: i32 = 24;
 

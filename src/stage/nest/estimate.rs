@@ -9,7 +9,7 @@
 //! sheets per layer or one more, rarely one fewer.
 
 use super::raster::{Cells, FreeSpace, Grid};
-use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area};
+use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area, smallest_rectangle};
 
 /// Cells at least this large, mm (finer costs more and gains nothing an estimate needs).
 const MIN_CELL: f64 = 1.0;
@@ -124,38 +124,26 @@ fn orientations(faces: &[Vec<DVec2>], grid: &Grid) -> Vec<Cells> {
         (extent.x + grid.cell < size.x && extent.y + grid.cell < size.y).then_some(bounds.min)
     };
     let base = smallest_rectangle(&hull);
-    let mut turns: Vec<Rotation> = (0..4).map(|k| base.then(Rotation::turn(k, 4))).collect();
-    if turns.iter().all(|&r| fits(r).is_none()) {
-        turns = (0..SCAN).map(|k| base.then(Rotation::turn(k, SCAN))).collect();
+    let turned = |n: u32| -> Vec<(Rotation, DVec2)> {
+        (0..n)
+            .map(|k| base.then(Rotation::turn(k, n)))
+            .filter_map(|r| Some((r, fits(r)?)))
+            .take(4)
+            .collect()
+    };
+    let mut turns = turned(4);
+    if turns.is_empty() {
+        turns = turned(SCAN);
     }
     turns
         .into_iter()
-        .filter_map(|r| {
-            let local = Grid::at(fits(r)?, grid.cell);
+        .map(|(r, corner)| {
+            let local = Grid::at(corner, grid.cell);
             let parts: Vec<Cells> = faces
                 .iter()
                 .map(|f| local.cells(&f.iter().map(|&p| r.apply(p)).collect::<Vec<_>>()))
                 .collect();
-            Some(Cells::union(&parts))
+            Cells::union(&parts)
         })
-        .take(4)
         .collect()
-}
-
-/// The rotation that lays the hull's smallest bounding rectangle along the axes (one of its
-/// edges along x).
-fn smallest_rectangle(hull: &[DVec2]) -> Rotation {
-    let mut best = (f64::INFINITY, Rotation::IDENTITY);
-    for i in 0..hull.len() {
-        let d = hull[(i + 1) % hull.len()] - hull[i];
-        if d.length_squared() == 0.0 {
-            continue;
-        }
-        let r = Rotation::aligning(d);
-        let size = Bounds::of(hull.iter().map(|&p| r.apply(p))).size();
-        if size.x * size.y < best.0 {
-            best = (size.x * size.y, r);
-        }
-    }
-    best.1
 }

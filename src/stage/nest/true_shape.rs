@@ -49,7 +49,7 @@ use rayon::prelude::*;
 use super::invariants::{PlacedFace, faces_apart, inside};
 use super::raster::{Cells, FreeSpace, Grid};
 use super::{NestItem, NestOptions, Placement, SheetPlan, outline, shelf};
-use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area};
+use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area, smallest_rectangle};
 
 /// Extra growth of every outline beyond half the spacing, mm: room for jagua's f32 rounding
 /// (about 1e-4 mm on a metre-wide sheet) and its removal of very short edges.
@@ -462,7 +462,6 @@ fn orientations(
 ) -> Option<Vec<Rotation>> {
     let points: Vec<DVec2> = item.net.faces.iter().flat_map(|f| f.points.iter().copied()).collect();
     let hull = convex_hull(&points);
-    let size = |r: Rotation| Bounds::of(hull.iter().map(|&p| r.apply(p))).size();
     // What must fit is the grown outline (its octagon corners reach further than the spacing
     // along some directions), in the container, with room for the f32 rounding of its points.
     let grown = convex_hull(outline);
@@ -472,24 +471,7 @@ fn orientations(
         s.x <= room.x - spare && s.y <= room.y - spare
     };
     let fits = |r: Rotation| fits_within(r, F32_SPARE);
-    // The smallest bounding rectangle is aligned with a hull edge.
-    let mut base = Rotation::IDENTITY;
-    let mut best = f64::INFINITY;
-    for i in 0..hull.len() {
-        let d = hull[(i + 1) % hull.len()] - hull[i];
-        if d.length_squared() == 0.0 {
-            continue;
-        }
-        let r = Rotation::aligning(d);
-        let s = size(r);
-        if s.x * s.y < best * (1.0 - 1e-12) {
-            best = s.x * s.y;
-            base = r;
-        }
-    }
-    if size(base).y > size(base).x {
-        base = base.quarter_turn();
-    }
+    let base = smallest_rectangle(&hull);
     let n = options.strategy.rotations.max(1);
     let regular: Vec<Rotation> =
         (0..n).map(|k| base.then(Rotation::turn(k, n))).filter(|&r| fits(r)).collect();
