@@ -393,6 +393,10 @@ mod tests {
                     _ => bytes.truncate(at.max(1)),
                 }
             }
+            // A line ending in `\` continues on the next, as the OBJ format has it; tobj reads
+            // it as a line of its own, so there the two readers differ by design.
+            let continued = |line: &[u8]| String::from_utf8_lossy(line).trim_end().ends_with('\\');
+            prop_assume!(!bytes.split(|&b| b == b'\n').any(continued));
             prop_assert!(same_as_tobj(&bytes).is_ok(), "{:?}: {}", String::from_utf8_lossy(&bytes), same_as_tobj(&bytes).unwrap_err());
         }
     }
