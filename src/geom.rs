@@ -119,6 +119,75 @@ pub fn convex_hull_into(points: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
     }
 }
 
+/// Adds point `p` to `hull`, a hull as [`convex_hull`] gives it (counter-clockwise, without
+/// collinear points, from its lowest `x` then `y`), so that it equals the hull of its points and
+/// `p` exactly, order included, without sorting: the edges `p` sees are found by bisection and
+/// walked, and the corners kept copied. The join of a face to a long patch grows the patch's
+/// hull by a few points at a time.
+pub fn hull_insert(hull: &mut Vec<DVec2>, p: DVec2) {
+    let n = hull.len();
+    if n < 3 {
+        hull.push(p);
+        let mut points = std::mem::take(hull);
+        convex_hull_into(&mut points, hull);
+        return;
+    }
+    // Edge `i` runs from corner `i` to corner `i + 1`; `p` sees it when it lies strictly right
+    // of it. Seen edges are one run round the hull, and so are the edges `p` lies on the line
+    // of or right of, which may add one edge at either end of the run: the corners inside that
+    // run go, `p` takes their place.
+    let right_of = |i: usize| orient(hull[i], hull[(i + 1) % n], p);
+    let Some(seen) = seen_edge(hull, p) else { return };
+    // Widen the run from `seen` both ways while `p` is on or right of the edge.
+    let mut first = seen;
+    for _ in 0..n {
+        let before = (first + n - 1) % n;
+        if before == seen || right_of(before) > 0.0 {
+            break;
+        }
+        first = before;
+    }
+    let mut last = seen;
+    for _ in 0..n {
+        let after = (last + 1) % n;
+        if after == first || right_of(after) > 0.0 {
+            break;
+        }
+        last = after;
+    }
+    // Keep corners `last + 1 ..= first` (round the hull), then `p`.
+    let kept = (first + n - (last + 1) % n) % n + 1;
+    let mut next = Vec::with_capacity(kept + 1);
+    next.extend((0..kept).map(|k| hull[(last + 1 + k) % n]));
+    next.push(p);
+    // Start from the lowest `x` then `y`, as `convex_hull` does.
+    let key = |a: &DVec2, b: &DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y));
+    let start = (0..next.len()).min_by(|&i, &j| key(&next[i], &next[j])).expect("corners");
+    next.rotate_left(start);
+    *hull = next;
+}
+
+/// An edge of `hull` (as [`hull_insert`] takes it) that `p` lies strictly right of, `None` if
+/// `p` lies in the hull or on its boundary: the fan of corners from the first is searched by
+/// bisection for the wedge that holds `p`, so this takes a logarithm of the corners.
+fn seen_edge(hull: &[DVec2], p: DVec2) -> Option<usize> {
+    let n = hull.len();
+    let o = hull[0];
+    if orient(o, hull[1], p) < 0.0 {
+        return Some(0);
+    }
+    if orient(hull[n - 1], o, p) < 0.0 {
+        return Some(n - 1);
+    }
+    // `p` lies in the angle at corner 0: the last ray `o → hull[k]` it is on or left of.
+    let (mut lo, mut hi) = (1, n - 1);
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if orient(o, hull[mid], p) >= 0.0 { lo = mid } else { hi = mid }
+    }
+    (orient(hull[lo], hull[lo + 1], p) < 0.0).then_some(lo)
+}
+
 /// An exact rotation by a unit direction: `(cos, sin)` of the angle, never computed by trig.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rotation {
@@ -282,6 +351,57 @@ pub fn fit_rotation(hull: &[DVec2], width: f64, height: f64) -> Option<(Rotation
     smallest_fit(hull, width, height, candidates)
 }
 
+/// Whether [`fit_rotation`] finds a rotation, in time linear in the hull (it measures every
+/// candidate against every corner): for each hull edge direction in turn, the corners farthest
+/// along it and across it move forward round the hull only (rotating calipers), each measured
+/// with the rotation itself, so the sizes compared are the ones `fit_rotation` compares.
+pub fn fits(hull: &[DVec2], width: f64, height: f64) -> bool {
+    let fit = |s: DVec2| (s.x <= width && s.y <= height) || (s.y <= width && s.x <= height);
+    if fit(Bounds::of(hull.iter().copied()).size()) {
+        return true;
+    }
+    let n = hull.len();
+    if n < 3 {
+        return fit_rotation(hull, width, height).is_some();
+    }
+    let x = |r: Rotation, k: usize| r.apply(hull[k % n]).x;
+    let y = |r: Rotation, k: usize| r.apply(hull[k % n]).y;
+    // The corner where `value` is largest, climbing forward from `at` (at most a turn).
+    let climb = |at: &mut usize, value: &dyn Fn(usize) -> f64| {
+        for _ in 0..n {
+            if value(*at + 1) >= value(*at) {
+                *at += 1;
+            } else {
+                break;
+            }
+        }
+    };
+    let argmax = |value: &dyn Fn(usize) -> f64| {
+        (0..n).fold(0, |best, k| if value(k) > value(best) { k } else { best })
+    };
+    // Right (largest x), far (largest y), left (smallest x), low (smallest y).
+    let mut pointers: Option<[usize; 4]> = None;
+    for i in 0..n {
+        let d = hull[(i + 1) % n] - hull[i];
+        if d.length_squared() == 0.0 {
+            continue;
+        }
+        let r = Rotation::aligning(d);
+        let values: [&dyn Fn(usize) -> f64; 4] =
+            [&|k| x(r, k), &|k| y(r, k), &|k| -x(r, k), &|k| -y(r, k)];
+        let at = pointers.get_or_insert_with(|| values.map(argmax));
+        for (p, value) in at.iter_mut().zip(values) {
+            climb(p, value);
+        }
+        let [right, far, left, low] = *at;
+        let size = DVec2::new(x(r, right) - x(r, left), y(r, far) - y(r, low));
+        if fit(size) {
+            return true;
+        }
+    }
+    false
+}
+
 /// Like [`fit_rotation`], and when no hull edge direction fits, a fan of 49 directions over
 /// the half turn: a piece that only fits across the box's diagonal. Strip selection keeps to
 /// [`fit_rotation`] for joined strips, since a strip that only fits diagonally fills a whole
@@ -375,6 +495,65 @@ mod tests {
     fn separation_respects_the_gap() {
         assert!(convex_separated_by(&square(0.0, 0.0, 1.0), &square(1.5, 0.0, 1.0), 0.5));
         assert!(!convex_separated_by(&square(0.0, 0.0, 1.0), &square(1.4, 0.0, 1.0), 0.5));
+    }
+
+    #[test]
+    fn inserting_points_one_by_one_gives_the_hull_of_all_of_them() {
+        let mut state = 5u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..2000 {
+            // Coarse coordinates make duplicates and collinear runs; fine ones general clouds.
+            let coarse = case % 2 == 0;
+            let mut point = || {
+                let (x, y) = (unit() * 10.0, unit() * 4.0);
+                if coarse { v(x.round(), y.round()) } else { v(x, y) }
+            };
+            let seed: Vec<DVec2> = (0..3 + case % 5).map(|_| point()).collect();
+            let mut points = seed.clone();
+            let mut hull = convex_hull(&seed);
+            for _ in 0..(1 + case % 12) {
+                let p = point();
+                points.push(p);
+                hull_insert(&mut hull, p);
+                assert_eq!(hull, convex_hull(&points), "case {case}: {points:?}");
+            }
+        }
+        // A point on an edge's line beyond its corner takes that corner's place.
+        let mut hull = square(0.0, 0.0, 2.0);
+        hull_insert(&mut hull, v(3.0, 0.0));
+        assert_eq!(hull, vec![v(0.0, 0.0), v(3.0, 0.0), v(2.0, 2.0), v(0.0, 2.0)]);
+    }
+
+    #[test]
+    fn fits_answers_as_fit_rotation_does() {
+        let mut state = 3u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut both = [0, 0];
+        for case in 0..3000 {
+            let k = 3 + case % 60;
+            // Long thin clouds at every angle, some near the box's limits.
+            let d = v(unit() - 0.5, unit() - 0.5).normalize();
+            let (c, s) = (d.x, d.y);
+            let length = 80.0 + 160.0 * unit();
+            let points: Vec<DVec2> = (0..k)
+                .map(|_| {
+                    let (a, b) = (unit() * length, unit() * (5.0 + 60.0 * unit()));
+                    v(c * a - s * b, s * a + c * b)
+                })
+                .collect();
+            let hull = convex_hull(&points);
+            let (w, h) = (100.0 + 100.0 * unit(), 40.0 + 60.0 * unit());
+            let expected = fit_rotation(&hull, w, h).is_some();
+            assert_eq!(fits(&hull, w, h), expected, "case {case}: {hull:?} in {w} x {h}");
+            both[usize::from(expected)] += 1;
+        }
+        assert!(both[0] > 300 && both[1] > 300, "both answers tried: {both:?}");
     }
 
     #[test]

@@ -13,7 +13,8 @@ use std::sync::Arc;
 
 use crate::flat;
 use crate::geom::{
-    Bounds, DVec2, Rotation, convex_hull, convex_separated_by, fit_rotation, fit_rotation_any_angle,
+    Bounds, DVec2, Rotation, convex_hull, convex_separated_by, fit_rotation_any_angle, fits,
+    hull_insert,
 };
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
@@ -244,11 +245,14 @@ impl<'m> Patches<'m> {
         let Some(join) = self.join_across(c) else { return false };
         let Join { big_id, small_id, motion, hull } = join;
         let moved = |p: DVec2| motion.apply(p);
-        let size = Bounds::of(hull.iter().copied()).size();
-        let (w_fit, h_fit) = (self.rules.width, self.rules.height);
-        let quick = (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
-        if !quick && fit_rotation(&hull, w_fit, h_fit).is_none() {
-            return false;
+        if !self.unbounded() {
+            let size = Bounds::of(hull.iter().copied()).size();
+            let (w_fit, h_fit) = (self.rules.width, self.rules.height);
+            let quick =
+                (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
+            if !quick && !fits(&hull, w_fit, h_fit) {
+                return false;
+            }
         }
         let (big, small) = (self.patch(big_id), self.patch(small_id));
 
@@ -314,10 +318,28 @@ impl<'m> Patches<'m> {
         let fs_points = small.face(self.slot[fs.index()] as usize);
         // The rigid motion taking the small patch's copy of the edge onto the big one's.
         let motion = Motion::across(self.mesh, self.dual, c, (fb, fb_points), (fs, fs_points))?;
-        let mut joint_points = big.hull.to_vec();
-        joint_points.extend(small.hull.iter().map(|&p| motion.apply(p)));
-        let hull = convex_hull(&joint_points);
+        // Patches that fit anything keep no hull: it only tells whether they fit.
+        let hull = if self.unbounded() {
+            Vec::new()
+        } else if small.hull.len() <= SMALL_HULL {
+            // Mostly one face joining a long patch: its corners added one by one.
+            let mut hull = big.hull.to_vec();
+            for &p in small.hull {
+                hull_insert(&mut hull, motion.apply(p));
+            }
+            hull
+        } else {
+            let mut joint_points = big.hull.to_vec();
+            joint_points.extend(small.hull.iter().map(|&p| motion.apply(p)));
+            convex_hull(&joint_points)
+        };
         Some(Join { big_id, small_id, motion, hull })
+    }
+
+    /// Whether the rules let a patch of any size fit (cutting folds with these first, and
+    /// cuts for the sheet afterwards).
+    fn unbounded(&self) -> bool {
+        self.rules.width == f64::INFINITY && self.rules.height == f64::INFINITY
     }
 
     /// Whether face `face` at `points` would collide with any face of `patch`.
@@ -373,6 +395,10 @@ impl<'m> Patches<'m> {
 fn cell_of(p: DVec2, cell: f64) -> (i64, i64) {
     ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
 }
+
+/// A smaller patch's hull has its corners added to the larger one's one by one
+/// ([`hull_insert`]); a larger one is merged with it by a new hull of both.
+const SMALL_HULL: usize = 8;
 
 /// Patches of fewer faces keep no collision grid: a new face is checked against each of
 /// theirs (most patches are single faces, and a grid per face would be most of their memory).
