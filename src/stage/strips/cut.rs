@@ -220,11 +220,14 @@ fn footprint_with(hull: &[DVec2], width: f64, height: f64, clean: &mut Vec<DVec2
     while clean.len() > 1 && clean[0].distance(clean[clean.len() - 1]) <= 1e-9 * scale {
         clean.pop();
     }
-    let hull = clean.as_slice();
-    let h = hull.len();
+    let h = clean.len();
     if h < 3 {
         return Footprint { area: Some(0.0), hopeless: false };
     }
+    // The hull three times round, so the calipers index corners without a remainder.
+    clean.extend_from_within(..);
+    clean.extend_from_within(..h);
+    let hull = clean.as_slice();
     // Rotating calipers over the hull's edges (counter-clockwise): for each edge direction the
     // extreme points ahead (`far`), to the right (`right`) and to the left (`left`) move
     // forward only, so all rectangles cost O(h).
@@ -235,32 +238,32 @@ fn footprint_with(hull: &[DVec2], width: f64, height: f64, clean: &mut Vec<DVec2
     let mut started = false;
     for i in 0..h {
         let a = hull[i];
-        let d = hull[(i + 1) % h] - a;
+        let d = hull[i + 1] - a;
         let length = d.length();
         if length == 0.0 {
             continue;
         }
         let u = d / length;
         let v = DVec2::new(-u.y, u.x);
-        let along = |k: usize| (hull[k % h] - a).dot(u);
-        let up = |k: usize| (hull[k % h] - a).dot(v);
+        let along = |k: usize| (hull[k] - a).dot(u);
+        let up = |k: usize| (hull[k] - a).dot(v);
         if !started {
             far = i + 1;
             right = i + 1;
             started = true;
         }
         far = far.max(i + 1);
-        while up(far + 1) >= up(far) && far < i + h {
+        while far < i + h && up(far + 1) >= up(far) {
             far += 1;
         }
         right = right.max(i + 1);
-        while along(right + 1) >= along(right) && right < i + h {
+        while right < i + h && along(right + 1) >= along(right) {
             right += 1;
         }
         if left < far {
             left = far;
         }
-        while along(left + 1) <= along(left) && left < i + 2 * h {
+        while left < i + 2 * h && along(left + 1) <= along(left) {
             left += 1;
         }
         let size = DVec2::new(along(right) - along(left), up(far));
