@@ -311,26 +311,30 @@ impl Splicer<'_> {
         let fb = (*head.faces.last()?, head.points.last()?.as_slice());
         let fs = (tail.faces[0], tail.points[0].as_slice());
         let motion = Motion::across(self.mesh, self.dual, c, fb, fs)?;
-        let moved: Vec<Vec<DVec2>> =
-            tail.points.iter().map(|pts| pts.iter().map(|&p| motion.apply(p)).collect()).collect();
+        // The joined hull and area first: most joins fail there, before anything is copied.
         let mut hull = head.hull.clone();
         hull.extend(tail.hull.iter().map(|&p| motion.apply(p)));
+        let hull = convex_hull(&hull);
+        let area = piece_area(&hull, head.faces.len() + tail.faces.len(), &self.rules)?;
+        if area > max_area {
+            return None;
+        }
+        let moved: Vec<Vec<DVec2>> =
+            tail.points.iter().map(|pts| pts.iter().map(|&p| motion.apply(p)).collect()).collect();
+        if self.collide(head, &tail.faces, &moved) {
+            return None;
+        }
         let mut net = Net {
             faces: head.faces.clone(),
             links: head.links.clone(),
             points: head.points.clone(),
-            hull: convex_hull(&hull),
-            area: 0.0,
+            hull,
+            area,
         };
         net.faces.extend(&tail.faces);
         net.links.push(c);
         net.links.extend(&tail.links);
         net.points.extend(moved);
-        net.area = self.area(&net)?;
-        let h = head.faces.len();
-        if net.area > max_area || self.collide(head, &net.faces[h..], &net.points[h..]) {
-            return None;
-        }
         Some(net)
     }
 
@@ -340,11 +344,18 @@ impl Splicer<'_> {
         let clearance = self.fit.clearance;
         let cell = self.fit.cell;
         let cell_of = |p: DVec2| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+        // The cells the moved faces cover: faces of the fixed net elsewhere cannot meet them.
+        let reach = Bounds::of(points.iter().flatten().copied());
+        let (reach_lo, reach_hi) = (cell_of(reach.min), cell_of(reach.max));
         // A sorted list of (cell, face slot) for the fixed net: a grid without a hash map.
         let mut grid: Vec<((i64, i64), u32)> = Vec::new();
         for (k, pts) in net.points.iter().enumerate() {
             let b = Bounds::of(pts.iter().copied());
             let (lo, hi) = (cell_of(b.min - clearance), cell_of(b.max + clearance));
+            let apart = hi.0 < reach_lo.0 || lo.0 > reach_hi.0;
+            if apart || hi.1 < reach_lo.1 || lo.1 > reach_hi.1 {
+                continue;
+            }
             for gx in lo.0..=hi.0 {
                 for gy in lo.1..=hi.1 {
                     grid.push(((gx, gy), k as u32));
