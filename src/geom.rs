@@ -119,11 +119,12 @@ pub fn convex_hull_into(points: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
     }
 }
 
-/// Adds point `p` to `hull`, a hull as [`convex_hull`] gives it (counter-clockwise, without
-/// collinear points, from its lowest `x` then `y`), so that it equals the hull of its points and
-/// `p` exactly, order included, without sorting: the edges `p` sees are found by bisection and
-/// walked, and the corners kept copied. The join of a face to a long patch grows the patch's
-/// hull by a few points at a time.
+/// Adds point `p` to `hull`, a convex hull as [`convex_hull`] gives it (counter-clockwise,
+/// without collinear points) but starting at any corner, so that it holds the corners of the
+/// hull of its points and `p`, in the same order round: the edges `p` sees are found by
+/// bisection and walked, the corners inside them replaced by `p` in place. The join of a face to
+/// a long patch grows the patch's hull by a few points at a time, in time logarithmic in its
+/// corners but for the shift of the ones after `p`.
 pub fn hull_insert(hull: &mut Vec<DVec2>, p: DVec2) {
     let n = hull.len();
     if n < 3 {
@@ -132,13 +133,11 @@ pub fn hull_insert(hull: &mut Vec<DVec2>, p: DVec2) {
         convex_hull_into(&mut points, hull);
         return;
     }
-    // Edge `i` runs from corner `i` to corner `i + 1`; `p` sees it when it lies strictly right
-    // of it. Seen edges are one run round the hull, and so are the edges `p` lies on the line
-    // of or right of, which may add one edge at either end of the run: the corners inside that
-    // run go, `p` takes their place.
-    let right_of = |i: usize| orient(hull[i], hull[(i + 1) % n], p);
     let Some(seen) = seen_edge(hull, p) else { return };
-    // Widen the run from `seen` both ways while `p` is on or right of the edge.
+    // Edge `i` runs from corner `i` to corner `i + 1`. The edges `p` sees are one run round the
+    // hull, and so are the edges `p` lies on the line of or right of, which may add one edge at
+    // either end of the run: the corners inside that run go, `p` takes their place.
+    let right_of = |i: usize| orient(hull[i], hull[(i + 1) % n], p);
     let mut first = seen;
     for _ in 0..n {
         let before = (first + n - 1) % n;
@@ -155,21 +154,23 @@ pub fn hull_insert(hull: &mut Vec<DVec2>, p: DVec2) {
         }
         last = after;
     }
-    // Keep corners `last + 1 ..= first` (round the hull), then `p`.
-    let kept = (first + n - (last + 1) % n) % n + 1;
-    let mut next = Vec::with_capacity(kept + 1);
-    next.extend((0..kept).map(|k| hull[(last + 1 + k) % n]));
-    next.push(p);
-    // Start from the lowest `x` then `y`, as `convex_hull` does.
-    let key = |a: &DVec2, b: &DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y));
-    let start = (0..next.len()).min_by(|&i, &j| key(&next[i], &next[j])).expect("corners");
-    next.rotate_left(start);
-    *hull = next;
+    // Corners `first + 1 ..= last` (round the hull) go; none when the run is one edge.
+    let start = (first + 1) % n;
+    if first == last {
+        hull.insert(first + 1, p);
+    } else if start <= last {
+        hull.splice(start..=last, [p]);
+    } else {
+        hull.truncate(start);
+        hull.push(p);
+        hull.drain(..=last);
+    }
 }
 
-/// An edge of `hull` (as [`hull_insert`] takes it) that `p` lies strictly right of, `None` if
-/// `p` lies in the hull or on its boundary: the fan of corners from the first is searched by
-/// bisection for the wedge that holds `p`, so this takes a logarithm of the corners.
+/// An edge of `hull` (convex, counter-clockwise, at least three corners) that `p` lies strictly
+/// right of, `None` if `p` lies in the hull or on its boundary: the fan of corners from the
+/// first is searched by bisection for the wedge that holds `p`, so this takes a logarithm of
+/// the corners.
 fn seen_edge(hull: &[DVec2], p: DVec2) -> Option<usize> {
     let n = hull.len();
     let o = hull[0];
@@ -497,6 +498,15 @@ mod tests {
         assert!(!convex_separated_by(&square(0.0, 0.0, 1.0), &square(1.4, 0.0, 1.0), 0.5));
     }
 
+    /// A hull's corners from its lowest `x` then `y`, as `convex_hull` starts.
+    fn from_lowest(hull: &[DVec2]) -> Vec<DVec2> {
+        let key = |a: &DVec2, b: &DVec2| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y));
+        let start = (0..hull.len()).min_by(|&i, &j| key(&hull[i], &hull[j])).unwrap_or(0);
+        let mut hull = hull.to_vec();
+        hull.rotate_left(start);
+        hull
+    }
+
     #[test]
     fn inserting_points_one_by_one_gives_the_hull_of_all_of_them() {
         let mut state = 5u64;
@@ -518,13 +528,26 @@ mod tests {
                 let p = point();
                 points.push(p);
                 hull_insert(&mut hull, p);
-                assert_eq!(hull, convex_hull(&points), "case {case}: {points:?}");
+                assert_eq!(from_lowest(&hull), convex_hull(&points), "case {case}: {points:?}");
             }
         }
         // A point on an edge's line beyond its corner takes that corner's place.
         let mut hull = square(0.0, 0.0, 2.0);
         hull_insert(&mut hull, v(3.0, 0.0));
         assert_eq!(hull, vec![v(0.0, 0.0), v(3.0, 0.0), v(2.0, 2.0), v(0.0, 2.0)]);
+        // From any start: the corner seen from both of its edges goes, the rest keep their order.
+        let mut hull = vec![v(2.0, 0.0), v(2.0, 2.0), v(0.0, 2.0), v(0.0, 0.0)];
+        hull_insert(&mut hull, v(3.0, -1.0));
+        assert_eq!(hull, vec![v(3.0, -1.0), v(2.0, 2.0), v(0.0, 2.0), v(0.0, 0.0)]);
+        let mut hull = vec![v(2.0, 2.0), v(0.0, 2.0), v(0.0, 0.0), v(2.0, 0.0)];
+        hull_insert(&mut hull, v(-1.0, 3.0));
+        assert_eq!(hull, vec![v(2.0, 2.0), v(-1.0, 3.0), v(0.0, 0.0), v(2.0, 0.0)]);
+        let mut hull = vec![v(0.0, 2.0), v(0.0, 0.0), v(2.0, 0.0), v(2.0, 2.0)];
+        hull_insert(&mut hull, v(1.0, 3.0));
+        assert_eq!(hull, vec![v(0.0, 2.0), v(0.0, 0.0), v(2.0, 0.0), v(2.0, 2.0), v(1.0, 3.0)]);
+        let mut hull = vec![v(2.0, 2.0), v(0.0, 2.0), v(0.0, 0.0), v(2.0, 0.0)];
+        hull_insert(&mut hull, v(3.0, 3.0));
+        assert_eq!(hull, vec![v(3.0, 3.0), v(0.0, 2.0), v(0.0, 0.0), v(2.0, 0.0)]);
     }
 
     #[test]

@@ -92,6 +92,8 @@ struct Patch {
     starts: Vec<u32>,
     grid: HashMap<(i64, i64), Vec<u32>>,
     hull: Vec<DVec2>,
+    /// The hull's bounds (empty for patches that fit anything).
+    bounds: Bounds,
 }
 
 impl Patch {
@@ -134,6 +136,8 @@ struct View<'a> {
     /// The collision grid (`None`: check every face).
     grid: Option<&'a HashMap<(i64, i64), Vec<u32>>>,
     hull: &'a [DVec2],
+    /// The hull's bounds.
+    bounds: Bounds,
 }
 
 impl<'a> View<'a> {
@@ -159,7 +163,8 @@ fn view<'a>(singles: &'a Singles, id: u32, slot: &'a Slot) -> View<'a> {
                 points: &singles.points,
                 starts: &singles.starts[i..i + 2],
                 grid: None,
-                hull: &singles.hulls[hull],
+                hull: &singles.hulls[hull.clone()],
+                bounds: Bounds::of(singles.hulls[hull].iter().copied()),
             }
         }
         Slot::Joined(patch) => View {
@@ -168,6 +173,7 @@ fn view<'a>(singles: &'a Singles, id: u32, slot: &'a Slot) -> View<'a> {
             starts: &patch.starts,
             grid: Some(&patch.grid),
             hull: &patch.hull,
+            bounds: patch.bounds,
         },
         Slot::Gone => unreachable!("owners point at live patches"),
     }
@@ -178,7 +184,16 @@ struct Join {
     big_id: u32,
     small_id: u32,
     motion: Motion,
-    hull: Vec<DVec2>,
+}
+
+/// The hull of two patches joined, as far as it is known before the join is decided.
+enum JoinedHull {
+    /// Patches that fit anything keep no hull.
+    None,
+    /// The small patch's hull corners, moved, to be added to the big one's when it joins.
+    Corners(Vec<DVec2>),
+    /// The joined hull itself.
+    Whole(Vec<DVec2>),
 }
 
 /// A partition of the mesh's faces into patches, each laid flat.
@@ -242,19 +257,41 @@ impl<'m> Patches<'m> {
     /// Joins the patches on either side of connection `c` if they differ and the joined patch
     /// stays free of overlaps and fits. Returns whether it joined.
     pub fn try_join(&mut self, c: ConnectionId) -> bool {
-        let Some(join) = self.join_across(c) else { return false };
-        let Join { big_id, small_id, motion, hull } = join;
+        let Some(Join { big_id, small_id, motion }) = self.join_across(c) else { return false };
         let moved = |p: DVec2| motion.apply(p);
+        let (big, small) = (self.patch(big_id), self.patch(small_id));
+        // The joined hull's bounds are those of both hulls' corners, so the quick test needs no
+        // hull; the hull is made before the join only when the test by its edges is needed.
+        let mut hull = JoinedHull::None;
+        let mut bounds = big.bounds;
         if !self.unbounded() {
-            let size = Bounds::of(hull.iter().copied()).size();
+            let corners: Vec<DVec2> = small.hull.iter().map(|&p| moved(p)).collect();
+            let b = Bounds::of(corners.iter().copied());
+            bounds = Bounds { min: bounds.min.min(b.min), max: bounds.max.max(b.max) };
+            let size = bounds.size();
             let (w_fit, h_fit) = (self.rules.width, self.rules.height);
             let quick =
                 (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
-            if !quick && !fits(&hull, w_fit, h_fit) {
+            hull = if corners.len() > SMALL_HULL {
+                let mut points = big.hull.to_vec();
+                points.extend(corners);
+                JoinedHull::Whole(convex_hull(&points))
+            } else if quick {
+                JoinedHull::Corners(corners)
+            } else {
+                let mut joined = big.hull.to_vec();
+                for &p in &corners {
+                    hull_insert(&mut joined, p);
+                }
+                JoinedHull::Whole(joined)
+            };
+            if let JoinedHull::Whole(joined) = &hull
+                && !quick
+                && !fits(joined, w_fit, h_fit)
+            {
                 return false;
             }
         }
-        let (big, small) = (self.patch(big_id), self.patch(small_id));
 
         let first = small.starts[0] as usize;
         let moved_points: Vec<DVec2> = small.all_points().iter().map(|&p| moved(p)).collect();
@@ -280,7 +317,8 @@ impl<'m> Patches<'m> {
                 points: alone.all_points().to_vec(),
                 starts: vec![0, alone.all_points().len() as u32],
                 grid: HashMap::new(),
-                hull: Vec::new(),
+                hull: if self.unbounded() { Vec::new() } else { alone.hull.to_vec() },
+                bounds: alone.bounds,
             };
             self.patches[big_id as usize] = Slot::Joined(Box::new(patch));
         }
@@ -294,12 +332,20 @@ impl<'m> Patches<'m> {
             big.faces.push(face);
             insert(big, face, moved_face(&small, k), cell);
         }
-        big.hull = hull;
+        match hull {
+            JoinedHull::None => {}
+            JoinedHull::Corners(corners) => {
+                for p in corners {
+                    hull_insert(&mut big.hull, p);
+                }
+            }
+            JoinedHull::Whole(joined) => big.hull = joined,
+        }
+        big.bounds = bounds;
         true
     }
 
-    /// The rigid motion that lays the smaller patch beside `c` onto the larger one, and the
-    /// joined hull.
+    /// The rigid motion that lays the smaller patch beside `c` onto the larger one.
     fn join_across(&self, c: ConnectionId) -> Option<Join> {
         let connection = *self.dual.connection(c);
         let [f, g] = connection.faces;
@@ -318,22 +364,7 @@ impl<'m> Patches<'m> {
         let fs_points = small.face(self.slot[fs.index()] as usize);
         // The rigid motion taking the small patch's copy of the edge onto the big one's.
         let motion = Motion::across(self.mesh, self.dual, c, (fb, fb_points), (fs, fs_points))?;
-        // Patches that fit anything keep no hull: it only tells whether they fit.
-        let hull = if self.unbounded() {
-            Vec::new()
-        } else if small.hull.len() <= SMALL_HULL {
-            // Mostly one face joining a long patch: its corners added one by one.
-            let mut hull = big.hull.to_vec();
-            for &p in small.hull {
-                hull_insert(&mut hull, motion.apply(p));
-            }
-            hull
-        } else {
-            let mut joint_points = big.hull.to_vec();
-            joint_points.extend(small.hull.iter().map(|&p| motion.apply(p)));
-            convex_hull(&joint_points)
-        };
-        Some(Join { big_id, small_id, motion, hull })
+        Some(Join { big_id, small_id, motion })
     }
 
     /// Whether the rules let a patch of any size fit (cutting folds with these first, and
