@@ -52,13 +52,11 @@ pub fn coverage_is_accounted(dual: &DualGraph, sets: &StripSets) -> bool {
 
 /// Whether a strip is a chain: no face has more than two folded neighbours in it.
 pub fn is_chain(dual: &DualGraph, strip: &Strip) -> bool {
-    let mut degree = std::collections::BTreeMap::new();
-    for &c in &strip.folds {
-        for f in dual.connection(c).faces {
-            *degree.entry(f).or_insert(0u32) += 1;
-        }
-    }
-    degree.values().all(|&d| d <= 2)
+    // Every fold's two faces, sorted: no face may appear three times.
+    let mut ends: Vec<FaceId> =
+        strip.folds.iter().flat_map(|&c| dual.connection(c).faces).collect();
+    ends.sort_unstable();
+    ends.windows(3).all(|w| w[0] != w[2])
 }
 
 /// Every strip of both layers is a chain (the `cover` algorithm's promise; the paper's
@@ -72,4 +70,43 @@ pub fn hold(mesh: &Mesh, dual: &DualGraph, sets: &StripSets) -> bool {
     every_face_in_one_strip(mesh, sets)
         && strips_are_trees(mesh, dual, sets)
         && coverage_is_accounted(dual, sets)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use crate::stage::dual::dual_graph;
+
+    /// The strip that folds `folds`.
+    fn strip(dual: &DualGraph, folds: &[ConnectionId]) -> Strip {
+        let mut faces: Vec<FaceId> = folds.iter().flat_map(|&c| dual.connection(c).faces).collect();
+        faces.sort_unstable();
+        faces.dedup();
+        let mut folds = folds.to_vec();
+        folds.sort_unstable();
+        Strip { faces, folds }
+    }
+
+    #[test]
+    fn a_face_with_three_folds_breaks_a_chain() {
+        let mesh = shapes::saddle_grid(6, 10.0, 2.0).to_mesh();
+        let dual = dual_graph(&mesh);
+        let f = mesh.face_ids().find(|&f| dual.connections_of(f).len() == 3).expect("inner face");
+        let around = dual.connections_of(f).to_vec();
+        assert!(is_chain(&dual, &strip(&dual, &around[..2])));
+        assert!(!is_chain(&dual, &strip(&dual, &around)));
+        // On through a neighbour `g` with three connections: one more keeps a chain, both of
+        // `g`'s others give `g` three folds.
+        let (c, g) = around
+            .iter()
+            .map(|&c| (c, dual.connection(c).other(f)))
+            .find(|&(_, g)| dual.connections_of(g).len() == 3)
+            .expect("an inner neighbour");
+        let others: Vec<ConnectionId> =
+            dual.connections_of(g).iter().copied().filter(|&d| d != c).collect();
+        let rest = around.iter().copied().find(|&d| d != c).expect("another of f's");
+        assert!(is_chain(&dual, &strip(&dual, &[c, rest, others[0]])));
+        assert!(!is_chain(&dual, &strip(&dual, &[c, rest, others[0], others[1]])));
+    }
 }
