@@ -9,6 +9,7 @@
 //! millimetre.
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::Arc;
 
 use crate::flat;
@@ -90,7 +91,7 @@ struct Patch {
     /// (one allocation per patch, not per face).
     points: Vec<DVec2>,
     starts: Vec<u32>,
-    grid: HashMap<(i64, i64), Vec<u32>>,
+    grid: CellMap,
     hull: Vec<DVec2>,
     /// The hull's bounds (empty for patches that fit anything).
     bounds: Bounds,
@@ -134,7 +135,7 @@ struct View<'a> {
     points: &'a [DVec2],
     starts: &'a [u32],
     /// The collision grid (`None`: check every face).
-    grid: Option<&'a HashMap<(i64, i64), Vec<u32>>>,
+    grid: Option<&'a CellMap>,
     hull: &'a [DVec2],
     /// The hull's bounds.
     bounds: Bounds,
@@ -316,7 +317,7 @@ impl<'m> Patches<'m> {
                 faces: alone.faces.to_vec(),
                 points: alone.all_points().to_vec(),
                 starts: vec![0, alone.all_points().len() as u32],
-                grid: HashMap::new(),
+                grid: CellMap::default(),
                 hull: if self.unbounded() { Vec::new() } else { alone.hull.to_vec() },
                 bounds: alone.bounds,
             };
@@ -420,6 +421,35 @@ impl<'m> Patches<'m> {
             .collect();
         groups.sort_unstable_by_key(|g| g[0]);
         groups
+    }
+}
+
+/// A patch's collision grid: per cell, the faces (by slot) whose bounds meet it. Only looked
+/// up, never iterated, so its order cannot reach an output.
+type CellMap = HashMap<(i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
+
+/// A hash of grid cells by multiply and rotate (as rustc's `FxHasher`): cells are small
+/// integer pairs from the mesh itself, which need no defence against chosen collisions.
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl Hasher for CellHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
     }
 }
 
