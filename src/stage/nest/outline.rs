@@ -3,12 +3,14 @@
 //! outlines that do not overlap keep their nets at least twice the clearance apart.
 //!
 //! Each face (convex) is grown by the Minkowski sum with an octagon circumscribing the disk of
-//! the clearance (the hull of its corners moved by the octagon's corners); the grown faces are
-//! merged by i_overlay, which computes on an integer grid, so the result is the same on every
-//! machine. Holes of the merged outline are dropped (filled), which only makes it larger. The
-//! outline is then simplified by moves that only grow it (dropping a dent, or replacing an edge
-//! between two corners by the meeting point of its neighbours), cheapest first, within an area
-//! budget: fewer edges make every collision query faster.
+//! the clearance (the hull of its corners moved by the octagon's corners); each run of
+//! neighbouring grown faces whose union is convex is replaced by its hull (a straight band
+//! becomes a few polygons, not hundreds); the grown faces are merged by i_overlay, which
+//! computes on an integer grid, so the result is the same on every machine. Holes of the merged
+//! outline are dropped (filled), which only makes it larger. The outline is then simplified by
+//! moves that only grow it (dropping a dent, or replacing an edge between two corners by the
+//! meeting point of its neighbours), cheapest first, within an area budget: fewer edges make
+//! every collision query faster.
 
 use std::collections::BTreeSet;
 
@@ -52,7 +54,7 @@ pub(super) fn grown_outline(faces: &[Vec<DVec2>], clearance: f64) -> Vec<DVec2> 
         })
         .collect();
     let contours: Vec<Vec<[f64; 2]>> =
-        grown.iter().map(|g| g.iter().map(|p| [p.x, p.y]).collect()).collect();
+        convex_runs(&grown).iter().map(|g| g.iter().map(|p| [p.x, p.y]).collect()).collect();
     let shapes =
         FloatOverlay::with_subj(&contours).overlay(OverlayRule::Subject, FillRule::NonZero);
     let hull = || convex_hull(&grown.concat());
@@ -66,6 +68,65 @@ pub(super) fn grown_outline(faces: &[Vec<DVec2>], clearance: f64) -> Vec<DVec2> 
         outline.reverse();
     }
     simplify(outline, SIMPLIFY_BUDGET)
+}
+
+/// Area a run of grown faces may gain by being replaced with its hull, mm²: rounding, far
+/// below anything a sheet shows.
+const RUN_SLACK: f64 = 1e-6;
+
+/// The grown faces (convex, counter-clockwise) with each run of neighbours in the list whose
+/// union is convex (its hull adds at most [`RUN_SLACK`]) replaced by that hull: the faces of a
+/// straight band merge into a few polygons, and the merge that follows has that many fewer
+/// edges to cross. Only ever grows the union.
+fn convex_runs(grown: &[Vec<DVec2>]) -> Vec<Vec<DVec2>> {
+    let mut runs: Vec<Vec<DVec2>> = Vec::new();
+    // The run so far and the area of the union of its faces (its hull's, up to the slack).
+    let mut current: Option<(Vec<DVec2>, f64)> = None;
+    for g in grown {
+        let area_g = signed_area(g).abs();
+        let Some((run, area)) = current.take() else {
+            current = Some((g.clone(), area_g));
+            continue;
+        };
+        let overlap = convex_overlap_area(&run, g);
+        let union = area + area_g - overlap;
+        let hull = convex_hull(&[run.as_slice(), g.as_slice()].concat());
+        let hull_area = signed_area(&hull).abs();
+        if overlap > 0.0 && hull_area - union <= RUN_SLACK {
+            current = Some((hull, hull_area));
+        } else {
+            runs.push(run);
+            current = Some((g.clone(), area_g));
+        }
+    }
+    runs.extend(current.map(|(run, _)| run));
+    runs
+}
+
+/// The area two convex counter-clockwise polygons share: `q` clipped by each edge of `p`.
+fn convex_overlap_area(p: &[DVec2], q: &[DVec2]) -> f64 {
+    let mut clipped = q.to_vec();
+    let mut next = Vec::with_capacity(q.len() + p.len());
+    for i in 0..p.len() {
+        let (a, b) = (p[i], p[(i + 1) % p.len()]);
+        let side = |x: DVec2| (b - a).perp_dot(x - a);
+        next.clear();
+        for k in 0..clipped.len() {
+            let (x, y) = (clipped[k], clipped[(k + 1) % clipped.len()]);
+            let (sx, sy) = (side(x), side(y));
+            if sx >= 0.0 {
+                next.push(x);
+            }
+            if (sx >= 0.0) != (sy >= 0.0) {
+                next.push(x + (y - x) * (sx / (sx - sy)));
+            }
+        }
+        std::mem::swap(&mut clipped, &mut next);
+        if clipped.len() < 3 {
+            return 0.0;
+        }
+    }
+    signed_area(&clipped).abs()
 }
 
 /// Grows a simple counter-clockwise polygon into one with fewer vertices, adding at most
@@ -408,6 +469,53 @@ mod tests {
             let d = boundary_distance(&[DVec2::ZERO], &[a, b]);
             assert!((d - r).abs() < 1e-12, "{d}");
         }
+    }
+
+    #[test]
+    fn a_straight_band_merges_into_one_run_and_a_bend_does_not() {
+        let square = |x: f64, y: f64| {
+            vec![
+                DVec2::new(x, y),
+                DVec2::new(x + 1.0, y),
+                DVec2::new(x + 1.0, y + 1.0),
+                DVec2::new(x, y + 1.0),
+            ]
+        };
+        // Ten squares overlapping by a tenth in a row: one convex run, of their union's area.
+        let band: Vec<Vec<DVec2>> = (0..10).map(|k| square(0.9 * k as f64, 0.0)).collect();
+        let runs = convex_runs(&band);
+        assert_eq!(runs.len(), 1);
+        let union = 0.9 * 9.0 + 1.0;
+        assert!((signed_area(&runs[0]) - union).abs() < 1e-9, "{}", signed_area(&runs[0]));
+        // On round a corner: the squares after it start another run, and every square lies in
+        // the run that took it.
+        let mut bent = band.clone();
+        bent.extend((1..6).map(|k| square(8.1, 0.9 * k as f64)));
+        let runs = convex_runs(&bent);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        assert!(bent[..10].iter().all(|q| q.iter().all(|&p| inside_or_on(&runs[0], p))));
+        assert!(bent[10..].iter().all(|q| q.iter().all(|&p| inside_or_on(&runs[1], p))));
+        // Faces that do not touch stay apart, even in a line.
+        let apart = vec![square(0.0, 0.0), square(2.0, 0.0)];
+        assert_eq!(convex_runs(&apart), apart);
+    }
+
+    #[test]
+    fn overlap_of_convex_polygons_is_their_common_area() {
+        let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+            vec![DVec2::new(x0, y0), DVec2::new(x1, y0), DVec2::new(x1, y1), DVec2::new(x0, y1)]
+        };
+        let a = rect(0.0, 0.0, 2.0, 2.0);
+        assert!((convex_overlap_area(&a, &rect(1.0, 1.0, 3.0, 4.0)) - 1.0).abs() < 1e-12);
+        assert!((convex_overlap_area(&a, &rect(0.5, -1.0, 1.5, 5.0)) - 2.0).abs() < 1e-12);
+        assert_eq!(convex_overlap_area(&a, &rect(3.0, 0.0, 4.0, 1.0)), 0.0);
+        let diamond = vec![
+            DVec2::new(1.0, -1.0),
+            DVec2::new(3.0, 1.0),
+            DVec2::new(1.0, 3.0),
+            DVec2::new(-1.0, 1.0),
+        ];
+        assert!((convex_overlap_area(&a, &diamond) - 4.0).abs() < 1e-12);
     }
 
     /// Whether `inner` lies inside `outer` (both counter-clockwise, simple): every vertex of
