@@ -93,7 +93,7 @@ struct Patch {
     starts: Vec<u32>,
     grid: CellMap,
     hull: Vec<DVec2>,
-    /// The hull's bounds (empty for patches that fit anything).
+    /// The hull's bounds (neither is kept up for patches that fit anything).
     bounds: Bounds,
 }
 
