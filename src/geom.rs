@@ -189,6 +189,23 @@ fn seen_edge(hull: &[DVec2], p: DVec2) -> Option<usize> {
     (orient(hull[lo], hull[lo + 1], p) < 0.0).then_some(lo)
 }
 
+/// The part of a convex polygon where `depth ≥ 0` (Sutherland–Hodgman against one line).
+pub fn clip_convex(polygon: &[DVec2], depth: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
+    let n = polygon.len();
+    let mut out = Vec::with_capacity(n + 1);
+    for i in 0..n {
+        let (p, q) = (polygon[i], polygon[(i + 1) % n]);
+        let (dp, dq) = (depth(p), depth(q));
+        if dp >= 0.0 {
+            out.push(p);
+        }
+        if (dp >= 0.0) != (dq >= 0.0) {
+            out.push(p + (q - p) * (dp / (dp - dq)));
+        }
+    }
+    out
+}
+
 /// An exact rotation by a unit direction: `(cos, sin)` of the angle, never computed by trig.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rotation {
@@ -456,6 +473,14 @@ mod tests {
         DVec2::new(x, y)
     }
 
+    /// Uniform numbers in [0, 1) from a linear congruential generator seeded with `seed`.
+    fn units(mut state: u64) -> impl FnMut() -> f64 {
+        move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     #[test]
     fn convex_hull_keeps_corners_counter_clockwise_and_reused_buffers_change_nothing() {
         // Corners, edge midpoints (collinear), an interior point and a duplicate.
@@ -465,11 +490,7 @@ mod tests {
         assert_eq!(convex_hull(&points), square(0.0, 0.0, 2.0));
         assert_eq!(convex_hull(&[v(1.0, 1.0), v(1.0, 1.0)]), vec![v(1.0, 1.0)]);
         // Random clouds through one pair of dirty buffers equal fresh hulls.
-        let mut state = 11u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = units(11);
         let (mut cloud, mut hull) = (vec![v(9.0, 9.0)], vec![v(-9.0, 3.0)]);
         for n in 0..40 {
             let points: Vec<DVec2> = (0..n).map(|_| v(unit().round(), unit() * 3.0)).collect();
@@ -509,11 +530,7 @@ mod tests {
 
     #[test]
     fn inserting_points_one_by_one_gives_the_hull_of_all_of_them() {
-        let mut state = 5u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = units(5);
         for case in 0..2000 {
             // Coarse coordinates make duplicates and collinear runs; fine ones general clouds.
             let coarse = case % 2 == 0;
@@ -552,11 +569,7 @@ mod tests {
 
     #[test]
     fn fits_answers_as_fit_rotation_does() {
-        let mut state = 3u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = units(3);
         let mut both = [0, 0];
         for case in 0..3000 {
             let k = 3 + case % 60;

@@ -23,7 +23,7 @@
 use std::collections::BTreeSet;
 
 use crate::flat;
-use crate::geom::{DVec2, signed_area};
+use crate::geom::{DVec2, clip_convex, signed_area};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::unfold::Nets;
 
@@ -129,7 +129,7 @@ pub fn inset(polygon: &[DVec2], distance: f64) -> Option<Vec<DVec2>> {
         // Inward normal: left of the edge for a counter-clockwise polygon.
         let normal = DVec2::new(-d.y, d.x) * (sign / length);
         let depth = |p: DVec2| (p - a).dot(normal) - distance;
-        shape = clip(&shape, depth);
+        shape = clip_convex(&shape, depth);
         if shape.len() < 3 {
             return None;
         }
@@ -139,23 +139,6 @@ pub fn inset(polygon: &[DVec2], distance: f64) -> Option<Vec<DVec2>> {
         shape.pop();
     }
     (shape.len() >= 3 && signed_area(&shape).abs() > 1e-9).then_some(shape)
-}
-
-/// The part of a convex polygon where `depth ≥ 0` (Sutherland–Hodgman against one line).
-fn clip(polygon: &[DVec2], depth: impl Fn(DVec2) -> f64) -> Vec<DVec2> {
-    let n = polygon.len();
-    let mut out = Vec::with_capacity(n + 1);
-    for i in 0..n {
-        let (p, q) = (polygon[i], polygon[(i + 1) % n]);
-        let (dp, dq) = (depth(p), depth(q));
-        if dp >= 0.0 {
-            out.push(p);
-        }
-        if (dp >= 0.0) != (dq >= 0.0) {
-            out.push(p + (q - p) * (dp / (dp - dq)));
-        }
-    }
-    out
 }
 
 /// The narrowest width of a convex polygon: the least, over its edges, of the farthest distance

@@ -20,7 +20,7 @@ use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::overlay::FloatOverlay;
 
-use crate::geom::{DVec2, Rotation, convex_hull, signed_area};
+use crate::geom::{DVec2, Rotation, clip_convex, convex_hull, signed_area};
 
 /// Area the simplification may add, as a share of the outline's.
 const SIMPLIFY_BUDGET: f64 = 0.01;
@@ -106,22 +106,9 @@ fn convex_runs(grown: &[Vec<DVec2>]) -> Vec<Vec<DVec2>> {
 /// The area two convex counter-clockwise polygons share: `q` clipped by each edge of `p`.
 fn convex_overlap_area(p: &[DVec2], q: &[DVec2]) -> f64 {
     let mut clipped = q.to_vec();
-    let mut next = Vec::with_capacity(q.len() + p.len());
     for i in 0..p.len() {
         let (a, b) = (p[i], p[(i + 1) % p.len()]);
-        let side = |x: DVec2| (b - a).perp_dot(x - a);
-        next.clear();
-        for k in 0..clipped.len() {
-            let (x, y) = (clipped[k], clipped[(k + 1) % clipped.len()]);
-            let (sx, sy) = (side(x), side(y));
-            if sx >= 0.0 {
-                next.push(x);
-            }
-            if (sx >= 0.0) != (sy >= 0.0) {
-                next.push(x + (y - x) * (sx / (sx - sy)));
-            }
-        }
-        std::mem::swap(&mut clipped, &mut next);
+        clipped = clip_convex(&clipped, |x| (b - a).perp_dot(x - a));
         if clipped.len() < 3 {
             return 0.0;
         }

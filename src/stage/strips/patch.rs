@@ -137,14 +137,19 @@ struct View<'a> {
     /// The collision grid (`None`: check every face).
     grid: Option<&'a CellMap>,
     hull: &'a [DVec2],
-    /// The hull's bounds.
-    bounds: Bounds,
+    /// The hull's bounds, where kept ([`View::bounds`] has them for a face alone).
+    kept_bounds: Option<Bounds>,
 }
 
 impl<'a> View<'a> {
     /// The points of its `k`-th face.
     fn face(&self, k: usize) -> &'a [DVec2] {
         &self.points[self.starts[k] as usize..self.starts[k + 1] as usize]
+    }
+
+    /// The hull's bounds: kept by a joined patch, a face alone's from its hull.
+    fn bounds(&self) -> Bounds {
+        self.kept_bounds.unwrap_or_else(|| Bounds::of(self.hull.iter().copied()))
     }
 
     /// Every face's points, face after face.
@@ -164,8 +169,8 @@ fn view<'a>(singles: &'a Singles, id: u32, slot: &'a Slot) -> View<'a> {
                 points: &singles.points,
                 starts: &singles.starts[i..i + 2],
                 grid: None,
-                hull: &singles.hulls[hull.clone()],
-                bounds: Bounds::of(singles.hulls[hull].iter().copied()),
+                hull: &singles.hulls[hull],
+                kept_bounds: None,
             }
         }
         Slot::Joined(patch) => View {
@@ -174,7 +179,7 @@ fn view<'a>(singles: &'a Singles, id: u32, slot: &'a Slot) -> View<'a> {
             starts: &patch.starts,
             grid: Some(&patch.grid),
             hull: &patch.hull,
-            bounds: patch.bounds,
+            kept_bounds: Some(patch.bounds),
         },
         Slot::Gone => unreachable!("owners point at live patches"),
     }
@@ -264,12 +269,13 @@ impl<'m> Patches<'m> {
         // The joined hull's bounds are those of both hulls' corners, so the quick test needs no
         // hull; the hull is made before the join only when the test by its edges is needed.
         let mut hull = JoinedHull::None;
-        let mut bounds = big.bounds;
+        let mut bounds = None;
         if !self.unbounded() {
             let corners: Vec<DVec2> = small.hull.iter().map(|&p| moved(p)).collect();
-            let b = Bounds::of(corners.iter().copied());
-            bounds = Bounds { min: bounds.min.min(b.min), max: bounds.max.max(b.max) };
-            let size = bounds.size();
+            let (a, b) = (big.bounds(), Bounds::of(corners.iter().copied()));
+            let joined = Bounds { min: a.min.min(b.min), max: a.max.max(b.max) };
+            bounds = Some(joined);
+            let size = joined.size();
             let (w_fit, h_fit) = (self.rules.width, self.rules.height);
             let quick =
                 (size.x <= w_fit && size.y <= h_fit) || (size.x <= h_fit && size.y <= w_fit);
@@ -319,7 +325,7 @@ impl<'m> Patches<'m> {
                 starts: vec![0, alone.all_points().len() as u32],
                 grid: CellMap::default(),
                 hull: if self.unbounded() { Vec::new() } else { alone.hull.to_vec() },
-                bounds: alone.bounds,
+                bounds: alone.bounds(),
             };
             self.patches[big_id as usize] = Slot::Joined(Box::new(patch));
         }
@@ -342,7 +348,9 @@ impl<'m> Patches<'m> {
             }
             JoinedHull::Whole(joined) => big.hull = joined,
         }
-        big.bounds = bounds;
+        if let Some(bounds) = bounds {
+            big.bounds = bounds;
+        }
         true
     }
 
