@@ -101,9 +101,7 @@ pub(crate) fn sheets(
 fn lowest(sheet: &FreeSpace, shapes: &[Cells]) -> Option<Cells> {
     let mut best: Option<(f64, usize, (i32, i32))> = None;
     for (k, shape) in shapes.iter().enumerate() {
-        if let Some((shift, score)) = sheet.lowest(shape, 1e-3)
-            && best.is_none_or(|(s, _, _)| score < s)
-        {
+        if let Some((shift, score)) = sheet.lowest_below(shape, 1e-3, best.map(|b| b.0)) {
             best = Some((score, k, shift));
         }
     }

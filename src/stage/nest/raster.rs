@@ -294,30 +294,44 @@ impl FreeSpace {
     /// The free position of `shape` with the least `top + lean · right` (in cells), ties to the
     /// lower, then the leftmost: the shift `(dx, dy)` of its cells, and that score.
     pub fn lowest(&self, shape: &Cells, lean: f64) -> Option<((i32, i32), f64)> {
-        self.search(shape, lean, true, 0..self.free.len() as i32)
+        self.search(shape, lean, true, 0..self.free.len() as i32, None)
     }
 
-    /// [`FreeSpace::lowest`] among the positions where the shape meets the sheet's `rows`:
-    /// the same answer where it has no room that misses them (as when they are the rows of a
-    /// piece taken off a sheet that had no room for it).
+    /// [`FreeSpace::lowest`] if its score is below `below`, else `None`: the search stops at the
+    /// heights where no position can score less, so comparing shapes (or a shape's turns) costs
+    /// little more than finding the best.
+    pub fn lowest_below(
+        &self,
+        shape: &Cells,
+        lean: f64,
+        below: Option<f64>,
+    ) -> Option<((i32, i32), f64)> {
+        self.search(shape, lean, true, 0..self.free.len() as i32, below)
+    }
+
+    /// [`FreeSpace::lowest_below`] among the positions where the shape meets the sheet's
+    /// `rows`: the same answer where it has no room that misses them (as when they are the rows
+    /// of a piece taken off a sheet that had no room for it).
     pub fn lowest_meeting(
         &self,
         shape: &Cells,
         lean: f64,
         rows: std::ops::Range<i32>,
+        below: Option<f64>,
     ) -> Option<((i32, i32), f64)> {
-        self.search(shape, lean, true, rows)
+        self.search(shape, lean, true, rows, below)
     }
 
-    /// [`FreeSpace::lowest`] among the positions that meet `meeting`; `lead_first`: test first
-    /// at each height the shape's row that ruled out the last (the answer is the same either
-    /// way, only sooner).
+    /// [`FreeSpace::lowest`] among the positions that meet `meeting` and score below `below`;
+    /// `lead_first`: test first at each height the shape's row that ruled out the last (the
+    /// answer is the same either way, only sooner).
     fn search(
         &self,
         shape: &Cells,
         lean: f64,
         lead_first: bool,
         meeting: std::ops::Range<i32>,
+        below: Option<f64>,
     ) -> Option<((i32, i32), f64)> {
         let height = shape.height();
         let (left, right) = (shape.left(), shape.right());
@@ -326,6 +340,8 @@ impl FreeSpace {
             return None;
         }
         let mut best: Option<(f64, (i32, i32))> = None;
+        // Every position kept must score below this: the bound asked for, then the best so far.
+        let mut limit = below;
         let mut scratch = (Vec::new(), Vec::new());
         // The shape's row that ruled out the last shift at the last height: tested first at the
         // next, where it most likely rules them all out again.
@@ -339,7 +355,7 @@ impl FreeSpace {
             // Shifts in x that keep the shape on the sheet; only those that would beat the best
             // so far.
             let mut most = self.columns - right;
-            if let Some((score, _)) = best {
+            if let Some(score) = limit {
                 if top + lean * f64::from(right - left) >= score {
                     break;
                 }
@@ -355,8 +371,9 @@ impl FreeSpace {
                 Test::Blocked(_) => {}
                 Test::Free(dx) => {
                     let score = top + lean * f64::from(right + dx);
-                    if best.is_none_or(|(s, _)| score < s) {
+                    if limit.is_none_or(|s| score < s) {
                         best = Some((score, (dx, dy)));
+                        limit = Some(score);
                     }
                 }
             }
@@ -723,8 +740,45 @@ mod tests {
                 for lean in [1e-3, 0.1, 10.0] {
                     proptest::prop_assert_eq!(
                         space.lowest(&shape, lean),
-                        space.search(&shape, lean, false, 0..grid.rows)
+                        space.search(&shape, lean, false, 0..grid.rows, None)
                     );
+                }
+            }
+        }
+
+        /// A search below a bound finds the best position when it scores below the bound and
+        /// nothing otherwise: bounds at, just above and just below the best score, and far
+        /// above it, on sheets filled with random shapes.
+        #[test]
+        fn a_bound_keeps_the_best_below_it_and_nothing_else(
+            columns in 1i32..150,
+            rows in 1i32..90,
+            placed in proptest::collection::vec(
+                (
+                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
+                    -3i32..80,
+                    -3i32..120,
+                ),
+                0..14,
+            ),
+            tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
+        ) {
+            let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
+            let (space, _) = filled(&grid, &placed);
+            for rows in [tried.len(), 3] {
+                let shape = random_cells(&tried[..rows.min(tried.len())], 0);
+                for lean in [1e-3, 0.1, 10.0] {
+                    let best = space.lowest(&shape, lean);
+                    let score = best.map_or(10.0, |(_, s)| s);
+                    for bound in [score, score + 1e-6, score - 1e-6, score - 1.0, 1e9] {
+                        let kept = best.filter(|&(_, s)| s < bound);
+                        proptest::prop_assert_eq!(
+                            space.lowest_below(&shape, lean, Some(bound)),
+                            kept,
+                            "bound {}",
+                            bound
+                        );
+                    }
                 }
             }
         }
@@ -768,7 +822,7 @@ mod tests {
                     }
                     proptest::prop_assert_eq!(
                         after.lowest(shape, lean),
-                        after.lowest_meeting(shape, lean, freed.clone())
+                        after.lowest_meeting(shape, lean, freed.clone(), None)
                     );
                 }
             }

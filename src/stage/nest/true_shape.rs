@@ -754,30 +754,46 @@ impl Nester<'_> {
 
     /// Places each part of `queue` that fits, in order, at its best position: the orientations
     /// ranked by their lowest free positions on the raster, the first that settles and passes
-    /// the exact check kept.
+    /// the exact check kept. The best is found first, each orientation searched only below the
+    /// best score so far (most parts settle there); the others are ranked only if it does not.
     fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, tally: Tally) {
+        let lean = f64::from(attempt.lean);
         for &part in queue {
             let Some(rows) = sheet.room_for(part) else { continue };
             let orientations = &self.parts[part].orientations;
-            let mut found: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
-                .into_par_iter()
-                .filter_map(|o| {
-                    let lean = f64::from(attempt.lean);
-                    let (shift, score) =
-                        sheet.free.lowest_meeting(&orientations[o].cells, lean, rows.clone())?;
-                    Some((score, o, shift))
-                })
-                .collect();
-            if found.is_empty() {
-                sheet.full_for(part);
+            let lowest = |free: &FreeSpace, o: usize, below: Option<f64>| {
+                free.lowest_meeting(&orientations[o].cells, lean, rows.clone(), below)
+            };
+            let mut best: Option<(f64, usize, (i32, i32))> = None;
+            for o in 0..orientations.len() {
+                if let Some((shift, score)) = lowest(&sheet.free, o, best.map(|b| b.0)) {
+                    best = Some((score, o, shift));
+                }
             }
-            found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for (_, o, shift) in found {
+            let Some((_, first, shift)) = best else {
+                sheet.full_for(part);
+                continue;
+            };
+            let tried = |sheet: &mut SheetState, o: usize, shift: (i32, i32)| {
                 let settled = self.settle(sheet, part, o, shift);
-                if settled.is_some_and(|candidate| self.commit(sheet, part, candidate)) {
-                    if tally == Tally::Counted {
-                        (self.report)(attempt.placed.load(Ordering::Relaxed) + sheet.pieces.len());
-                    }
+                let placed = settled.is_some_and(|candidate| self.commit(sheet, part, candidate));
+                if placed && tally == Tally::Counted {
+                    (self.report)(attempt.placed.load(Ordering::Relaxed) + sheet.pieces.len());
+                }
+                placed
+            };
+            if tried(sheet, first, shift) {
+                continue;
+            }
+            let free = &sheet.free;
+            let mut others: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
+                .into_par_iter()
+                .filter(|&o| o != first)
+                .filter_map(|o| lowest(free, o, None).map(|(shift, score)| (score, o, shift)))
+                .collect();
+            others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for (_, o, shift) in others {
+                if tried(sheet, o, shift) {
                     break;
                 }
             }
