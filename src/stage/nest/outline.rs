@@ -10,7 +10,9 @@
 //! outline are dropped (filled), which only makes it larger. The outline is then simplified by
 //! moves that only grow it (dropping a dent, or replacing an edge between two corners by the
 //! meeting point of its neighbours), cheapest first, within an area budget: fewer edges make
-//! every collision query faster.
+//! every collision query faster. Whether a move keeps the outline simple is checked against the
+//! vertices and edges a uniform grid finds near it, so simplifying is linear in the vertices
+//! (as their count per cell), not quadratic.
 
 use std::collections::BTreeSet;
 
@@ -244,19 +246,26 @@ struct Ring {
     rank: Vec<usize>,
     alive: Vec<bool>,
     live: usize,
+    index: Index,
 }
 
 impl Ring {
     fn new(polygon: Vec<DVec2>) -> Ring {
         let n = polygon.len();
-        Ring {
+        let mut ring = Ring {
+            index: Index::over(&polygon),
             points: polygon,
             next: (0..n).map(|i| (i + 1) % n).collect(),
             prev: (0..n).map(|i| (i + n - 1) % n).collect(),
             rank: (0..n).collect(),
             alive: vec![true; n],
             live: n,
+        };
+        for v in 0..n {
+            ring.index.add_vertex(v, ring.points[v]);
+            ring.index.add_edge(v, ring.points[v], ring.points[ring.next[v]]);
         }
+        ring
     }
 
     /// The live vertices, in no particular order.
@@ -313,8 +322,19 @@ impl Ring {
     }
 
     /// Whether the move keeps the polygon simple: the triangle it adds holds no other vertex,
-    /// and its new edges cross no other edge.
+    /// and its new edges cross no other edge. Only the vertices and edges the index finds near
+    /// the move are read (a pass over all of them makes simplifying quadratic in the vertices).
     fn valid(&self, m: &Move) -> bool {
+        let (region, path) = self.shape_of(m);
+        let ((lo, hi), (path_lo, path_hi)) = (bounds(&region), bounds(&path));
+        let vertices = self.index.near(lo, hi, Slot::Vertex);
+        let edges = self.index.near(path_lo, path_hi, Slot::Edge);
+        self.valid_among(m, (region, path), vertices, edges)
+    }
+
+    /// The region a move adds (counter-clockwise) and the path that replaces the removed
+    /// vertices.
+    fn shape_of(&self, m: &Move) -> ([DVec2; 3], Vec<DVec2>) {
         let before = self.prev[m.first];
         let last = self.removed(m)[1].unwrap_or(m.first);
         let after = self.next[last];
@@ -329,20 +349,37 @@ impl Ring {
         };
         let region_ccw =
             if signed_area(&region) < 0.0 { [region[2], region[1], region[0]] } else { region };
+        (region_ccw, new_path)
+    }
+
+    /// [`Ring::valid`] of the move's region and path ([`Ring::shape_of`]), reading the
+    /// vertices `vertices` (a superset of the live ones in the
+    /// region's bounds) and the edges starting at `edges` (a superset of the live ones whose
+    /// bounds meet the new path's); either may repeat or name dead vertices.
+    fn valid_among(
+        &self,
+        m: &Move,
+        (region_ccw, new_path): ([DVec2; 3], Vec<DVec2>),
+        vertices: impl Iterator<Item = usize>,
+        edges: impl Iterator<Item = usize>,
+    ) -> bool {
+        let before = self.prev[m.first];
+        let last = self.removed(m)[1].unwrap_or(m.first);
+        let after = self.next[last];
         let touched = [before, m.first, last, after];
         // Bounding boxes first: a point outside the region's cannot be in it or on it, an edge
         // whose box misses the new path's cannot meet it (exactly so, in floating point too).
         let (lo, hi) = bounds(&region_ccw);
         let outside =
             |p: DVec2, lo: DVec2, hi: DVec2| p.x < lo.x || p.x > hi.x || p.y < lo.y || p.y > hi.y;
-        for j in self.vertices() {
+        for j in vertices.filter(|&j| self.alive[j]) {
             let p = self.points[j];
             if !outside(p, lo, hi) && !touched.contains(&j) && inside_or_on(&region_ccw, p) {
                 return false;
             }
         }
         let (path_lo, path_hi) = bounds(&new_path);
-        for j in self.vertices() {
+        for j in edges.filter(|&j| self.alive[j]) {
             let k = self.next[j];
             let (p, q) = (self.points[j], self.points[k]);
             let apart = p.x.max(q.x) < path_lo.x
@@ -385,6 +422,12 @@ impl Ring {
         let (left, right) = middle.map_or((after, before), |x| (x, x));
         self.next[before] = left;
         self.prev[after] = right;
+        // The index learns the new point and the edges that start at `before` and at it.
+        if let Some(x) = middle {
+            self.index.add_vertex(x, self.points[x]);
+            self.index.add_edge(x, self.points[x], self.points[after]);
+        }
+        self.index.add_edge(before, self.points[before], self.points[left]);
         [Some(before), middle, Some(after)]
     }
 
@@ -408,6 +451,97 @@ fn bounds(points: &[DVec2]) -> (DVec2, DVec2) {
     points
         .iter()
         .fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+}
+
+/// A uniform grid over a ring's first bounds, about a few vertices a cell, for the vertices
+/// and edges near a move: each vertex is listed in its cell, each edge (by the vertex it
+/// starts at) in every cell its bounds meet, when it is made. Points beyond the grid count in
+/// its border cells, so a box always finds what lies in it. Lists are only ever added to:
+/// entries for dead vertices or for an edge since replaced are read and passed over.
+struct Index {
+    origin: DVec2,
+    cell: f64,
+    columns: usize,
+    rows: usize,
+    vertices: Vec<Vec<u32>>,
+    edges: Vec<Vec<u32>>,
+}
+
+/// Which lists of an [`Index`] a query reads.
+#[derive(Clone, Copy)]
+enum Slot {
+    Vertex,
+    Edge,
+}
+
+/// Cells an [`Index`] has at most per vertex of its ring.
+const CELLS_PER_VERTEX: f64 = 4.0;
+
+impl Index {
+    fn over(polygon: &[DVec2]) -> Index {
+        let (lo, hi) = bounds(polygon);
+        let n = polygon.len().max(1) as f64;
+        let size = (hi - lo).max(DVec2::ZERO);
+        let perimeter: f64 =
+            (0..polygon.len()).map(|i| polygon[i].distance(polygon[(i + 1) % polygon.len()])).sum();
+        // Cells about two edges long, fewer if the bounds are large for the ring (a thin band
+        // lying diagonally).
+        let mut cell = 2.0 * perimeter / n;
+        let most = CELLS_PER_VERTEX * n + 16.0;
+        if (size.x / cell + 1.0) * (size.y / cell + 1.0) > most {
+            cell = (size.x * size.y / most).sqrt().max(size.x.max(size.y) / most);
+        }
+        if !(cell.is_finite() && cell > 0.0) {
+            cell = 1.0;
+        }
+        let columns = ((size.x / cell) as usize + 1).min(most as usize);
+        let rows = ((size.y / cell) as usize + 1).min(most as usize);
+        Index {
+            origin: lo,
+            cell,
+            columns,
+            rows,
+            vertices: vec![Vec::new(); columns * rows],
+            edges: vec![Vec::new(); columns * rows],
+        }
+    }
+
+    /// The cell of a point, clamped to the grid.
+    fn cell_of(&self, p: DVec2) -> (usize, usize) {
+        let at = |x: f64, n: usize| {
+            let k = (x / self.cell).floor();
+            if k.is_nan() || k < 0.0 { 0 } else { (k as usize).min(n - 1) }
+        };
+        let d = p - self.origin;
+        (at(d.x, self.columns), at(d.y, self.rows))
+    }
+
+    /// The cells the box from `lo` to `hi` meets.
+    fn cells(&self, lo: DVec2, hi: DVec2) -> impl Iterator<Item = usize> + '_ {
+        let ((x0, y0), (x1, y1)) = (self.cell_of(lo), self.cell_of(hi));
+        (y0..=y1).flat_map(move |y| (x0..=x1).map(move |x| y * self.columns + x))
+    }
+
+    fn add_vertex(&mut self, v: usize, p: DVec2) {
+        let (x, y) = self.cell_of(p);
+        self.vertices[y * self.columns + x].push(v as u32);
+    }
+
+    fn add_edge(&mut self, v: usize, p: DVec2, q: DVec2) {
+        let cells: Vec<usize> = self.cells(p.min(q), p.max(q)).collect();
+        for c in cells {
+            self.edges[c].push(v as u32);
+        }
+    }
+
+    /// The vertices (or edges) listed in the cells the box from `lo` to `hi` meets.
+    fn near(&self, lo: DVec2, hi: DVec2, slot: Slot) -> impl Iterator<Item = usize> + '_ {
+        let lists = match slot {
+            Slot::Vertex => &self.vertices,
+            Slot::Edge => &self.edges,
+        };
+        self.cells(lo, hi).flat_map(move |c| lists[c].iter().map(|&v| v as usize))
+    }
 }
 
 /// Whether `p` is inside or on the boundary of a counter-clockwise triangle.
@@ -569,13 +703,20 @@ mod tests {
             moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
             let key = |m: &Move| (ordered(m.added), ring.rank[m.first], m.kind);
             moves.sort_by_key(key);
-            let chosen =
-                moves.into_iter().take_while(|m| m.added <= allowance).find(|m| ring.valid(m));
+            let chosen = moves
+                .into_iter()
+                .take_while(|m| m.added <= allowance)
+                .find(|m| valid_by_scan(&ring, m));
             let Some(chosen) = chosen else { break };
             allowance -= chosen.added;
             ring.apply(&chosen);
         }
         ring.polygon()
+    }
+
+    /// [`Ring::valid`] reading every live vertex and edge, as it did before the index.
+    fn valid_by_scan(ring: &Ring, m: &Move) -> bool {
+        ring.valid_among(m, ring.shape_of(m), ring.vertices(), ring.vertices())
     }
 
     proptest::proptest! {
@@ -613,6 +754,57 @@ mod tests {
                 signed_area(&simple) <= signed_area(&polygon) * (1.0 + budget) + 1e-9
             );
             proptest::prop_assert!(contains(&simple, &polygon));
+        }
+
+        /// Through a whole simplification of random star-shaped polygons (some long and thin,
+        /// so the grid is coarse for them), the index's check of every move tried, valid or
+        /// not, answers as the check that reads every vertex and edge.
+        #[test]
+        fn the_index_finds_what_a_full_scan_finds(
+            radii in proptest::collection::vec(0.5f64..10.0, 5..120),
+            snap in 0u32..3,
+            stretch in 1.0f64..40.0,
+            budget in 0.0f64..0.3,
+        ) {
+            let n = radii.len();
+            let polygon: Vec<DVec2> = radii
+                .iter()
+                .enumerate()
+                .map(|(k, &r)| {
+                    let r = if snap > 0 { (r * f64::from(snap)).round() / f64::from(snap) } else { r };
+                    let t = Rotation::turn(k as u32, n as u32);
+                    DVec2::new(r * t.cos * stretch, r * t.sin)
+                })
+                .collect();
+            let mut allowance = signed_area(&polygon) * budget;
+            let mut ring = Ring::new(polygon);
+            while ring.live > 4 {
+                let mut moves: Vec<Move> = ring.vertices().filter_map(|v| ring.dent(v)).collect();
+                moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
+                let key = |m: &Move| (ordered(m.added), ring.rank[m.first], m.kind);
+                moves.sort_by_key(key);
+                for m in &moves {
+                    proptest::prop_assert_eq!(ring.valid(m), valid_by_scan(&ring, m));
+                }
+                let chosen = moves
+                    .into_iter()
+                    .take_while(|m| m.added <= allowance)
+                    .find(|m| valid_by_scan(&ring, m));
+                let Some(chosen) = chosen else { break };
+                allowance -= chosen.added;
+                ring.apply(&chosen);
+                // Every live vertex is listed in its cell, every live edge in all its cells.
+                for v in ring.vertices() {
+                    let (p, q) = (ring.points[v], ring.points[ring.next[v]]);
+                    let (x, y) = ring.index.cell_of(p);
+                    proptest::prop_assert!(
+                        ring.index.vertices[y * ring.index.columns + x].contains(&(v as u32))
+                    );
+                    for c in ring.index.cells(p.min(q), p.max(q)) {
+                        proptest::prop_assert!(ring.index.edges[c].contains(&(v as u32)));
+                    }
+                }
+            }
         }
     }
 
