@@ -393,6 +393,9 @@ fn attempt(
             }
         },
     };
+    // The same strips twice (a grid's turned fields often meet the same rows) are cut once:
+    // the later copy could only tie, and ties go to the first.
+    let results = distinct(results);
     let rules = sheet::patch_rules(mesh, options);
     // At the fewest-strips end the joins may take more sheets; otherwise they must not.
     let hold_sheets = options.economy != Economy::Strips;
@@ -425,6 +428,17 @@ fn attempt(
         .map_err(too_large)?;
     let best = choose(mesh, copy_dual, options, results).expect("a result");
     Ok(Attempt::Sets(copy.restore(dual, best)))
+}
+
+/// The results in order, each strip set only at its first appearance.
+fn distinct(results: Vec<StripSets>) -> Vec<StripSets> {
+    let mut kept: Vec<StripSets> = Vec::with_capacity(results.len());
+    for sets in results {
+        if !kept.iter().any(|k| k.layers == sets.layers && k.unconnected == sets.unconnected) {
+            kept.push(sets);
+        }
+    }
+    kept
 }
 
 /// The piece costs selection cuts chains with: the economy's, but only to fit for trees

@@ -116,3 +116,24 @@ fn the_lower_bound_counts_what_two_forests_can_fold() {
     assert_eq!(exact(torus_quads), Optimum { unconnected: 2, proven: true });
     assert_eq!(exact(shapes::icosphere(2, 60.0)), Optimum { unconnected: 0, proven: true });
 }
+
+/// Results that are the same strips are kept once, at their first appearance, the others in
+/// their order: on a grid, `straight`'s turned fields give the same rows more than once.
+#[test]
+fn the_same_strips_are_cut_once() {
+    let mesh = shapes::hypar_triangular(12).to_mesh();
+    let options = StripOptions::new(410.0, 287.0, Algorithm::Straight);
+    let copy = canonical::Canonical::new(&mesh);
+    let results = straight::select_straight(&copy.mesh, &copy.dual, &options).expect("fits");
+    let a = results[0].clone();
+    let mut b = a.clone();
+    b.layers.swap(0, 1);
+    let kept = distinct(vec![a.clone(), b.clone(), a.clone(), b.clone(), a.clone()]);
+    assert_eq!(kept.len(), 2);
+    assert_eq!(kept[0].layers, a.layers);
+    assert_eq!(kept[1].layers, b.layers);
+    // The same layers with other connections left unconnected are other strips.
+    let mut c = a.clone();
+    c.unconnected.push(ConnectionId(0));
+    assert_eq!(distinct(vec![a, c]).len(), 2);
+}
