@@ -352,10 +352,10 @@ impl Ring {
         (region_ccw, new_path)
     }
 
-    /// [`Ring::valid`] of the move's region and path ([`Ring::shape_of`]), reading the
-    /// vertices `vertices` (a superset of the live ones in the
-    /// region's bounds) and the edges starting at `edges` (a superset of the live ones whose
-    /// bounds meet the new path's); either may repeat or name dead vertices.
+    /// [`Ring::valid`] of the move's region and path ([`Ring::shape_of`]), reading the vertices
+    /// `vertices` (a superset of the live ones in the region's bounds) and the edges starting at
+    /// `edges` (a superset of the live ones whose bounds meet the new path's); either may repeat
+    /// or name dead vertices.
     fn valid_among(
         &self,
         m: &Move,
