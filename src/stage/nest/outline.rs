@@ -693,16 +693,23 @@ mod tests {
     /// [`simplify`] as it reads, without its bookkeeping: every round measures every move of
     /// the polygon afresh and makes the first valid one in order.
     fn simplify_by_full_scan(polygon: Vec<DVec2>, budget: f64) -> Vec<DVec2> {
+        simplify_by_full_scan_seeing(polygon, budget, |_, _| {})
+    }
+
+    /// [`simplify_by_full_scan`], showing `round` the ring and its moves at every round.
+    fn simplify_by_full_scan_seeing(
+        polygon: Vec<DVec2>,
+        budget: f64,
+        mut round: impl FnMut(&Ring, &[Move]),
+    ) -> Vec<DVec2> {
         let mut allowance = signed_area(&polygon) * budget;
         if polygon.len() <= 4 {
             return polygon;
         }
         let mut ring = Ring::new(polygon);
         while ring.live > 4 {
-            let mut moves: Vec<Move> = ring.vertices().filter_map(|v| ring.dent(v)).collect();
-            moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
-            let key = |m: &Move| (ordered(m.added), ring.rank[m.first], m.kind);
-            moves.sort_by_key(key);
+            let moves = every_move(&ring);
+            round(&ring, &moves);
             let chosen = moves
                 .into_iter()
                 .take_while(|m| m.added <= allowance)
@@ -712,6 +719,29 @@ mod tests {
             ring.apply(&chosen);
         }
         ring.polygon()
+    }
+
+    /// Every move of the ring, measured afresh, in the order they are tried.
+    fn every_move(ring: &Ring) -> Vec<Move> {
+        let mut moves: Vec<Move> = ring.vertices().filter_map(|v| ring.dent(v)).collect();
+        moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
+        moves.sort_by_key(|m| (ordered(m.added), ring.rank[m.first], m.kind));
+        moves
+    }
+
+    /// A star-shaped polygon (simple, counter-clockwise) with these radii at equal angles,
+    /// snapped to `1 / snap` (snapped radii make collinear runs and equal areas: the ties of
+    /// the order) and stretched along x.
+    fn star(radii: &[f64], snap: u32, stretch: f64) -> Vec<DVec2> {
+        let n = radii.len() as u32;
+        (0..n)
+            .zip(radii)
+            .map(|(k, &r)| {
+                let r = if snap > 0 { (r * f64::from(snap)).round() / f64::from(snap) } else { r };
+                let t = Rotation::turn(k, n);
+                DVec2::new(r * t.cos * stretch, r * t.sin)
+            })
+            .collect()
     }
 
     /// [`Ring::valid`] reading every live vertex and edge, as it did before the index.
@@ -737,17 +767,7 @@ mod tests {
             snap in 0u32..3,
             budget in 0.0f64..0.3,
         ) {
-            let n = radii.len();
-            let polygon: Vec<DVec2> = radii
-                .iter()
-                .enumerate()
-                .map(|(k, &r)| {
-                    // Snapped radii make collinear runs and equal areas: the ties of the order.
-                    let r = if snap > 0 { (r * f64::from(snap)).round() / f64::from(snap) } else { r };
-                    let t = Rotation::turn(k as u32, n as u32);
-                    DVec2::new(r * t.cos, r * t.sin)
-                })
-                .collect();
+            let polygon = star(&radii, snap, 1.0);
             let simple = simplify(polygon.clone(), budget);
             proptest::prop_assert_eq!(&simple, &simplify_by_full_scan(polygon.clone(), budget));
             proptest::prop_assert!(
@@ -766,45 +786,22 @@ mod tests {
             stretch in 1.0f64..40.0,
             budget in 0.0f64..0.3,
         ) {
-            let n = radii.len();
-            let polygon: Vec<DVec2> = radii
-                .iter()
-                .enumerate()
-                .map(|(k, &r)| {
-                    let r = if snap > 0 { (r * f64::from(snap)).round() / f64::from(snap) } else { r };
-                    let t = Rotation::turn(k as u32, n as u32);
-                    DVec2::new(r * t.cos * stretch, r * t.sin)
-                })
-                .collect();
-            let mut allowance = signed_area(&polygon) * budget;
-            let mut ring = Ring::new(polygon);
-            while ring.live > 4 {
-                let mut moves: Vec<Move> = ring.vertices().filter_map(|v| ring.dent(v)).collect();
-                moves.extend(ring.vertices().filter_map(|v| ring.corner(v)));
-                let key = |m: &Move| (ordered(m.added), ring.rank[m.first], m.kind);
-                moves.sort_by_key(key);
-                for m in &moves {
-                    proptest::prop_assert_eq!(ring.valid(m), valid_by_scan(&ring, m));
+            let polygon = star(&radii, snap, stretch);
+            simplify_by_full_scan_seeing(polygon, budget, |ring, moves| {
+                for m in moves {
+                    assert_eq!(ring.valid(m), valid_by_scan(ring, m), "{m:?}");
                 }
-                let chosen = moves
-                    .into_iter()
-                    .take_while(|m| m.added <= allowance)
-                    .find(|m| valid_by_scan(&ring, m));
-                let Some(chosen) = chosen else { break };
-                allowance -= chosen.added;
-                ring.apply(&chosen);
                 // Every live vertex is listed in its cell, every live edge in all its cells.
+                let index = &ring.index;
                 for v in ring.vertices() {
                     let (p, q) = (ring.points[v], ring.points[ring.next[v]]);
-                    let (x, y) = ring.index.cell_of(p);
-                    proptest::prop_assert!(
-                        ring.index.vertices[y * ring.index.columns + x].contains(&(v as u32))
-                    );
-                    for c in ring.index.cells(p.min(q), p.max(q)) {
-                        proptest::prop_assert!(ring.index.edges[c].contains(&(v as u32)));
+                    let (x, y) = index.cell_of(p);
+                    assert!(index.vertices[y * index.columns + x].contains(&(v as u32)));
+                    for c in index.cells(p.min(q), p.max(q)) {
+                        assert!(index.edges[c].contains(&(v as u32)), "edge {v} in cell {c}");
                     }
                 }
-            }
+            });
         }
     }
 

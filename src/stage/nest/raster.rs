@@ -630,6 +630,17 @@ mod tests {
         Cells::new(bottom, rows)
     }
 
+    /// Random shapes (as [`random_cells`] reads them) and where they go, x and y from -3 up to
+    /// `x` and `y`, `count` of them.
+    fn placements(
+        x: i32,
+        y: i32,
+        count: std::ops::Range<usize>,
+    ) -> impl proptest::strategy::Strategy<Value = Vec<Placed>> {
+        let shape = proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30);
+        proptest::collection::vec((shape, -3i32..x, -3i32..y), count)
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::test_runner::Config {
             cases: 64,
@@ -717,14 +728,7 @@ mod tests {
         fn the_lead_row_changes_no_position(
             columns in 1i32..150,
             rows in 1i32..90,
-            placed in proptest::collection::vec(
-                (
-                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
-                    -3i32..80,
-                    -3i32..120,
-                ),
-                0..14,
-            ),
+            placed in placements(80, 120, 0..14),
             taken in 0usize..4,
             tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
         ) {
@@ -753,14 +757,7 @@ mod tests {
         fn a_bound_keeps_the_best_below_it_and_nothing_else(
             columns in 1i32..150,
             rows in 1i32..90,
-            placed in proptest::collection::vec(
-                (
-                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
-                    -3i32..80,
-                    -3i32..120,
-                ),
-                0..14,
-            ),
+            placed in placements(80, 120, 0..14),
             tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
         ) {
             let grid = Grid { origin: DVec2::ZERO, cell: 1.0, columns, rows };
@@ -791,14 +788,7 @@ mod tests {
         fn room_after_a_piece_comes_off_meets_its_rows(
             columns in 1i32..60,
             rows in 1i32..60,
-            placed in proptest::collection::vec(
-                (
-                    proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..30),
-                    -3i32..50,
-                    -3i32..50,
-                ),
-                1..14,
-            ),
+            placed in placements(50, 50, 1..14),
             gone in 0usize..14,
             tried in proptest::collection::vec(proptest::prelude::any::<(u8, u8, u8, u8)>(), 1..25),
         ) {
