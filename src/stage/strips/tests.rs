@@ -118,13 +118,14 @@ fn the_lower_bound_counts_what_two_forests_can_fold() {
 }
 
 /// Results that are the same strips are kept once, at their first appearance, the others in
-/// their order: on a grid, `straight`'s turned fields give the same rows more than once.
+/// their order; on a saddle grid `straight`'s turned fields do give the same strips twice.
 #[test]
 fn the_same_strips_are_cut_once() {
-    let mesh = shapes::hypar_triangular(12).to_mesh();
+    let mesh = shapes::saddle_grid(24, 4.0, 400.0).to_mesh();
     let options = StripOptions::new(410.0, 287.0, Algorithm::Straight);
     let copy = canonical::Canonical::new(&mesh);
     let results = straight::select_straight(&copy.mesh, &copy.dual, &options).expect("fits");
+    assert!(distinct(results.clone()).len() < results.len(), "a grid's fields repeat strips");
     let a = results[0].clone();
     let mut b = a.clone();
     b.layers.swap(0, 1);
