@@ -508,8 +508,16 @@ fn choose(
             let sheets = |k: usize, l: usize, cap: usize| {
                 estimated_sheets(mesh, dual, options, &results[k], l, cap)
             };
-            let limit = [0, 1].map(|l| sheets(best, l, usize::MAX));
-            let within = |&k: &usize| (0..2).all(|l| sheets(k, l, limit[l]) <= limit[l]);
+            // Both layers at once: each estimate is a small nest of its own.
+            let both = |k: usize, cap: [usize; 2]| {
+                let (a, b) = rayon::join(|| sheets(k, 0, cap[0]), || sheets(k, 1, cap[1]));
+                [a, b]
+            };
+            let limit = both(best, [usize::MAX; 2]);
+            let within = |&k: &usize| {
+                let [a, b] = both(k, limit);
+                a <= limit[0] && b <= limit[1]
+            };
             chosen = fewer.into_iter().find(within).unwrap_or(best);
         }
     }
