@@ -516,10 +516,11 @@ impl Index {
         (at(d.x, self.columns), at(d.y, self.rows))
     }
 
-    /// The cells the box from `lo` to `hi` meets.
-    fn cells(&self, lo: DVec2, hi: DVec2) -> impl Iterator<Item = usize> + '_ {
+    /// The cells the box from `lo` to `hi` meets (the iterator holds no borrow of the index).
+    fn cells(&self, lo: DVec2, hi: DVec2) -> impl Iterator<Item = usize> + use<> {
         let ((x0, y0), (x1, y1)) = (self.cell_of(lo), self.cell_of(hi));
-        (y0..=y1).flat_map(move |y| (x0..=x1).map(move |x| y * self.columns + x))
+        let columns = self.columns;
+        (y0..=y1).flat_map(move |y| (x0..=x1).map(move |x| y * columns + x))
     }
 
     fn add_vertex(&mut self, v: usize, p: DVec2) {
@@ -528,8 +529,7 @@ impl Index {
     }
 
     fn add_edge(&mut self, v: usize, p: DVec2, q: DVec2) {
-        let cells: Vec<usize> = self.cells(p.min(q), p.max(q)).collect();
-        for c in cells {
+        for c in self.cells(p.min(q), p.max(q)) {
             self.edges[c].push(v as u32);
         }
     }

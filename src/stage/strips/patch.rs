@@ -272,8 +272,8 @@ impl<'m> Patches<'m> {
         let mut bounds = None;
         if !self.unbounded() {
             let corners: Vec<DVec2> = small.hull.iter().map(|&p| moved(p)).collect();
-            let (a, b) = (big.bounds(), Bounds::of(corners.iter().copied()));
-            let joined = Bounds { min: a.min.min(b.min), max: a.max.max(b.max) };
+            let kept = big.bounds();
+            let joined = Bounds::of(corners.iter().copied().chain([kept.min, kept.max]));
             bounds = Some(joined);
             let size = joined.size();
             let (w_fit, h_fit) = (self.rules.width, self.rules.height);
