@@ -15,6 +15,8 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
+use rayon::prelude::*;
+
 use crate::geom::{
     Bounds, DVec2, DVec3, boundary_distance, convex_separated_by, net_faces_overlap, signed_area,
 };
@@ -38,16 +40,22 @@ const TOL_ABS: f64 = 1e-4;
 /// Relative length tolerance.
 const TOL_REL: f64 = 1e-6;
 
-/// Checks a layout; returns every violation found (empty: the layout is right).
+/// Checks a layout; returns every violation found (empty: the layout is right). The sheets are
+/// checked in parallel, their findings taken in sheet order.
 pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
     let mut errors = Vec::new();
     let mut models = Models::default();
     for model in &layout.models {
         check_model(model, &mut models, &mut errors);
     }
+    let sheets: Vec<SheetCheck> =
+        layout.sheets.par_iter().map(|sheet| check_sheet(sheet, &models, spacing)).collect();
     let mut placed: BTreeMap<(String, String), usize> = BTreeMap::new();
-    for sheet in &layout.sheets {
-        check_sheet(sheet, &models, spacing, &mut placed, &mut errors);
+    for sheet in sheets {
+        for key in sheet.placed {
+            *placed.entry(key).or_default() += 1;
+        }
+        errors.extend(sheet.errors);
     }
     for (key, _) in models.strip_layer {
         let n = placed.get(&key).copied().unwrap_or(0);
@@ -56,6 +64,13 @@ pub fn check_layout(layout: &Layout, spacing: f64) -> Vec<String> {
         }
     }
     errors
+}
+
+/// What one sheet's check finds: the strips it places, by (model, strip id), and its
+/// violations.
+struct SheetCheck {
+    placed: Vec<(String, String)>,
+    errors: Vec<String>,
 }
 
 /// What the models' checks learn that the sheets' checks need, from the models that pass the
@@ -205,29 +220,36 @@ fn check_compensation(model: &LayoutModel, models: &Models, errors: &mut Vec<Str
     }
 }
 
-/// One sheet: every piece a strip of the sheet's layer, checked as placed
-/// ([`check_piece`]), counted in `placed`; then its faces' overlaps and spacing.
-fn check_sheet(
-    sheet: &LayoutSheet,
-    models: &Models,
-    spacing: f64,
-    placed: &mut BTreeMap<(String, String), usize>,
-    errors: &mut Vec<String>,
-) {
+/// One sheet: every piece a strip of the sheet's layer, checked as placed ([`check_piece`],
+/// the pieces in parallel); then its faces' overlaps and spacing.
+fn check_sheet(sheet: &LayoutSheet, models: &Models, spacing: f64) -> SheetCheck {
+    let placed = sheet.pieces.iter().map(|p| (p.model.clone(), p.strip.clone())).collect();
+    let pieces: Vec<(Vec<SheetFace>, Vec<String>)> = sheet
+        .pieces
+        .par_iter()
+        .enumerate()
+        .map(|(pi, piece)| {
+            let (mut polygons, mut errors) = (Vec::new(), Vec::new());
+            let key = (piece.model.clone(), piece.strip.clone());
+            if models.strip_layer.get(&key) == Some(&sheet.layer) {
+                check_piece(sheet, pi, piece, models, &mut polygons, &mut errors);
+            } else {
+                errors.push(format!(
+                    "sheet {}: strip {}/{} is not of layer {}",
+                    sheet.id, piece.model, piece.strip, sheet.layer
+                ));
+            }
+            (polygons, errors)
+        })
+        .collect();
     let mut polygons: Vec<SheetFace> = Vec::new();
-    for (pi, piece) in sheet.pieces.iter().enumerate() {
-        let key = (piece.model.clone(), piece.strip.clone());
-        *placed.entry(key.clone()).or_default() += 1;
-        if models.strip_layer.get(&key) != Some(&sheet.layer) {
-            errors.push(format!(
-                "sheet {}: strip {}/{} is not of layer {}",
-                sheet.id, piece.model, piece.strip, sheet.layer
-            ));
-            continue;
-        }
-        check_piece(sheet, pi, piece, models, &mut polygons, errors);
+    let mut errors = Vec::new();
+    for (faces, found) in pieces {
+        polygons.extend(faces);
+        errors.extend(found);
     }
-    check_sheet_overlaps(&sheet.id, &polygons, spacing, errors);
+    check_sheet_overlaps(&sheet.id, &polygons, spacing, &mut errors);
+    SheetCheck { placed, errors }
 }
 
 /// One piece (the `pi`-th of its sheet): each placed face checked ([`check_isometric`], [`check_face_on_sheet`]) and
@@ -466,32 +488,30 @@ fn check_sheet_overlaps(
         )
         .collect();
     let boxes: Vec<Bounds> = ccw.iter().map(|p| Bounds::of(p.iter().copied())).collect();
-    let mut found = 0;
-    for (i, j) in near_pairs(&boxes, spacing.max(0.0)) {
-        let different_pieces = polygons[i].0 != polygons[j].0;
-        // Faces of one piece sharing a mesh vertex may be placed along different fold paths
-        // and so touch only up to rounding; every other pair is tested exactly.
-        let share = !different_pieces && polygons[i].1.iter().any(|v| polygons[j].1.contains(v));
-        let bad = if net_faces_overlap(&ccw[i], &ccw[j], share) {
-            Some("overlap")
-        } else if different_pieces
-            && spacing > 0.0
-            && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
-            && boundary_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
-        {
-            Some("are closer than the spacing")
-        } else {
-            None
-        };
-        if let Some(what) = bad {
-            found += 1;
-            if found <= 5 {
-                errors.push(format!(
-                    "sheet {sheet}: faces of pieces {} and {} {what}",
-                    polygons[i].0, polygons[j].0
-                ));
-            }
-        }
+    let bad: Vec<(usize, usize, &str)> = near_pairs(&boxes, spacing.max(0.0))
+        .into_par_iter()
+        .filter_map(|(i, j)| {
+            let different_pieces = polygons[i].0 != polygons[j].0;
+            // Faces of one piece sharing a mesh vertex may be placed along different fold
+            // paths and so touch only up to rounding; every other pair is tested exactly.
+            let share =
+                !different_pieces && polygons[i].1.iter().any(|v| polygons[j].1.contains(v));
+            let what = if net_faces_overlap(&ccw[i], &ccw[j], share) {
+                "overlap"
+            } else if different_pieces
+                && spacing > 0.0
+                && !convex_separated_by(&ccw[i], &ccw[j], spacing - 1e-3)
+                && boundary_distance(&ccw[i], &ccw[j]) < spacing - 1e-3
+            {
+                "are closer than the spacing"
+            } else {
+                return None;
+            };
+            Some((polygons[i].0, polygons[j].0, what))
+        })
+        .collect();
+    for (a, b, what) in bad.into_iter().take(5) {
+        errors.push(format!("sheet {sheet}: faces of pieces {a} and {b} {what}"));
     }
 }
 

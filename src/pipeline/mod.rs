@@ -639,17 +639,25 @@ pub fn finish(
     progress.stage("nesting");
     let (nesting, nesting_hash) = nest_stage(&mut runner, project, &models, progress)?;
     let letters = layout::letterings(project, &nesting);
-    let layout_text =
-        layout::stage(&mut runner, project, &models, (&nesting, nesting_hash), &letters)?;
     stages.append(&mut runner.runs);
-    let material = report::material_use(project, &models, &nesting);
-    let mut report = report::report(project, &models, &nesting, &material, &letters, &warnings);
 
     progress.stage("rendering");
-    let (sheets, (plan, plan_hash)) = rayon::join(
-        || sheets::render(project, (&nesting, nesting_hash), &letters, cache),
-        || plan_stage(&mut runner, project, &models),
+    // The layout and its check, the sheets' drawings and the assembly plan read only the
+    // nesting and the models: they run side by side, each stage recorded in this order.
+    let mut layout_runner = Runner::new(cache, None);
+    let (layout_text, (sheets, (plan, plan_hash))) = rayon::join(
+        || layout::stage(&mut layout_runner, project, &models, (&nesting, nesting_hash), &letters),
+        || {
+            rayon::join(
+                || sheets::render(project, (&nesting, nesting_hash), &letters, cache),
+                || plan_stage(&mut runner, project, &models),
+            )
+        },
     );
+    let layout_text = layout_text?;
+    stages.append(&mut layout_runner.runs);
+    let material = report::material_use(project, &models, &nesting);
+    let mut report = report::report(project, &models, &nesting, &material, &letters, &warnings);
     // The assembly sheet shows the sheets' estimates, so it is drawn once they are known.
     report.build.cutting = report::cutting(project, &nesting, &sheets.sheets);
     for ((model, assembly), built) in report.models.iter_mut().zip(&plan.models).zip(&models) {

@@ -4,7 +4,7 @@
 use twofold::shapes;
 
 use twofold::manifest::{StripAlgorithm, StripChoice};
-use twofold::output::ModelReport;
+use twofold::output::{ModelReport, Rounded};
 
 use crate::common::{build_shapes, build_shapes_with, project};
 
@@ -91,4 +91,57 @@ fn regression_jittered_closed_meshes_build_and_verify() {
     let torus = shapes::jitter(&shapes::torus(48, 16, 90.0, 30.0), 2.0, 7);
     let build = build_shapes(project(420.0, 297.0), &[("torus", torus)]);
     assert_chains_and_full_coverage(&build.report.models[0]);
+}
+
+#[test]
+fn the_layout_check_finds_overlapping_missing_and_misplaced_pieces() {
+    // The sheets, and the pieces of a sheet, are checked in parallel: each fault is still
+    // found, named by its sheet, in the same order every time.
+    let build = build_shapes(project(420.0, 297.0), &[("sphere", shapes::icosphere(3, 80.0))]);
+    let layout = build.layout();
+    let check = |layout: &twofold::output::Layout| twofold::verify::check_layout(layout, 2.0);
+    assert_eq!(check(&layout), Vec::<String>::new());
+    let sheet_of = |layer: &str| layout.sheets.iter().position(|s| s.layer == layer).unwrap();
+    let (a, b) = (sheet_of("A"), sheet_of("B"));
+    assert!(layout.sheets[a].pieces.len() >= 2);
+
+    // A piece moved onto another: its first corner at the centre of the other's first face.
+    let mut moved = layout.clone();
+    let target = &moved.sheets[a].pieces[0].placed[0].points;
+    let centre = target.iter().fold([0.0, 0.0], |c, p| [c[0] + p[0].0, c[1] + p[1].0]);
+    let centre = centre.map(|x| x / target.len() as f64);
+    let piece = &mut moved.sheets[a].pieces[1];
+    let from = piece.placed[0].points[0];
+    let shift = [centre[0] - from[0].0, centre[1] - from[1].0];
+    for p in piece.placed.iter_mut().flat_map(|f| f.points.iter_mut()) {
+        *p = [Rounded(p[0].0 + shift[0]), Rounded(p[1].0 + shift[1])];
+    }
+    let problems = check(&moved);
+    let id = &layout.sheets[a].id;
+    assert!(
+        problems.iter().any(|p| p.starts_with(&format!("sheet {id}: faces of pieces 0 and 1"))),
+        "{problems:?}"
+    );
+    assert_eq!(check(&moved), problems, "the same findings in the same order");
+
+    // A piece left out: its strip is placed no times.
+    let mut missing = layout.clone();
+    let gone = missing.sheets[b].pieces.pop().unwrap();
+    assert_eq!(
+        check(&missing),
+        vec![format!("strip {}/{} placed 0 times", gone.model, gone.strip)]
+    );
+
+    // A piece of layer A copied onto a sheet of layer B: on the wrong sheet, and twice.
+    let mut copied = layout.clone();
+    let piece = copied.sheets[a].pieces[0].clone();
+    copied.sheets[b].pieces.push(piece.clone());
+    let problems = check(&copied);
+    let wrong = format!(
+        "sheet {}: strip {}/{} is not of layer B",
+        layout.sheets[b].id, piece.model, piece.strip
+    );
+    assert!(problems.contains(&wrong), "{problems:?}");
+    let twice = format!("strip {}/{} placed 2 times", piece.model, piece.strip);
+    assert_eq!(problems.last(), Some(&twice), "{problems:?}");
 }
