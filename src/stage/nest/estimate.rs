@@ -136,12 +136,9 @@ fn orientations(faces: &[Vec<DVec2>], grid: &Grid) -> Vec<Cells> {
     turns
         .into_iter()
         .map(|(r, corner)| {
-            let local = Grid::at(corner, grid.cell);
-            let parts: Vec<Cells> = faces
-                .iter()
-                .map(|f| local.cells(&f.iter().map(|&p| r.apply(p)).collect::<Vec<_>>()))
-                .collect();
-            Cells::union(&parts)
+            let turned: Vec<Vec<DVec2>> =
+                faces.iter().map(|f| f.iter().map(|&p| r.apply(p)).collect()).collect();
+            Grid::at(corner, grid.cell).cells_of_all(turned.iter().map(Vec::as_slice))
         })
         .collect()
 }

@@ -41,7 +41,33 @@ impl Grid {
 
     /// The cells `polygon` (simple, either orientation) touches, in this grid.
     pub fn cells(&self, polygon: &[DVec2]) -> Cells {
-        cells(polygon, self.origin, self.cell)
+        self.cells_of_all([polygon])
+    }
+
+    /// The cells any of `polygons` touches, in this grid: each polygon's runs laid into the
+    /// rows they fall in, each row merged once (a piece's hundreds of faces make one shape
+    /// without a shape per face). The rows run from the lowest polygon's to the highest's
+    /// (counting from row 0 for a polygon too degenerate to touch any).
+    pub fn cells_of_all<'p>(&self, polygons: impl IntoIterator<Item = &'p [DVec2]>) -> Cells {
+        let (origin, cell) = (self.origin, self.cell);
+        // Each polygon with the rows it touches (none for a degenerate one).
+        let polygons: Vec<(&[DVec2], Option<Rows>)> =
+            polygons.into_iter().map(|p| (p, polygon_rows(p, origin, cell))).collect();
+        let mut rows_of = polygons.iter().filter_map(|p| p.1);
+        let Some(first) = rows_of.next() else { return Cells::new(0, Vec::new()) };
+        let bottom = rows_of.fold(first.0, |b, r| b.min(r.0));
+        let top = polygons.iter().map(|p| p.1.map_or(0, |r| r.1 + 1)).max().unwrap_or(0);
+        let mut rows = vec![Vec::new(); (top - bottom) as usize];
+        let mut crossings = Vec::new();
+        for &(polygon, span) in &polygons {
+            if let Some(span) = span {
+                polygon_runs(polygon, (origin, cell), span, (&mut rows, bottom), &mut crossings);
+            }
+        }
+        for row in &mut rows {
+            merge(row);
+        }
+        Cells::new(bottom, rows)
     }
 }
 
@@ -68,25 +94,6 @@ impl Cells {
         Cells { bottom, rows, widest, columns: (left, right), order }
     }
 
-    /// The cells of several shapes together (each from [`Grid::cells`] on one grid).
-    pub fn union(parts: &[Cells]) -> Cells {
-        let Some(bottom) = parts.iter().filter(|c| !c.rows.is_empty()).map(|c| c.bottom).min()
-        else {
-            return Cells::new(0, Vec::new());
-        };
-        let top = parts.iter().map(|c| c.bottom + c.height()).max().unwrap_or(bottom);
-        let mut rows = vec![Vec::new(); (top - bottom) as usize];
-        for part in parts {
-            for (k, runs) in part.rows.iter().enumerate() {
-                rows[(part.bottom - bottom) as usize + k].extend_from_slice(runs);
-            }
-        }
-        for row in &mut rows {
-            merge(row);
-        }
-        Cells::new(bottom, rows)
-    }
-
     /// The same cells moved by `(dx, dy)`.
     pub fn shifted(&self, (dx, dy): (i32, i32)) -> Cells {
         let rows = self.rows.iter().map(|r| r.iter().map(|&(a, b)| (a + dx, b + dx)).collect());
@@ -108,96 +115,78 @@ impl Cells {
     }
 }
 
-/// The cells of `polygon` on the grid at `origin` with side `cell`.
+/// A polygon's lowest and highest rows.
+type Rows = (i32, i32);
+
+/// The rows of the grid at `origin` with side `cell` that `polygon` touches, lowest and
+/// highest, or `None` if it is degenerate (it then touches none).
+fn polygon_rows(polygon: &[DVec2], origin: DVec2, cell: f64) -> Option<Rows> {
+    let slack = SLACK / cell;
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &p in polygon {
+        let y = (p.y - origin.y) / cell;
+        lo = lo.min(y);
+        hi = hi.max(y);
+    }
+    if polygon.len() < 3 || lo.is_nan() || hi.is_nan() || lo > hi {
+        return None;
+    }
+    Some(((lo - slack).floor() as i32, (hi + slack).floor() as i32))
+}
+
+/// The cells of `polygon` on the grid at `origin` with side `cell`, its rows `span` (as
+/// [`polygon_rows`] gives them): each row's runs `[first, past)` of columns are appended,
+/// unmerged, to `rows[row − base]`. `crossings` is a buffer.
 ///
 /// A point of the polygon in row band j either lies on a vertical segment that reaches the
 /// band's middle line inside the polygon, or that segment leaves the polygon through an edge
 /// within the band at the same x: so the band's covered x are the polygon's spans on the
 /// middle line together with the x ranges of its edges clipped to the band.
-fn cells(polygon: &[DVec2], origin: DVec2, cell: f64) -> Cells {
+fn polygon_runs(
+    polygon: &[DVec2],
+    (origin, cell): (DVec2, f64),
+    span: Rows,
+    (rows, base): (&mut [Vec<(i32, i32)>], i32),
+    crossings: &mut Vec<(i32, f64)>,
+) {
     let n = polygon.len();
-    let local: Vec<DVec2> = polygon.iter().map(|&p| (p - origin) / cell).collect();
     let slack = SLACK / cell;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for p in &local {
-        lo = lo.min(p.y);
-        hi = hi.max(p.y);
-    }
-    if n < 3 || lo.is_nan() || hi.is_nan() || lo > hi {
-        return Cells::new(0, Vec::new());
-    }
-    let bottom = (lo - slack).floor() as i32;
-    let top = (hi + slack).floor() as i32;
-    let height = (top - bottom + 1) as usize;
-    // Per row: the covered columns of each clipped edge, and the middle line's crossings, in
-    // one buffer each, row after row (counted first).
+    let local = |i: usize| (polygon[i % n] - origin) / cell;
     let column = |x: f64| (x - slack).floor() as i32;
     let past = |x: f64| (x + slack).floor() as i32 + 1;
-    let edges = || {
-        (0..n).map(|i| {
-            let (a, b) = (local[i], local[(i + 1) % n]);
-            let (low, high) = if a.y <= b.y { (a, b) } else { (b, a) };
-            let first = (low.y - slack).floor() as i32;
-            let last = (high.y + slack).floor() as i32;
-            (low, high, first, last)
-        })
-    };
-    let middle_crosses = |low: DVec2, high: DVec2, j: i32| {
-        let middle = f64::from(j) + 0.5;
-        low.y <= middle && middle < high.y
-    };
-    let mut span_start = vec![0usize; height + 1];
-    let mut cross_start = vec![0usize; height + 1];
-    for (low, high, first, last) in edges() {
-        for j in first..=last {
-            span_start[(j - bottom) as usize + 1] += 1;
-            if middle_crosses(low, high, j) {
-                cross_start[(j - bottom) as usize + 1] += 1;
-            }
-        }
-    }
-    for k in 0..height {
-        span_start[k + 1] += span_start[k];
-        cross_start[k + 1] += cross_start[k];
-    }
-    let mut spans = vec![(0i32, 0i32); span_start[height]];
-    let mut crossings = vec![0f64; cross_start[height]];
-    let (mut span_fill, mut cross_fill) = (span_start.clone(), cross_start.clone());
-    for (low, high, first, last) in edges() {
+    let row = |j: i32| (j - base) as usize;
+    debug_assert!(span.0 >= base && row(span.1) < rows.len());
+    crossings.clear();
+    for i in 0..n {
+        let (a, b) = (local(i), local(i + 1));
+        let (low, high) = if a.y <= b.y { (a, b) } else { (b, a) };
+        let first = (low.y - slack).floor() as i32;
+        let last = (high.y + slack).floor() as i32;
         let x_at = |y: f64| {
             let t = ((y - low.y) / (high.y - low.y)).clamp(0.0, 1.0);
             low.x + (high.x - low.x) * t
         };
         for j in first..=last {
-            let k = (j - bottom) as usize;
             let (y0, y1) = (f64::from(j) - slack, f64::from(j + 1) + slack);
             let (xa, xb) = if high.y == low.y {
                 (low.x, high.x)
             } else {
                 (x_at(y0.max(low.y)), x_at(y1.min(high.y)))
             };
-            spans[span_fill[k]] = (column(xa.min(xb)), past(xa.max(xb)));
-            span_fill[k] += 1;
+            rows[row(j)].push((column(xa.min(xb)), past(xa.max(xb))));
             // Crossing of the band's middle line, half-open in y so a vertex counts once.
-            if middle_crosses(low, high, j) {
-                crossings[cross_fill[k]] = x_at(f64::from(j) + 0.5);
-                cross_fill[k] += 1;
+            let middle = f64::from(j) + 0.5;
+            if low.y <= middle && middle < high.y {
+                crossings.push((j, x_at(middle)));
             }
         }
     }
-    let mut row_spans: Vec<(i32, i32)> = Vec::new();
-    let rows = (0..height)
-        .map(|k| {
-            row_spans.clear();
-            row_spans.extend_from_slice(&spans[span_start[k]..span_start[k + 1]]);
-            let crossings = &mut crossings[cross_start[k]..cross_start[k + 1]];
-            crossings.sort_unstable_by(f64::total_cmp);
-            row_spans.extend(crossings.chunks_exact(2).map(|c| (column(c[0]), past(c[1]))));
-            merge(&mut row_spans);
-            row_spans.clone()
-        })
-        .collect();
-    Cells::new(bottom, rows)
+    // Per row, the middle line's crossings in order, paired: the spans inside the polygon.
+    crossings.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    for run in crossings.chunk_by(|a, b| a.0 == b.0) {
+        let k = row(run[0].0);
+        rows[k].extend(run.chunks_exact(2).map(|c| (column(c[0].1), past(c[1].1))));
+    }
 }
 
 /// Sorts runs and merges those that overlap or touch.
@@ -511,6 +500,52 @@ mod tests {
 
     fn square(x: f64, y: f64, s: f64) -> Vec<DVec2> {
         vec![DVec2::new(x, y), DVec2::new(x + s, y), DVec2::new(x + s, y + s), DVec2::new(x, y + s)]
+    }
+
+    /// One polygon's cells on the grid at `origin`.
+    fn cells(polygon: &[DVec2], origin: DVec2, cell: f64) -> Cells {
+        Grid::at(origin, cell).cells(polygon)
+    }
+
+    #[test]
+    fn the_cells_of_many_polygons_are_the_union_of_each_ones() {
+        // A strip of triangles as a net lays them, a stray one far below, degenerate ones.
+        let mut state = 7u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..200 {
+            let cell = 0.3 + 2.0 * unit();
+            let mut polygons: Vec<Vec<DVec2>> = (0..1 + case % 40)
+                .map(|k| {
+                    let at = DVec2::new(k as f64 * 1.7, (k % 2) as f64 * 1.5 + unit());
+                    (0..3).map(|_| at + DVec2::new(3.0 * unit(), 3.0 * unit())).collect()
+                })
+                .collect();
+            if case % 3 == 0 {
+                polygons.push(square(4.0, -30.0 * unit(), 2.0));
+            }
+            if case % 5 == 0 {
+                polygons.push(vec![DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0)]);
+            }
+            let grid = Grid::at(DVec2::new(-0.37, 0.11), cell);
+            let all = grid.cells_of_all(polygons.iter().map(Vec::as_slice));
+            // Each polygon alone, its rows laid into one set of rows and merged.
+            let each: Vec<Cells> = polygons.iter().map(|p| grid.cells(p)).collect();
+            let live = || each.iter().filter(|c| !c.rows.is_empty());
+            let bottom = live().map(|c| c.bottom).min().expect("a live polygon");
+            let top = each.iter().map(|c| c.bottom + c.rows.len() as i32).max().unwrap();
+            let mut rows = vec![Vec::new(); (top - bottom) as usize];
+            for c in live() {
+                for (k, runs) in c.rows.iter().enumerate() {
+                    rows[(c.bottom - bottom) as usize + k].extend_from_slice(runs);
+                }
+            }
+            rows.iter_mut().for_each(merge);
+            assert_eq!(all, Cells::new(bottom, rows), "case {case}");
+        }
+        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells_of_all([]), Cells::new(0, Vec::new()));
     }
 
     #[test]
