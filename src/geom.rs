@@ -461,6 +461,16 @@ fn smallest_fit(
     best.map(|(r, b, _)| (r, b))
 }
 
+/// Uniform numbers in [0, 1) from a linear congruential generator seeded with `state`: the
+/// unit tests' fixed-seed random numbers.
+#[cfg(test)]
+pub(crate) fn units(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -471,14 +481,6 @@ mod tests {
 
     fn v(x: f64, y: f64) -> DVec2 {
         DVec2::new(x, y)
-    }
-
-    /// Uniform numbers in [0, 1) from a linear congruential generator seeded with `seed`.
-    fn units(mut state: u64) -> impl FnMut() -> f64 {
-        move || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        }
     }
 
     #[test]

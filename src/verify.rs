@@ -580,13 +580,9 @@ fn near_pairs(boxes: &[Bounds], reach: f64) -> Vec<(usize, usize)> {
 mod tests {
     use super::*;
 
-    /// Random boxes of mixed sizes, with a tiny generator of its own.
+    /// Random boxes of mixed sizes.
     fn boxes(seed: u64, n: usize) -> Vec<Bounds> {
-        let mut state = seed;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::geom::units(seed);
         (0..n)
             .map(|_| {
                 let min = DVec2::new(unit() * 200.0, unit() * 120.0);

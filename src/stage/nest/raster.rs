@@ -510,11 +510,7 @@ mod tests {
     #[test]
     fn the_cells_of_many_polygons_are_the_union_of_each_ones() {
         // A strip of triangles as a net lays them, a stray one far below, degenerate ones.
-        let mut state = 7u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::geom::units(7u64);
         for case in 0..200 {
             let cell = 0.3 + 2.0 * unit();
             let mut polygons: Vec<Vec<DVec2>> = (0..1 + case % 40)

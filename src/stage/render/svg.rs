@@ -209,11 +209,7 @@ mod tests {
     #[test]
     fn fixed_decimals_equal_rounding_and_trimming_a_formatted_number() {
         // The digit writer against the formatting machinery, on values of every size and sign.
-        let mut state = 3u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::geom::units(3u64);
         for _ in 0..20_000 {
             let value = (unit() - 0.5) * 10f64.powi((unit() * 9.0) as i32);
             for decimals in [3, 4] {

@@ -552,11 +552,7 @@ mod tests {
 
     #[test]
     fn calipers_agree_with_brute_force() {
-        let mut state = 7u64;
-        let mut unit = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut unit = crate::geom::units(7u64);
         for case in 0..500 {
             let k = 3 + case % 40;
             let points: Vec<DVec2> = (0..k)
