@@ -60,8 +60,8 @@ impl Grid {
         let mut rows = vec![Vec::new(); (top - bottom) as usize];
         let mut crossings = Vec::new();
         for &(polygon, span) in &polygons {
-            if let Some(span) = span {
-                polygon_runs(polygon, (origin, cell), span, (&mut rows, bottom), &mut crossings);
+            if span.is_some() {
+                polygon_runs(polygon, (origin, cell), (&mut rows, bottom), &mut crossings);
             }
         }
         for row in &mut rows {
@@ -134,9 +134,9 @@ fn polygon_rows(polygon: &[DVec2], origin: DVec2, cell: f64) -> Option<Rows> {
     Some(((lo - slack).floor() as i32, (hi + slack).floor() as i32))
 }
 
-/// The cells of `polygon` on the grid at `origin` with side `cell`, its rows `span` (as
-/// [`polygon_rows`] gives them): each row's runs `[first, past)` of columns are appended,
-/// unmerged, to `rows[row − base]`. `crossings` is a buffer.
+/// The cells of `polygon` on the grid at `origin` with side `cell` (not degenerate, its rows
+/// as [`polygon_rows`] gives them within `rows`): each row's runs `[first, past)` of columns
+/// are appended, unmerged, to `rows[row − base]`. `crossings` is a buffer.
 ///
 /// A point of the polygon in row band j either lies on a vertical segment that reaches the
 /// band's middle line inside the polygon, or that segment leaves the polygon through an edge
@@ -145,7 +145,6 @@ fn polygon_rows(polygon: &[DVec2], origin: DVec2, cell: f64) -> Option<Rows> {
 fn polygon_runs(
     polygon: &[DVec2],
     (origin, cell): (DVec2, f64),
-    span: Rows,
     (rows, base): (&mut [Vec<(i32, i32)>], i32),
     crossings: &mut Vec<(i32, f64)>,
 ) {
@@ -155,7 +154,6 @@ fn polygon_runs(
     let column = |x: f64| (x - slack).floor() as i32;
     let past = |x: f64| (x + slack).floor() as i32 + 1;
     let row = |j: i32| (j - base) as usize;
-    debug_assert!(span.0 >= base && row(span.1) < rows.len());
     crossings.clear();
     for i in 0..n {
         let (a, b) = (local(i), local(i + 1));
