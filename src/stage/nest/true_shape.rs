@@ -23,7 +23,8 @@
 //!   area bound, the least filled sheet is emptied: each of its pieces (largest first) moves onto
 //!   another sheet (emptier sheets first), directly or into the room a smaller piece of that
 //!   sheet leaves when it moves on; what cannot move is nested afresh together with another
-//!   sheet's pieces on one sheet. Every move is a search of the same kind, so it is checked like
+//!   sheet's pieces on one sheet (given up at the first piece that does not go on: only a
+//!   sheet that holds them all is kept). Every move is a search of the same kind, so it is checked like
 //!   any placement; a budget of searches per part bounds the work. A sheet remembers the parts
 //!   its raster had no room for: they are not searched there again until a piece comes off,
 //!   and then only at positions that meet the rows that piece freed (the answer is the same).
@@ -302,6 +303,14 @@ enum Tally {
     Uncounted,
 }
 
+/// Which sheets a fill is for: any (the parts that do not fit are left for later sheets), or
+/// only one that holds every part (the fill gives up at the first part that does not fit).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Need {
+    Any,
+    All,
+}
+
 /// Nests one layer's nets; one plan per sheet. A net that cannot be nested (too tight a fit for
 /// its grown outline, or an outline jagua rejects) takes a sheet of its own, placed as the
 /// shelves place it; `None` when even the shelves cannot place it.
@@ -314,28 +323,9 @@ pub(super) fn pack(
         return Some(Vec::new());
     }
     let printable = options.printable();
-    let half = options.spacing / 2.0;
-    let room = Rect::try_new(
-        -half as f32,
-        -half as f32,
-        (printable.x + half) as f32,
-        (printable.y + half) as f32,
-    )
-    .ok()?;
-    let container = Arc::new(SPolygon::try_from(room).ok()?);
-    // No fail-fast surrogates: building their poles costs more than they save here.
-    let config = CDEConfig { item_surrogate_config: SPSurrogateConfig::none() };
-    let empty = CDEngine::new(
-        room.inflate_to_square(),
-        vec![Hazard::new(SheetHazard::Outside, container)],
-        config,
-    );
-    let corner = |x: f32, y: f32| DVec2::new(x.into(), y.into());
-    let longest = (room.x_max - room.x_min).max(room.y_max - room.y_min);
-    let cell = (f64::from(longest) / CELLS_ALONG).max(CELL);
-    let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), cell);
+    let (room, empty, grid) = frame(options)?;
     let prepared: Vec<Option<Part>> =
-        items.par_iter().map(|item| prepare(item, options, room, cell)).collect();
+        items.par_iter().map(|item| prepare(item, options, room, grid.cell)).collect();
     // A net that cannot be nested goes on a sheet of its own, as the shelves place it; the
     // others nest (one such net no longer sends the whole layer to the shelves).
     let (mut kept, mut parts, mut alone) = (Vec::new(), Vec::new(), Vec::new());
@@ -388,6 +378,33 @@ pub(super) fn pack(
         .collect();
     plans.extend(lone_sheets);
     Some(plans)
+}
+
+/// The container of `options`' sheet (the printable area grown by half the spacing), the
+/// collision engine of an empty sheet, and the raster over the container.
+fn frame(options: &NestOptions) -> Option<(Rect, CDEngine<SheetHazard>, Grid)> {
+    let printable = options.printable();
+    let half = options.spacing / 2.0;
+    let room = Rect::try_new(
+        -half as f32,
+        -half as f32,
+        (printable.x + half) as f32,
+        (printable.y + half) as f32,
+    )
+    .ok()?;
+    let container = Arc::new(SPolygon::try_from(room).ok()?);
+    // No fail-fast surrogates: building their poles costs more than they save here.
+    let config = CDEConfig { item_surrogate_config: SPSurrogateConfig::none() };
+    let empty = CDEngine::new(
+        room.inflate_to_square(),
+        vec![Hazard::new(SheetHazard::Outside, container)],
+        config,
+    );
+    let corner = |x: f32, y: f32| DVec2::new(x.into(), y.into());
+    let longest = (room.x_max - room.x_min).max(room.y_max - room.y_min);
+    let cell = (f64::from(longest) / CELLS_ALONG).max(CELL);
+    let grid = Grid::new(corner(room.x_min, room.y_min), corner(room.x_max, room.y_max), cell);
+    Some((room, empty, grid))
 }
 
 /// Sum over sheets of the area of the bounding box of the shapes on it.
@@ -576,7 +593,7 @@ impl Nester<'_> {
         let mut left = self.order(attempt);
         let mut sheets = Vec::new();
         while !left.is_empty() {
-            let sheet = self.open(&left, attempt, Tally::Counted)?;
+            let sheet = self.open(&left, attempt, Tally::Counted, Need::Any)?;
             let placed = attempt.placed.fetch_add(sheet.pieces.len(), Ordering::Relaxed);
             // The fill told its own placements; not the opener's, nor the look-ahead's.
             (self.report)(placed + sheet.pieces.len());
@@ -590,8 +607,16 @@ impl Nester<'_> {
 
     /// A new sheet filled from `queue` (in order): its first part opens it in the orientation
     /// that lets a short look-ahead fill most, then every part that fits goes on. `None` when
-    /// the first part fits no empty sheet.
-    fn open(&self, queue: &[usize], attempt: &Attempt, tally: Tally) -> Option<SheetState> {
+    /// the first part fits no empty sheet, or (`Need::All`) when the sheet cannot hold every
+    /// part: such a fill stops at the first part that does not fit, and a look-ahead that
+    /// leaves one out is not kept (one that holds them all holds more).
+    fn open(
+        &self,
+        queue: &[usize],
+        attempt: &Attempt,
+        tally: Tally,
+        need: Need,
+    ) -> Option<SheetState> {
         let (&opener, rest) = queue.split_first()?;
         let empty = self.empty_sheet();
         let opening = |o: usize| {
@@ -603,27 +628,31 @@ impl Nester<'_> {
         let (first, mut sheet) = (0..orientations).find_map(|o| Some((o, opening(o)?)))?;
         // Each opening filled from the next few parts; the one that holds most goes on from
         // there (the look-ahead is the start of its fill), ties to the earlier orientation. The
-        // first opening's trial runs alone: when it holds every part, no other can hold more,
-        // and the others are not tried.
+        // first opening's trial comes first: when it holds every part, no other can hold more,
+        // and the others are not tried. (They run one after another: the attempts and layers
+        // around them keep the threads busy, and nesting parallel work inside them made idle
+        // threads wait on each other.)
         let ahead = rest.len().min(LOOKAHEAD);
-        self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
-        if sheet.pieces.len() <= ahead {
+        let whole = self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted, need);
+        let mut sheet = (whole || need == Need::Any).then_some(sheet);
+        if !whole {
             let others: Vec<SheetState> = (first + 1..orientations)
-                .into_par_iter()
                 .filter_map(|o| {
                     let mut sheet = opening(o)?;
-                    self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted);
-                    Some(sheet)
+                    let whole =
+                        self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted, need);
+                    (whole || need == Need::Any).then_some(sheet)
                 })
                 .collect();
             for trial in others {
-                if trial.area > sheet.area {
-                    sheet = trial;
+                if sheet.as_ref().is_none_or(|s| trial.area > s.area) {
+                    sheet = Some(trial);
                 }
             }
         }
-        self.fill(&mut sheet, &rest[ahead..], attempt, tally);
-        Some(sheet)
+        let mut sheet = sheet?;
+        let whole = self.fill(&mut sheet, &rest[ahead..], attempt, tally, need);
+        (whole || need == Need::Any).then_some(sheet)
     }
 
     /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto
@@ -652,8 +681,8 @@ impl Nester<'_> {
             let merged = partners.into_iter().find_map(|j| {
                 let queue = self
                     .by_area(pieces.iter().copied().chain(sheets[j].pieces.iter().map(|p| p.part)));
-                let sheet = self.open(&queue, attempt, Tally::Uncounted)?;
-                (sheet.pieces.len() == queue.len()).then_some((j, sheet))
+                let sheet = self.open(&queue, attempt, Tally::Uncounted, Need::All)?;
+                Some((j, sheet))
             });
             let Some((j, sheet)) = merged else { return };
             sheets[j] = sheet;
@@ -756,48 +785,70 @@ impl Nester<'_> {
     /// ranked by their lowest free positions on the raster, the first that settles and passes
     /// the exact check kept. The best is found first, each orientation searched only below the
     /// best score so far (most parts settle there); the others are ranked only if it does not.
-    fn fill(&self, sheet: &mut SheetState, queue: &[usize], attempt: &Attempt, tally: Tally) {
+    /// Says whether every part went on; with `Need::All` it stops at the first that does not.
+    fn fill(
+        &self,
+        sheet: &mut SheetState,
+        queue: &[usize],
+        attempt: &Attempt,
+        tally: Tally,
+        need: Need,
+    ) -> bool {
         let lean = f64::from(attempt.lean);
+        let mut whole = true;
         for &part in queue {
-            let Some(rows) = sheet.room_for(part) else { continue };
-            let orientations = &self.parts[part].orientations;
-            let lowest = |free: &FreeSpace, o: usize, below: Option<f64>| {
-                free.lowest_meeting(&orientations[o].cells, lean, rows.clone(), below)
-            };
-            let mut best: Option<(f64, usize, (i32, i32))> = None;
-            for o in 0..orientations.len() {
-                if let Some((shift, score)) = lowest(&sheet.free, o, best.map(|b| b.0)) {
-                    best = Some((score, o, shift));
-                }
-            }
-            let Some((_, first, shift)) = best else {
-                sheet.full_for(part);
-                continue;
-            };
-            let tried = |sheet: &mut SheetState, o: usize, shift: (i32, i32)| {
-                let settled = self.settle(sheet, part, o, shift);
-                let placed = settled.is_some_and(|candidate| self.commit(sheet, part, candidate));
-                if placed && tally == Tally::Counted {
-                    (self.report)(attempt.placed.load(Ordering::Relaxed) + sheet.pieces.len());
-                }
-                placed
-            };
-            if tried(sheet, first, shift) {
-                continue;
-            }
-            let free = &sheet.free;
-            let mut others: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
-                .into_par_iter()
-                .filter(|&o| o != first)
-                .filter_map(|o| lowest(free, o, None).map(|(shift, score)| (score, o, shift)))
-                .collect();
-            others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for (_, o, shift) in others {
-                if tried(sheet, o, shift) {
+            if !self.fill_one(sheet, part, attempt, tally, lean) {
+                whole = false;
+                if need == Need::All {
                     break;
                 }
             }
         }
+        whole
+    }
+
+    /// [`Nester::fill`] with one part: says whether it went on.
+    fn fill_one(
+        &self,
+        sheet: &mut SheetState,
+        part: usize,
+        attempt: &Attempt,
+        tally: Tally,
+        lean: f64,
+    ) -> bool {
+        let Some(rows) = sheet.room_for(part) else { return false };
+        let orientations = &self.parts[part].orientations;
+        let lowest = |free: &FreeSpace, o: usize, below: Option<f64>| {
+            free.lowest_meeting(&orientations[o].cells, lean, rows.clone(), below)
+        };
+        let mut best: Option<(f64, usize, (i32, i32))> = None;
+        for o in 0..orientations.len() {
+            if let Some((shift, score)) = lowest(&sheet.free, o, best.map(|b| b.0)) {
+                best = Some((score, o, shift));
+            }
+        }
+        let Some((_, first, shift)) = best else {
+            sheet.full_for(part);
+            return false;
+        };
+        let tried = |sheet: &mut SheetState, o: usize, shift: (i32, i32)| {
+            let settled = self.settle(sheet, part, o, shift);
+            let placed = settled.is_some_and(|candidate| self.commit(sheet, part, candidate));
+            if placed && tally == Tally::Counted {
+                (self.report)(attempt.placed.load(Ordering::Relaxed) + sheet.pieces.len());
+            }
+            placed
+        };
+        if tried(sheet, first, shift) {
+            return true;
+        }
+        let free = &sheet.free;
+        let mut others: Vec<(f64, usize, (i32, i32))> = (0..orientations.len())
+            .filter(|&o| o != first)
+            .filter_map(|o| lowest(free, o, None).map(|(shift, score)| (score, o, shift)))
+            .collect();
+        others.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        others.into_iter().any(|(_, o, shift)| tried(sheet, o, shift))
     }
 
     /// The exact motion of a part's net for a jagua translation of orientation `o`.
@@ -863,9 +914,7 @@ impl Nester<'_> {
 
     /// Places `part` on a sheet at its best position, if it fits; says whether it did.
     fn place(&self, sheet: &mut SheetState, part: usize, attempt: &Attempt) -> bool {
-        let before = sheet.pieces.len();
-        self.fill(sheet, &[part], attempt, Tally::Uncounted);
-        sheet.pieces.len() > before
+        self.fill_one(sheet, part, attempt, Tally::Uncounted, f64::from(attempt.lean))
     }
 
     /// Takes `part` off a sheet that holds it.
@@ -1026,6 +1075,42 @@ mod tests {
                 assert!(size.x <= room.x && size.y <= room.y, "{length}: {size:?} in {room:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_sheet_that_must_hold_every_part_is_kept_only_when_it_does() {
+        use super::super::tests::{bar, items, labels, options};
+        // Bars 120 × 10 on a 140 × 100 printable area: eight fit, in rows.
+        let nets: Vec<_> = (0..12).map(|_| bar(120.0, 10.0, 6)).collect();
+        let labels = labels(nets.len());
+        let items = items(&nets, &labels);
+        let items: Vec<&NestItem<'_>> = items.iter().collect();
+        let options = options(150.0, 110.0, super::super::Packer::TrueShape);
+        let (room, empty, grid) = frame(&options).unwrap();
+        let parts =
+            items.iter().map(|item| prepare(item, &options, room, grid.cell).unwrap()).collect();
+        fn quiet(_: usize) {}
+        let nester = Nester {
+            items: &items,
+            parts,
+            empty,
+            room,
+            grid,
+            bound: 2,
+            options: &options,
+            report: &quiet,
+        };
+        let attempt = Attempt::new(0);
+        let open =
+            |queue: &[usize], need: Need| nester.open(queue, &attempt, Tally::Uncounted, need);
+        let all: Vec<usize> = (0..12).collect();
+        let some = open(&all, Need::Any).unwrap();
+        assert!((2..12).contains(&some.pieces.len()), "{} bars on a sheet", some.pieces.len());
+        assert!(open(&all, Need::All).is_none());
+        let fitting = &all[..some.pieces.len()];
+        let whole = open(fitting, Need::All).unwrap();
+        assert_eq!(whole.plan(), open(fitting, Need::Any).unwrap().plan());
+        assert_eq!(whole.pieces.len(), fitting.len());
     }
 
     #[test]
