@@ -19,7 +19,7 @@
 //! the programme cuts elsewhere, at the price of a connection folded in neither layer (each
 //! such cut counts before anything else).
 
-use crate::geom::{DVec2, convex_hull, convex_hull_into};
+use crate::geom::{DVec2, convex_hull, convex_hull_into, signed_area};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
@@ -321,6 +321,21 @@ fn chain_order(
     (order.len() == faces.len()).then_some((order, via))
 }
 
+/// Whether a chain whose whole footprint is `area` is best left whole at every piece cost of
+/// at least `least_cost` (and at the fewest pieces): a cutting into two or more pieces takes at
+/// least the faces' area (each piece's rectangle holds its faces, which do not overlap; a
+/// part in a million spared for rounding), and a piece cost more. That needs every face to
+/// fit the sheet alone in any direction: a single face that fits in no direction tried counts
+/// as taking nothing.
+fn whole_is_best(points: &[&[DVec2]], area: f64, rules: &CutRules, least_cost: f64) -> bool {
+    let short = rules.width.min(rules.height);
+    let small = points
+        .iter()
+        .all(|face| face.iter().all(|&p| face.iter().all(|&q| p.distance(q) <= short)));
+    let faces: f64 = points.iter().map(|face| signed_area(face).abs()).sum();
+    small && area - faces * (1.0 - 1e-6) < least_cost
+}
+
 /// One chain's cutting: the positions cut, and what its pieces take.
 struct Plan {
     cuts: Vec<usize>,
@@ -355,8 +370,10 @@ fn cut(
         }
     }
     let sheet = rules.width * rules.height;
+    // The least piece cost asked for (none: only the fewest pieces).
+    let least = piece_costs.iter().flatten().copied().fold(f64::INFINITY, f64::min);
     let pieces: Vec<Pieces> =
-        chains.iter().map(|(points, via)| Pieces::of(points, via, other, rules)).collect();
+        chains.iter().map(|(points, via)| Pieces::of(points, via, other, rules, least)).collect();
     // Per piece cost tried: (connections lost, predicted sheets, pieces), the cuts, the cost.
     struct Tried {
         key: (u32, usize, u32),
@@ -403,6 +420,12 @@ const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 /// form a segment whose hull is computed once; a piece's hull is merged segment by segment.
 /// A cut where the other layer does not fold loses that connection, so those are offered only
 /// when no cutting at the other layer's folds fits.
+///
+/// A chain that fits whole and whose footprint exceeds its face area by less than the least
+/// piece cost asked for is best left whole at every piece cost (any cutting takes at least its
+/// face area and one more piece): the pieces from later cut points are then not measured, and
+/// the programme finds the whole chain as it would with them (on a grid of rows that fit the
+/// sheet, most chains).
 struct Pieces {
     /// The cut points, 0 and the chain's length included.
     cuts: Vec<usize>,
@@ -414,7 +437,13 @@ struct Pieces {
 }
 
 impl Pieces {
-    fn of(points: &[&[DVec2]], via: &[ConnectionId], other: &[bool], rules: &CutRules) -> Pieces {
+    fn of(
+        points: &[&[DVec2]],
+        via: &[ConnectionId],
+        other: &[bool],
+        rules: &CutRules,
+        least_cost: f64,
+    ) -> Pieces {
         let n = points.len();
         let centres: Vec<DVec2> = points
             .iter()
@@ -463,6 +492,13 @@ impl Pieces {
                         break;
                     }
                 }
+                if i == 0
+                    && from[0].last().is_some_and(|&(j, area)| {
+                        j == m - 1 && whole_is_best(points, area, rules, least_cost)
+                    })
+                {
+                    break;
+                }
             }
             // Every face alone counts as fitting, so the second pass always reaches the end.
             if reached[m - 1] || !strict {
@@ -473,7 +509,9 @@ impl Pieces {
         unreachable!("the second pass returns")
     }
 
-    /// The best cutting with `piece_cost` per piece (`None`: the fewest pieces).
+    /// The best cutting with `piece_cost` per piece (`None`: the fewest pieces). Pieces from
+    /// cut points past the first may be left out when the whole chain is best (see
+    /// [`whole_is_best`]).
     fn plan(&self, piece_cost: Option<f64>) -> Plan {
         let m = self.cuts.len();
         let count_pieces = piece_cost.is_none();
@@ -604,9 +642,53 @@ mod tests {
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         let other = vec![true; 29];
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = Pieces::of(&points, &via, &other, &rules).plan(Some(1.0)).cuts;
+        let cuts = Pieces::of(&points, &via, &other, &rules, 1.0).plan(Some(1.0)).cuts;
         assert_eq!(cuts.len(), 2, "{cuts:?}");
         assert!(cuts.iter().all(|k| k % 10 == 0), "{cuts:?}");
+    }
+
+    /// A band of `n` quads 8 mm wide along an arc, each quad 5 mm long and turned from the one
+    /// before by the rotation of half-angle tangent `t` (about `2 t` radians).
+    fn arc(n: usize, t: f64) -> Vec<Vec<DVec2>> {
+        let turn = DVec2::new(1.0 - t * t, 2.0 * t) / (1.0 + t * t);
+        let (mut at, mut heading) = (DVec2::ZERO, DVec2::X);
+        let side =
+            |at: DVec2, heading: DVec2| [at - heading.perp() * 4.0, at + heading.perp() * 4.0];
+        (0..n)
+            .map(|_| {
+                let [a, b] = side(at, heading);
+                at += heading * 5.0;
+                heading = heading.rotate(turn);
+                let [c, d] = side(at, heading);
+                vec![a, c, d, b]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_chain_left_whole_without_measuring_its_pieces_is_cut_as_when_they_are_measured() {
+        let rules = CutRules { width: 120.0, height: 80.0 };
+        let mut unit = crate::geom::units(7);
+        let mut shortcuts = 0;
+        for _ in 0..60 {
+            let n = 4 + (unit() * 40.0) as usize;
+            let faces = arc(n, (unit() - 0.5) * 0.15);
+            let points: Vec<&[DVec2]> = faces.iter().map(Vec::as_slice).collect();
+            let via: Vec<ConnectionId> = (0..n as u32 - 1).map(ConnectionId).collect();
+            let other: Vec<bool> = (0..n - 1).map(|_| unit() < 0.7).collect();
+            let least = unit() * 2000.0;
+            let full = Pieces::of(&points, &via, &other, &rules, f64::NEG_INFINITY);
+            let quick = Pieces::of(&points, &via, &other, &rules, least);
+            if quick.from[1..].iter().all(Vec::is_empty) && quick.from.len() > 2 {
+                shortcuts += 1;
+            }
+            for cost in [None, Some(least), Some(least * 1.5 + 1.0), Some(least * 4.0 + 10.0)] {
+                let (a, b) = (full.plan(cost), quick.plan(cost));
+                assert_eq!(a.cuts, b.cuts, "{n} faces at {cost:?}");
+                assert_eq!(a.value, b.value, "{n} faces at {cost:?}");
+            }
+        }
+        assert!(shortcuts >= 10, "{shortcuts} chains left whole without their pieces");
     }
 
     #[test]
@@ -617,7 +699,7 @@ mod tests {
         // The other layer folds only every third connection.
         let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = Pieces::of(&points, &via, &other, &rules).plan(None).cuts;
+        let cuts = Pieces::of(&points, &via, &other, &rules, f64::INFINITY).plan(None).cuts;
         assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
         assert_eq!(cuts.len(), 3, "{cuts:?}");
     }
