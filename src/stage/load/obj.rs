@@ -349,6 +349,10 @@ mod tests {
             our_faces(b"v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 x\nf 1 2 3\n").unwrap().len(),
             1
         );
+        // Beyond tobj: a polyline of three points is a line, not a face (tobj reads a face).
+        let polyline = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\nl 1 2 3\n";
+        assert_eq!(our_faces(polyline).unwrap().len(), 1);
+        assert_eq!(tobj_faces(polyline).map(|faces| faces.len()), Some(2));
         same_as_tobj(FEATURES.as_bytes()).unwrap();
         assert_eq!(our_faces(FEATURES.as_bytes()).unwrap().len(), 3);
         assert!(tobj_faces(FEATURES.as_bytes()).is_some(), "the fixture must be valid for tobj");
@@ -375,7 +379,13 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 2000, failure_persistence: None, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig {
+            cases: 2000,
+            rng_algorithm: proptest::test_runner::RngAlgorithm::ChaCha,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(0x0b1e_c7ed),
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
         /// Mutated copies of the feature file: wherever tobj still reads one, so does this
         /// reader, to the same faces.
         #[test]
@@ -397,6 +407,14 @@ mod tests {
             // it as a line of its own, so there the two readers differ by design.
             let continued = |line: &[u8]| String::from_utf8_lossy(line).trim_end().ends_with('\\');
             prop_assume!(!bytes.split(|&b| b == b'\n').any(continued));
+            // tobj reads a polyline of three or more points (`l 1 2 3`) as a face, even told
+            // to ignore lines; a line is no face, here.
+            let polyline = |line: &[u8]| {
+                let line = String::from_utf8_lossy(line);
+                let mut words = line.split_whitespace();
+                words.next() == Some("l") && words.count() >= 3
+            };
+            prop_assume!(!bytes.split(|&b| b == b'\n').any(polyline));
             prop_assert!(same_as_tobj(&bytes).is_ok(), "{:?}: {}", String::from_utf8_lossy(&bytes), same_as_tobj(&bytes).unwrap_err());
         }
     }
