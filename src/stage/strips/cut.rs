@@ -370,10 +370,8 @@ fn cut(
         }
     }
     let sheet = rules.width * rules.height;
-    // The least piece cost asked for (none: only the fewest pieces).
-    let least = piece_costs.iter().flatten().copied().fold(f64::INFINITY, f64::min);
-    let pieces: Vec<Pieces> =
-        chains.iter().map(|(points, via)| Pieces::of(points, via, other, rules, least)).collect();
+    let plans: Vec<Vec<Plan>> =
+        chains.iter().map(|(points, via)| plans(points, via, other, rules, piece_costs)).collect();
     // Per piece cost tried: (connections lost, predicted sheets, pieces), the cuts, the cost.
     struct Tried {
         key: (u32, usize, u32),
@@ -381,11 +379,11 @@ fn cut(
         piece_cost: Option<f64>,
     }
     let mut best: Option<Tried> = None;
-    for &piece_cost in piece_costs {
+    for (p, &piece_cost) in piece_costs.iter().enumerate() {
         let mut cuts = Vec::new();
         let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
-        for ((_, via), pieces) in chains.iter().zip(&pieces) {
-            let plan = pieces.plan(piece_cost);
+        for ((_, via), plans) in chains.iter().zip(&plans) {
+            let plan = &plans[p];
             cuts.extend(plan.cuts.iter().map(|&k| via[k - 1]));
             total.lost += plan.value.lost;
             total.pieces += plan.value.pieces;
@@ -409,9 +407,8 @@ fn cut(
 /// a cut by less than a tenth of a sheet's side, and the work grows with its square.
 const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 
-/// The pieces one chain may be cut into (positions `k`: between face `k − 1` and face `k`),
-/// for the dynamic programme of the module doc: what each piece takes on the sheet does not
-/// depend on the price of a piece, so it is measured once per chain and solved for every price.
+/// The best cutting of one chain for each of `piece_costs` (`None`: the fewest pieces), by the
+/// dynamic programme of the module doc (positions `k`: between face `k − 1` and face `k`).
 /// `points` are the faces laid flat in one frame, `via[k − 1]` the connection between faces
 /// `k − 1` and `k`.
 ///
@@ -421,136 +418,160 @@ const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 /// A cut where the other layer does not fold loses that connection, so those are offered only
 /// when no cutting at the other layer's folds fits.
 ///
-/// A chain that fits whole and whose footprint exceeds its face area by less than the least
-/// piece cost asked for is best left whole at every piece cost (any cutting takes at least its
-/// face area and one more piece): the pieces from later cut points are then not measured, and
-/// the programme finds the whole chain as it would with them (on a grid of rows that fit the
-/// sheet, most chains).
-struct Pieces {
-    /// The cut points, 0 and the chain's length included.
-    cuts: Vec<usize>,
-    /// Per cut point `i`, the pieces from it that fit: the cut point `j` each ends at, and
-    /// its footprint.
-    from: Vec<Vec<(usize, f64)>>,
-    /// Whether each cut point's cut loses its connection (the last, the chain's end, never).
-    loses: Vec<bool>,
-}
-
-impl Pieces {
-    fn of(
-        points: &[&[DVec2]],
-        via: &[ConnectionId],
-        other: &[bool],
-        rules: &CutRules,
-        least_cost: f64,
-    ) -> Pieces {
-        let n = points.len();
-        let centres: Vec<DVec2> = points
-            .iter()
-            .map(|p| p.iter().copied().fold(DVec2::ZERO, |a, q| a + q) / p.len() as f64)
-            .collect();
-        let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
-        let step = diagonal / CUT_POINTS_PER_DIAGONAL;
-        for strict in [true, false] {
-            let mut cuts = vec![0usize];
-            let mut run = 0.0;
-            for k in 1..n {
-                run += centres[k].distance(centres[k - 1]);
-                if !strict || (other[via[k - 1].index()] && run >= step) {
-                    cuts.push(k);
-                    run = 0.0;
-                }
+/// The programmes of all piece costs run together, cut point by cut point, and share what a
+/// piece takes on the sheet: a piece is measured (its rectangle by rotating calipers) only
+/// when it could do better than the best cutting found so far to its end in some programme,
+/// judged by what it takes at least, its faces' area (a piece's rectangle holds its faces,
+/// which do not overlap; a part in a million spared for rounding). A chain that fits whole and
+/// whose footprint exceeds its face area by less than the least piece cost is best left whole
+/// (any cutting takes at least its face area and one more piece): the pieces from later cut
+/// points are not looked at. Either way each programme finds what it would find measuring
+/// every piece.
+fn plans(
+    points: &[&[DVec2]],
+    via: &[ConnectionId],
+    other: &[bool],
+    rules: &CutRules,
+    piece_costs: &[Option<f64>],
+) -> Vec<Plan> {
+    let n = points.len();
+    let centres: Vec<DVec2> = points
+        .iter()
+        .map(|p| p.iter().copied().fold(DVec2::ZERO, |a, q| a + q) / p.len() as f64)
+        .collect();
+    // Face area before face `k`, for what a piece takes at least.
+    let mut before = vec![0.0];
+    for face in points {
+        before.push(before[before.len() - 1] + signed_area(face).abs());
+    }
+    let least_cost = piece_costs.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+    let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
+    let step = diagonal / CUT_POINTS_PER_DIAGONAL;
+    for strict in [true, false] {
+        let mut cuts = vec![0usize];
+        let mut run = 0.0;
+        for k in 1..n {
+            run += centres[k].distance(centres[k - 1]);
+            if !strict || (other[via[k - 1].index()] && run >= step) {
+                cuts.push(k);
+                run = 0.0;
             }
-            cuts.push(n);
-            let m = cuts.len();
-            let segments: Vec<Vec<DVec2>> = (0..m - 1)
-                .map(|j| {
-                    let cloud: Vec<DVec2> =
-                        (cuts[j]..cuts[j + 1]).flat_map(|k| points[k].iter().copied()).collect();
-                    convex_hull(&cloud)
-                })
-                .collect();
-            let mut from = vec![Vec::new(); m];
-            let mut reached = vec![false; m];
-            reached[0] = true;
-            // Buffers reused by every piece: the hull so far with the next segment's, the
-            // hull, the footprint's.
-            let (mut cloud, mut hull, mut clean) = (Vec::new(), Vec::new(), Vec::new());
-            for i in 0..m - 1 {
-                hull.clear();
-                for j in i + 1..m {
-                    cloud.clear();
-                    cloud.extend_from_slice(&hull);
-                    cloud.extend_from_slice(&segments[j - 1]);
-                    convex_hull_into(&mut cloud, &mut hull);
-                    let single = cuts[j] - cuts[i] == 1;
-                    let print = footprint_with(&hull, rules.width, rules.height, &mut clean);
-                    if let Some(area) = print.area.or(single.then_some(0.0)) {
-                        from[i].push((j, area));
-                        reached[j] |= reached[i];
-                    } else if print.hopeless {
-                        break;
-                    }
-                }
-                if i == 0
-                    && from[0].last().is_some_and(|&(j, area)| {
-                        j == m - 1 && whole_is_best(points, area, rules, least_cost)
-                    })
-                {
+        }
+        cuts.push(n);
+        let m = cuts.len();
+        let loses: Vec<bool> =
+            cuts.iter().map(|&k| k > 0 && k < n && !other[via[k - 1].index()]).collect();
+        let segments: Vec<Vec<DVec2>> = (0..m - 1)
+            .map(|j| {
+                let cloud: Vec<DVec2> =
+                    (cuts[j]..cuts[j + 1]).flat_map(|k| points[k].iter().copied()).collect();
+                convex_hull(&cloud)
+            })
+            .collect();
+        // Per programme, best[j]: the best cutting of faces 0..cuts[j] (a cut before face
+        // cuts[j]), and the cut point of its last piece's start.
+        let mut best: Vec<Vec<Option<(Value, usize)>>> = vec![vec![None; m]; piece_costs.len()];
+        for programme in &mut best {
+            programme[0] = Some((Value::ZERO, 0));
+        }
+        // Buffers reused by every piece: the hull so far with the next segment's, the hull,
+        // the footprint's, the pieces to measure.
+        let (mut cloud, mut hull, mut clean) = (Vec::new(), Vec::new(), Vec::new());
+        let mut wanted = Vec::new();
+        let mut whole = false;
+        for i in 0..m - 1 {
+            // The pieces from cut point i that some programme may take: up to where two of
+            // their faces lie further apart than the sheet's diagonal.
+            wanted.clear();
+            for j in i + 1..m {
+                if centres[cuts[i]].distance(centres[cuts[j] - 1]) > diagonal {
                     break;
                 }
-            }
-            // Every face alone counts as fitting, so the second pass always reaches the end.
-            if reached[m - 1] || !strict {
-                let loses = cuts.iter().map(|&k| k > 0 && k < n && !other[via[k - 1].index()]);
-                return Pieces { loses: loses.collect(), cuts, from };
-            }
-        }
-        unreachable!("the second pass returns")
-    }
-
-    /// The best cutting with `piece_cost` per piece (`None`: the fewest pieces). Pieces from
-    /// cut points past the first may be left out when the whole chain is best (see
-    /// [`whole_is_best`]).
-    fn plan(&self, piece_cost: Option<f64>) -> Plan {
-        let m = self.cuts.len();
-        let count_pieces = piece_cost.is_none();
-        let piece_cost = piece_cost.unwrap_or(0.0);
-        // best[j]: the best cutting of faces 0..cuts[j], a cut before face cuts[j].
-        let mut best: Vec<Option<(Value, usize)>> = vec![None; m];
-        best[0] = Some((Value::ZERO, 0));
-        for i in 0..m - 1 {
-            let Some((base, _)) = best[i] else { continue };
-            for &(j, area) in &self.from[i] {
-                let value = Value {
-                    lost: base.lost + u32::from(self.loses[j]),
-                    pieces: base.pieces + 1,
-                    cost: base.cost + area + piece_cost,
-                    area: base.area + area,
-                };
-                if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
-                    best[j] = Some((value, i));
+                let single = cuts[j] - cuts[i] == 1;
+                let least =
+                    if single { 0.0 } else { (before[cuts[j]] - before[cuts[i]]) * (1.0 - 1e-6) };
+                let may_improve = piece_costs.iter().zip(&best).any(|(&cost, programme)| {
+                    let Some((base, _)) = programme[i] else { return false };
+                    let Some((current, _)) = programme[j] else { return true };
+                    let lost = base.lost + u32::from(loses[j]);
+                    if lost != current.lost {
+                        return lost < current.lost;
+                    }
+                    if cost.is_none() && base.pieces + 1 != current.pieces {
+                        return base.pieces + 1 < current.pieces;
+                    }
+                    base.cost + least + cost.unwrap_or(0.0) < current.cost
+                });
+                if may_improve {
+                    wanted.push(j);
                 }
             }
-        }
-        let Some((value, _)) = best[m - 1] else {
-            // Not reached (no cutting fits): every cut point cut.
-            let lost = self.loses.iter().filter(|&&l| l).count() as u32;
-            let value = Value { lost, pieces: m as u32 - 1, ..Value::ZERO };
-            return Plan { cuts: self.cuts[1..m - 1].to_vec(), value };
-        };
-        let mut chosen = Vec::new();
-        let mut j = m - 1;
-        while j > 0 {
-            let Some((_, i)) = best[j] else { break };
-            if i > 0 {
-                chosen.push(self.cuts[i]);
+            let Some(&last) = wanted.last() else { continue };
+            hull.clear();
+            let mut next = wanted.iter().copied().peekable();
+            for j in i + 1..=last {
+                cloud.clear();
+                cloud.extend_from_slice(&hull);
+                cloud.extend_from_slice(&segments[j - 1]);
+                convex_hull_into(&mut cloud, &mut hull);
+                if next.next_if_eq(&j).is_none() {
+                    continue;
+                }
+                let single = cuts[j] - cuts[i] == 1;
+                let print = footprint_with(&hull, rules.width, rules.height, &mut clean);
+                let Some(area) = print.area.or(single.then_some(0.0)) else {
+                    if print.hopeless {
+                        break;
+                    }
+                    continue;
+                };
+                for (&cost, programme) in piece_costs.iter().zip(&mut best) {
+                    let Some((base, _)) = programme[i] else { continue };
+                    let value = Value {
+                        lost: base.lost + u32::from(loses[j]),
+                        pieces: base.pieces + 1,
+                        cost: base.cost + area + cost.unwrap_or(0.0),
+                        area: base.area + area,
+                    };
+                    if programme[j].is_none_or(|(b, _)| value.better(&b, cost.is_none())) {
+                        programme[j] = Some((value, i));
+                    }
+                }
+                whole = i == 0 && j == m - 1 && whole_is_best(points, area, rules, least_cost);
             }
-            j = i;
+            if whole {
+                break;
+            }
         }
-        chosen.reverse();
-        Plan { cuts: chosen, value }
+        // Every face alone counts as fitting, so the second pass always reaches the end.
+        let reached = best.iter().any(|programme| programme[m - 1].is_some());
+        if reached || !strict {
+            return best.iter().map(|programme| plan_of(programme, &cuts, &loses)).collect();
+        }
     }
+    unreachable!("the second pass returns")
+}
+
+/// The cutting a programme's table `best` gives (see [`plans`]).
+fn plan_of(best: &[Option<(Value, usize)>], cuts: &[usize], loses: &[bool]) -> Plan {
+    let m = cuts.len();
+    let Some((value, _)) = best[m - 1] else {
+        // Not reached (no cutting fits): every cut point cut.
+        let lost = loses.iter().filter(|&&l| l).count() as u32;
+        let value = Value { lost, pieces: m as u32 - 1, ..Value::ZERO };
+        return Plan { cuts: cuts[1..m - 1].to_vec(), value };
+    };
+    let mut chosen = Vec::new();
+    let mut j = m - 1;
+    while j > 0 {
+        let Some((_, i)) = best[j] else { break };
+        if i > 0 {
+            chosen.push(cuts[i]);
+        }
+        j = i;
+    }
+    chosen.reverse();
+    Plan { cuts: chosen, value }
 }
 
 #[cfg(test)]
@@ -642,9 +663,126 @@ mod tests {
         let via: Vec<ConnectionId> = (0..29).map(ConnectionId).collect();
         let other = vec![true; 29];
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = Pieces::of(&points, &via, &other, &rules, 1.0).plan(Some(1.0)).cuts;
+        let cuts = plans(&points, &via, &other, &rules, &[Some(1.0)]).remove(0).cuts;
         assert_eq!(cuts.len(), 2, "{cuts:?}");
         assert!(cuts.iter().all(|k| k % 10 == 0), "{cuts:?}");
+    }
+
+    /// The programme as it was before pieces were measured only when wanted: every piece
+    /// that fits measured, then solved for each piece cost. The reference [`plans`] must agree
+    /// with.
+    struct Pieces {
+        cuts: Vec<usize>,
+        from: Vec<Vec<(usize, f64)>>,
+        loses: Vec<bool>,
+    }
+
+    impl Pieces {
+        fn of(
+            points: &[&[DVec2]],
+            via: &[ConnectionId],
+            other: &[bool],
+            rules: &CutRules,
+        ) -> Pieces {
+            let n = points.len();
+            let centres: Vec<DVec2> = points
+                .iter()
+                .map(|p| p.iter().copied().fold(DVec2::ZERO, |a, q| a + q) / p.len() as f64)
+                .collect();
+            let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
+            let step = diagonal / CUT_POINTS_PER_DIAGONAL;
+            for strict in [true, false] {
+                let mut cuts = vec![0usize];
+                let mut run = 0.0;
+                for k in 1..n {
+                    run += centres[k].distance(centres[k - 1]);
+                    if !strict || (other[via[k - 1].index()] && run >= step) {
+                        cuts.push(k);
+                        run = 0.0;
+                    }
+                }
+                cuts.push(n);
+                let m = cuts.len();
+                let segments: Vec<Vec<DVec2>> = (0..m - 1)
+                    .map(|j| {
+                        let cloud: Vec<DVec2> = (cuts[j]..cuts[j + 1])
+                            .flat_map(|k| points[k].iter().copied())
+                            .collect();
+                        convex_hull(&cloud)
+                    })
+                    .collect();
+                let mut from = vec![Vec::new(); m];
+                let mut reached = vec![false; m];
+                reached[0] = true;
+                // Buffers reused by every piece: the hull so far with the next segment's, the
+                // hull, the footprint's.
+                let (mut cloud, mut hull, mut clean) = (Vec::new(), Vec::new(), Vec::new());
+                for i in 0..m - 1 {
+                    hull.clear();
+                    for j in i + 1..m {
+                        cloud.clear();
+                        cloud.extend_from_slice(&hull);
+                        cloud.extend_from_slice(&segments[j - 1]);
+                        convex_hull_into(&mut cloud, &mut hull);
+                        let single = cuts[j] - cuts[i] == 1;
+                        let print = footprint_with(&hull, rules.width, rules.height, &mut clean);
+                        if let Some(area) = print.area.or(single.then_some(0.0)) {
+                            from[i].push((j, area));
+                            reached[j] |= reached[i];
+                        } else if print.hopeless {
+                            break;
+                        }
+                    }
+                }
+                // Every face alone counts as fitting, so the second pass always reaches the end.
+                if reached[m - 1] || !strict {
+                    let loses = cuts.iter().map(|&k| k > 0 && k < n && !other[via[k - 1].index()]);
+                    return Pieces { loses: loses.collect(), cuts, from };
+                }
+            }
+            unreachable!("the second pass returns")
+        }
+
+        /// The best cutting with `piece_cost` per piece (`None`: the fewest pieces).
+        fn plan(&self, piece_cost: Option<f64>) -> Plan {
+            let m = self.cuts.len();
+            let count_pieces = piece_cost.is_none();
+            let piece_cost = piece_cost.unwrap_or(0.0);
+            // best[j]: the best cutting of faces 0..cuts[j], a cut before face cuts[j].
+            let mut best: Vec<Option<(Value, usize)>> = vec![None; m];
+            best[0] = Some((Value::ZERO, 0));
+            for i in 0..m - 1 {
+                let Some((base, _)) = best[i] else { continue };
+                for &(j, area) in &self.from[i] {
+                    let value = Value {
+                        lost: base.lost + u32::from(self.loses[j]),
+                        pieces: base.pieces + 1,
+                        cost: base.cost + area + piece_cost,
+                        area: base.area + area,
+                    };
+                    if best[j].is_none_or(|(b, _)| value.better(&b, count_pieces)) {
+                        best[j] = Some((value, i));
+                    }
+                }
+            }
+            let Some((value, _)) = best[m - 1] else {
+                // Not reached (no cutting fits): every cut point cut.
+                let lost = self.loses.iter().filter(|&&l| l).count() as u32;
+                let value = Value { lost, pieces: m as u32 - 1, ..Value::ZERO };
+                return Plan { cuts: self.cuts[1..m - 1].to_vec(), value };
+            };
+            let mut chosen = Vec::new();
+            let mut j = m - 1;
+            while j > 0 {
+                let Some((_, i)) = best[j] else { break };
+                if i > 0 {
+                    chosen.push(self.cuts[i]);
+                }
+                j = i;
+            }
+            chosen.reverse();
+            Plan { cuts: chosen, value }
+        }
     }
 
     /// A band of `n` quads 8 mm wide along an arc, each quad 5 mm long and turned from the one
@@ -666,29 +804,27 @@ mod tests {
     }
 
     #[test]
-    fn a_chain_left_whole_without_measuring_its_pieces_is_cut_as_when_they_are_measured() {
+    fn measuring_only_the_pieces_that_may_do_better_cuts_as_measuring_them_all() {
         let rules = CutRules { width: 120.0, height: 80.0 };
         let mut unit = crate::geom::units(7);
-        let mut shortcuts = 0;
-        for _ in 0..60 {
-            let n = 4 + (unit() * 40.0) as usize;
+        let (mut whole, mut cut) = (0, 0);
+        for _ in 0..120 {
+            let n = 4 + (unit() * 120.0) as usize;
             let faces = arc(n, (unit() - 0.5) * 0.15);
             let points: Vec<&[DVec2]> = faces.iter().map(Vec::as_slice).collect();
             let via: Vec<ConnectionId> = (0..n as u32 - 1).map(ConnectionId).collect();
-            let other: Vec<bool> = (0..n - 1).map(|_| unit() < 0.7).collect();
+            let other: Vec<bool> = (0..n - 1).map(|_| unit() < 0.8).collect();
             let least = unit() * 2000.0;
-            let full = Pieces::of(&points, &via, &other, &rules, f64::NEG_INFINITY);
-            let quick = Pieces::of(&points, &via, &other, &rules, least);
-            if quick.from[1..].iter().all(Vec::is_empty) && quick.from.len() > 2 {
-                shortcuts += 1;
-            }
-            for cost in [None, Some(least), Some(least * 1.5 + 1.0), Some(least * 4.0 + 10.0)] {
-                let (a, b) = (full.plan(cost), quick.plan(cost));
-                assert_eq!(a.cuts, b.cuts, "{n} faces at {cost:?}");
-                assert_eq!(a.value, b.value, "{n} faces at {cost:?}");
+            let costs = [None, Some(least), Some(least * 1.5 + 1.0), Some(least * 4.0 + 10.0)];
+            let all = Pieces::of(&points, &via, &other, &rules);
+            for (plan, cost) in plans(&points, &via, &other, &rules, &costs).iter().zip(costs) {
+                let expected = all.plan(cost);
+                assert_eq!(plan.cuts, expected.cuts, "{n} faces at {cost:?}");
+                assert_eq!(plan.value, expected.value, "{n} faces at {cost:?}");
+                if plan.cuts.is_empty() { whole += 1 } else { cut += 1 }
             }
         }
-        assert!(shortcuts >= 10, "{shortcuts} chains left whole without their pieces");
+        assert!(whole >= 40 && cut >= 40, "{whole} chains left whole, {cut} cut");
     }
 
     #[test]
@@ -699,7 +835,7 @@ mod tests {
         // The other layer folds only every third connection.
         let other: Vec<bool> = (0..29).map(|k| (k + 1) % 3 == 0).collect();
         let rules = CutRules { width: 100.0, height: 50.0 };
-        let cuts = Pieces::of(&points, &via, &other, &rules, f64::INFINITY).plan(None).cuts;
+        let cuts = plans(&points, &via, &other, &rules, &[None]).remove(0).cuts;
         assert!(cuts.iter().all(|&k| other[k - 1]), "{cuts:?}");
         assert_eq!(cuts.len(), 3, "{cuts:?}");
     }
