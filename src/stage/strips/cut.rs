@@ -448,16 +448,7 @@ fn plans(
     let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
     let step = diagonal / CUT_POINTS_PER_DIAGONAL;
     for strict in [true, false] {
-        let mut cuts = vec![0usize];
-        let mut run = 0.0;
-        for k in 1..n {
-            run += centres[k].distance(centres[k - 1]);
-            if !strict || (other[via[k - 1].index()] && run >= step) {
-                cuts.push(k);
-                run = 0.0;
-            }
-        }
-        cuts.push(n);
+        let cuts = cut_points(&centres, via, other, step, strict);
         let m = cuts.len();
         let loses: Vec<bool> =
             cuts.iter().map(|&k| k > 0 && k < n && !other[via[k - 1].index()]).collect();
@@ -550,6 +541,30 @@ fn plans(
         }
     }
     unreachable!("the second pass returns")
+}
+
+/// A chain's cut points, 0 and its length included: with `strict`, where the other layer folds
+/// (`other`, by connection), at least `step` of chain apart (by its faces' `centres`);
+/// otherwise every position.
+fn cut_points(
+    centres: &[DVec2],
+    via: &[ConnectionId],
+    other: &[bool],
+    step: f64,
+    strict: bool,
+) -> Vec<usize> {
+    let n = centres.len();
+    let mut cuts = vec![0usize];
+    let mut run = 0.0;
+    for k in 1..n {
+        run += centres[k].distance(centres[k - 1]);
+        if !strict || (other[via[k - 1].index()] && run >= step) {
+            cuts.push(k);
+            run = 0.0;
+        }
+    }
+    cuts.push(n);
+    cuts
 }
 
 /// The cutting a programme's table `best` gives (see [`plans`]).
@@ -692,16 +707,7 @@ mod tests {
             let diagonal = (rules.width * rules.width + rules.height * rules.height).sqrt();
             let step = diagonal / CUT_POINTS_PER_DIAGONAL;
             for strict in [true, false] {
-                let mut cuts = vec![0usize];
-                let mut run = 0.0;
-                for k in 1..n {
-                    run += centres[k].distance(centres[k - 1]);
-                    if !strict || (other[via[k - 1].index()] && run >= step) {
-                        cuts.push(k);
-                        run = 0.0;
-                    }
-                }
-                cuts.push(n);
+                let cuts = cut_points(&centres, via, other, step, strict);
                 let m = cuts.len();
                 let segments: Vec<Vec<DVec2>> = (0..m - 1)
                     .map(|j| {
