@@ -30,8 +30,10 @@
 //!   and then only at positions that meet the rows that piece freed (the answer is the same).
 //! - **Effort.** `effort` whole nests are made, the first in order of decreasing area and the
 //!   others in orders perturbed by the seed; the one with fewest sheets (then the most compact)
-//!   wins. Work depends on `effort` only, never on the clock, and nests run in parallel with
-//!   their results picked by index, so the outcome is the same on every machine and thread count.
+//!   wins; a nest at the area bound ends the search. The first nest is made alone, the others
+//!   two at a time. Work depends on `effort` only, never on the clock, and nests run in
+//!   parallel with their results picked by index, so the outcome is the same on every machine
+//!   and thread count.
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -84,8 +86,10 @@ const SLIDE_REACH: f32 = 4.0;
 /// Most down-and-left rounds of one candidate's compaction.
 const COMPACTION_ROUNDS: usize = 8;
 
-/// Attempts made at once (in parallel) before the search checks for the area bound: a
-/// constant, so the outcome does not depend on the number of threads.
+/// Attempts made at once (in parallel) after the first, which runs alone, before the search
+/// checks for the area bound: a constant, so the outcome does not depend on the number of
+/// threads. (The first alone: most nests of a sheet or two meet the bound at once, and a
+/// second attempt beside it could only make the sheets more compact, at twice the work.)
 const ATTEMPTS_AT_ONCE: usize = 2;
 
 /// Searches the emptying of sheets may spend per part, in each attempt.
@@ -352,13 +356,17 @@ pub(super) fn pack(
     let bound = (area / (printable.x * printable.y)).ceil() as usize;
     let nester = Nester { items: &kept_items, parts, empty, room, grid, bound, options, report };
 
-    // Attempts run a few at a time, in parallel; a nest at the area bound ends the search, as
-    // no later one can take fewer sheets. Fewest sheets, then the smallest total of the sheets'
-    // used bounding boxes win; ties go to the earlier attempt.
+    // The first attempt runs alone, then the others a few at a time, in parallel; a nest at
+    // the area bound ends the search, as no later one can take fewer sheets. Fewest sheets,
+    // then the smallest total of the sheets' used bounding boxes win; ties go to the earlier
+    // attempt.
     let effort = options.strategy.effort.max(1);
     let mut best: Option<(usize, f64, Vec<SheetState>)> = None;
-    for first in (0..effort).step_by(ATTEMPTS_AT_ONCE) {
-        let numbers = first..(first + ATTEMPTS_AT_ONCE as u32).min(effort);
+    let mut first = 0;
+    while first < effort {
+        let at_once = if first == 0 { 1 } else { ATTEMPTS_AT_ONCE as u32 };
+        let numbers = first..(first + at_once).min(effort);
+        first = numbers.end;
         let nests: Vec<Option<Vec<SheetState>>> =
             numbers.into_par_iter().map(|number| nester.nest(&Attempt::new(number))).collect();
         for sheets in nests.into_iter().flatten() {
