@@ -24,10 +24,11 @@
 //!   another sheet (emptier sheets first), directly or into the room a smaller piece of that
 //!   sheet leaves when it moves on; what cannot move is nested afresh together with another
 //!   sheet's pieces on one sheet (given up at the first piece that does not go on: only a
-//!   sheet that holds them all is kept). Every move is a search of the same kind, so it is checked like
-//!   any placement; a budget of searches per part bounds the work. A sheet remembers the parts
-//!   its raster had no room for: they are not searched there again until a piece comes off,
-//!   and then only at positions that meet the rows that piece freed (the answer is the same).
+//!   sheet that holds them all is kept). Every move is a search of the same kind, so it is
+//!   checked like any placement; a budget of searches per part bounds the work. A sheet
+//!   remembers the parts its raster had no room for: they are not searched there again until a
+//!   piece comes off, and then only at positions that meet the rows that piece freed (the
+//!   answer is the same).
 //! - **Effort.** `effort` whole nests are made, the first in order of decreasing area and the
 //!   others in orders perturbed by the seed; the one with fewest sheets (then the most compact)
 //!   wins; a nest at the area bound ends the search. The first nest is made alone, the others
