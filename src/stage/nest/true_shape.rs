@@ -316,6 +316,13 @@ enum Need {
     All,
 }
 
+impl Need {
+    /// Whether a sheet is kept, `whole` if it holds every part it was filled from.
+    fn keeps(self, whole: bool) -> bool {
+        whole || self == Need::Any
+    }
+}
+
 /// Nests one layer's nets; one plan per sheet. A net that cannot be nested (too tight a fit for
 /// its grown outline, or an outline jagua rejects) takes a sheet of its own, placed as the
 /// shelves place it; `None` when even the shelves cannot place it.
@@ -643,14 +650,14 @@ impl Nester<'_> {
         // threads wait on each other.)
         let ahead = rest.len().min(LOOKAHEAD);
         let whole = self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted, need);
-        let mut sheet = (whole || need == Need::Any).then_some(sheet);
+        let mut sheet = need.keeps(whole).then_some(sheet);
         if !whole {
             let others: Vec<SheetState> = (first + 1..orientations)
                 .filter_map(|o| {
                     let mut sheet = opening(o)?;
                     let whole =
                         self.fill(&mut sheet, &rest[..ahead], attempt, Tally::Uncounted, need);
-                    (whole || need == Need::Any).then_some(sheet)
+                    need.keeps(whole).then_some(sheet)
                 })
                 .collect();
             for trial in others {
@@ -661,7 +668,7 @@ impl Nester<'_> {
         }
         let mut sheet = sheet?;
         let whole = self.fill(&mut sheet, &rest[ahead..], attempt, tally, need);
-        (whole || need == Need::Any).then_some(sheet)
+        need.keeps(whole).then_some(sheet)
     }
 
     /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto

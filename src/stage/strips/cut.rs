@@ -190,6 +190,17 @@ impl Value {
         }
         self.cost < other.cost
     }
+
+    /// This cutting followed by one more piece taking `area`, at `piece_cost` (`None`: none),
+    /// its cut losing a connection if `loses`.
+    fn then(&self, area: f64, piece_cost: Option<f64>, loses: bool) -> Value {
+        Value {
+            lost: self.lost + u32::from(loses),
+            pieces: self.pieces + 1,
+            cost: self.cost + area + piece_cost.unwrap_or(0.0),
+            area: self.area + area,
+        }
+    }
 }
 
 /// How a piece sits on the sheet: its rectangle's area in the best orientation that fits, and
@@ -321,18 +332,23 @@ fn chain_order(
     (order.len() == faces.len()).then_some((order, via))
 }
 
-/// Whether a chain whose whole footprint is `area` is best left whole at every piece cost of
-/// at least `least_cost` (and at the fewest pieces): a cutting into two or more pieces takes at
-/// least the faces' area (each piece's rectangle holds its faces, which do not overlap; a
-/// part in a million spared for rounding), and a piece cost more. That needs every face to
-/// fit the sheet alone in any direction: a single face that fits in no direction tried counts
-/// as taking nothing.
-fn whole_is_best(points: &[&[DVec2]], area: f64, rules: &CutRules, least_cost: f64) -> bool {
+/// Whether a chain of faces `points` (their area `faces`) whose whole footprint is `area` is
+/// best left whole at every piece cost of at least `least_cost` (and at the fewest pieces): a
+/// cutting into two or more pieces takes at least the faces' area (each piece's rectangle
+/// holds its faces, which do not overlap; a part in a million spared for rounding), and a
+/// piece cost more. That needs every face to fit the sheet alone in any direction: a single
+/// face that fits in no direction tried counts as taking nothing.
+fn whole_is_best(
+    points: &[&[DVec2]],
+    faces: f64,
+    area: f64,
+    rules: &CutRules,
+    least_cost: f64,
+) -> bool {
     let short = rules.width.min(rules.height);
     let small = points
         .iter()
         .all(|face| face.iter().all(|&p| face.iter().all(|&q| p.distance(q) <= short)));
-    let faces: f64 = points.iter().map(|face| signed_area(face).abs()).sum();
     small && area - faces * (1.0 - 1e-6) < least_cost
 }
 
@@ -483,15 +499,9 @@ fn plans(
                     if single { 0.0 } else { (before[cuts[j]] - before[cuts[i]]) * (1.0 - 1e-6) };
                 let may_improve = piece_costs.iter().zip(&best).any(|(&cost, programme)| {
                     let Some((base, _)) = programme[i] else { return false };
-                    let Some((current, _)) = programme[j] else { return true };
-                    let lost = base.lost + u32::from(loses[j]);
-                    if lost != current.lost {
-                        return lost < current.lost;
-                    }
-                    if cost.is_none() && base.pieces + 1 != current.pieces {
-                        return base.pieces + 1 < current.pieces;
-                    }
-                    base.cost + least + cost.unwrap_or(0.0) < current.cost
+                    let at_least = base.then(least, cost, loses[j]);
+                    programme[j]
+                        .is_none_or(|(current, _)| at_least.better(&current, cost.is_none()))
                 });
                 if may_improve {
                     wanted.push(j);
@@ -518,17 +528,14 @@ fn plans(
                 };
                 for (&cost, programme) in piece_costs.iter().zip(&mut best) {
                     let Some((base, _)) = programme[i] else { continue };
-                    let value = Value {
-                        lost: base.lost + u32::from(loses[j]),
-                        pieces: base.pieces + 1,
-                        cost: base.cost + area + cost.unwrap_or(0.0),
-                        area: base.area + area,
-                    };
+                    let value = base.then(area, cost, loses[j]);
                     if programme[j].is_none_or(|(b, _)| value.better(&b, cost.is_none())) {
                         programme[j] = Some((value, i));
                     }
                 }
-                whole = i == 0 && j == m - 1 && whole_is_best(points, area, rules, least_cost);
+                whole = i == 0
+                    && j == m - 1
+                    && whole_is_best(points, before[n], area, rules, least_cost);
             }
             if whole {
                 break;
