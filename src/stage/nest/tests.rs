@@ -9,7 +9,7 @@ use crate::mesh::FaceId;
 
 /// A net of convex faces (counter-clockwise, y up); folds and cuts are left empty, which the
 /// nester does not read.
-fn net(faces: Vec<Vec<DVec2>>) -> Net {
+pub(super) fn net(faces: Vec<Vec<DVec2>>) -> Net {
     let centre = faces[0].iter().copied().sum::<DVec2>() / faces[0].len() as f64;
     Net {
         faces: faces

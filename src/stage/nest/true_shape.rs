@@ -129,6 +129,9 @@ struct Orientation {
     shift: DVec2,
     /// The cells the outline touches on a grid whose origin is its bottom-left corner.
     cells: Cells,
+    /// A point inside the outline (a face's centroid: the outline holds every face, grown),
+    /// which jagua takes for its containment tests instead of searching for one.
+    inside: Point,
     /// The outline as a jagua shape (or its hull, if jagua rejects it), made when first asked
     /// for: most orientations are only ever tried on the raster.
     shape: OnceLock<Option<Arc<SPolygon>>>,
@@ -138,12 +141,13 @@ impl Orientation {
     fn shape(&self) -> Option<&Arc<SPolygon>> {
         self.shape
             .get_or_init(|| {
+                let shape = |points| SPolygon::with_interior(points, self.inside);
                 let hull = || {
                     let points: Vec<DVec2> = self.outline.iter().map(|p| point(*p)).collect();
                     let hull = convex_hull(&points);
-                    SPolygon::new(hull.iter().map(|p| Point(p.x as f32, p.y as f32)).collect())
+                    shape(hull.iter().map(|p| Point(p.x as f32, p.y as f32)).collect())
                 };
-                SPolygon::new(self.outline.clone()).or_else(|_| hull()).ok().map(Arc::new)
+                shape(self.outline.clone()).or_else(|_| hull()).ok().map(Arc::new)
             })
             .as_ref()
     }
@@ -447,6 +451,8 @@ fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect, cell: f64) ->
     let faces: Vec<Vec<DVec2>> = item.net.faces.iter().map(|f| f.points.clone()).collect();
     let area = faces.iter().map(|f| signed_area(f).abs()).sum();
     let outline = outline::grown_outline(&faces, options.spacing / 2.0 + CLEARANCE);
+    let first = faces.first()?;
+    let centre = first.iter().copied().sum::<DVec2>() / first.len() as f64;
     let mut result = Vec::new();
     let room_size =
         DVec2::new(f64::from(room.x_max - room.x_min), f64::from(room.y_max - room.y_min));
@@ -464,12 +470,14 @@ fn prepare(item: &NestItem<'_>, options: &NestOptions, room: Rect, cell: f64) ->
         }
         let local = Grid::at(point(Point(bounds.x_min, bounds.y_min)), cell);
         let cells = local.cells(&points.iter().map(|&p| point(p)).collect::<Vec<_>>());
+        let inside = rotation.apply(centre) + shift;
         result.push(Orientation {
             rotation,
             outline: points,
             bounds,
             shift,
             cells,
+            inside: Point(inside.x as f32, inside.y as f32),
             shape: OnceLock::new(),
         });
     }
@@ -1068,6 +1076,79 @@ mod tests {
         assert_eq!(windows(&scan("0110001110")), vec![1, 2, 6, 7, 8]);
         assert_eq!(windows(&scan("0000000000")), Vec::<u32>::new());
         assert_eq!(windows(&scan("1111")), vec![0]);
+    }
+
+    #[test]
+    fn shapes_made_from_a_point_inside_collide_as_jaguas_own() {
+        // jagua finds a point inside a shape (its pole) for its containment tests; ours are
+        // made from a face's centre. Placed pieces and probes, convex and not, inside one
+        // another and not, must collide at the same translations either way.
+        use super::super::tests::{items, labels, net, options};
+        let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+            vec![DVec2::new(x0, y0), DVec2::new(x1, y0), DVec2::new(x1, y1), DVec2::new(x0, y1)]
+        };
+        let plate = (0..9)
+            .map(|k| {
+                let (x, y) = (f64::from(k % 3) * 10.0, f64::from(k / 3) * 10.0);
+                rect(x, y, x + 10.0, y + 10.0)
+            })
+            .collect();
+        let cup =
+            vec![rect(0.0, 0.0, 3.0, 24.0), rect(3.0, 0.0, 21.0, 3.0), rect(21.0, 0.0, 24.0, 24.0)];
+        let nets = vec![net(plate), net(cup), net(vec![rect(0.0, 0.0, 2.0, 2.0)])];
+        let (labels, options) = (labels(3), options(300.0, 200.0, super::super::Packer::TrueShape));
+        let items = items(&nets, &labels);
+        let (room, empty, grid) = frame(&options).unwrap();
+        let parts: Vec<Part> =
+            items.iter().map(|item| prepare(item, &options, room, grid.cell).unwrap()).collect();
+        let theirs = |o: &Orientation| Arc::new(SPolygon::new(o.outline.clone()).unwrap());
+        let at = |shape: &SPolygon, t: (f32, f32)| {
+            let mut moved = shape.clone();
+            moved.transform_from(shape, &Transformation::from_translation(t));
+            moved
+        };
+        let centre = (150.0, 100.0);
+        let (mut tests, mut collisions) = (0, 0);
+        let collides = |placed: usize, probe: usize, t: (f32, f32)| {
+            let mut engine = empty.clone();
+            let piece = at(parts[placed].orientations[0].shape().unwrap(), centre);
+            engine.register_hazard(Hazard::new(SheetHazard::Piece(0), Arc::new(piece)));
+            let probe = parts[probe].orientations[0].shape().unwrap();
+            engine.detect_poly_collision(&at(probe, (centre.0 + t.0, centre.1 + t.1)), &NoFilter)
+        };
+        // No edges cross in these: the square deep inside the plate, the plate over the
+        // square, the square in the cup's hollow (which it does not touch).
+        assert!(collides(0, 2, (1.0, -2.0)));
+        assert!(collides(2, 0, (-3.0, 2.0)));
+        assert!(!collides(1, 2, (0.0, 3.0)));
+        for placed in &parts {
+            for probe in &parts {
+                let (ours, theirs) = (
+                    [placed, probe].map(|p| Arc::clone(p.orientations[0].shape().unwrap())),
+                    [placed, probe].map(|p| theirs(&p.orientations[0])),
+                );
+                let engines = [&ours, &theirs].map(|[piece, _]| {
+                    let mut engine = empty.clone();
+                    let piece = Arc::new(at(piece, centre));
+                    engine.register_hazard(Hazard::new(SheetHazard::Piece(0), piece));
+                    engine
+                });
+                for i in -40..=40 {
+                    for j in -40..=40 {
+                        let t = (centre.0 + 0.7 * i as f32, centre.1 + 0.7 * j as f32);
+                        let [a, b] = [(&engines[0], &ours[1]), (&engines[1], &theirs[1])].map(
+                            |(engine, probe)| {
+                                engine.detect_poly_collision(&at(probe, t), &NoFilter)
+                            },
+                        );
+                        assert_eq!(a, b, "at {t:?}");
+                        tests += 1;
+                        collisions += usize::from(a);
+                    }
+                }
+            }
+        }
+        assert!(collisions > 0 && collisions < tests);
     }
 
     #[test]
