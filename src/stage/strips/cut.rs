@@ -19,6 +19,8 @@
 //! the programme cuts elsewhere, at the price of a connection folded in neither layer (each
 //! such cut counts before anything else).
 
+use rayon::prelude::*;
+
 use crate::geom::{DVec2, convex_hull, convex_hull_into, signed_area};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
@@ -386,8 +388,11 @@ fn cut(
         }
     }
     let sheet = rules.width * rules.height;
-    let plans: Vec<Vec<Plan>> =
-        chains.iter().map(|(points, via)| plans(points, via, other, rules, piece_costs)).collect();
+    // Each chain's programme is its own: they run in parallel, their plans in chain order.
+    let plans: Vec<Vec<Plan>> = chains
+        .par_iter()
+        .map(|(points, via)| plans(points, via, other, rules, piece_costs))
+        .collect();
     // Per piece cost tried: (connections lost, predicted sheets, pieces), the cuts, the cost.
     struct Tried {
         key: (u32, usize, u32),
