@@ -20,6 +20,8 @@
 //! except at the fewest-strips end, must not raise the sheets the layer's pieces are predicted
 //! to take.
 
+use rayon::prelude::*;
+
 use crate::flat;
 use crate::geom::{Bounds, DVec2, convex_hull, convex_separated_by};
 use crate::mesh::{FaceId, Mesh};
@@ -182,23 +184,32 @@ impl Splicer<'_> {
         // searching from it again would find nothing again.
         let mut idle: Vec<Option<Vec<usize>>> = vec![None; nets.len()];
         loop {
-            let mut moves = Vec::new();
             let at = Search { nets: &nets, owner: &owner, slot: &slot, other, limit };
             idle.resize(nets.len(), None);
-            for (pid, p) in nets.iter().enumerate() {
-                let Some(p) = p else { continue };
-                let unchanged = |seen: &Vec<usize>| seen.iter().all(|&q| nets[q].is_some());
-                if idle[pid].as_ref().is_some_and(unchanged) {
-                    continue;
-                }
-                let mut seen = Vec::new();
-                let before = moves.len();
-                for p in [p.clone(), p.clone().reversed()].into_iter().take(p.faces.len().min(2)) {
-                    let mut best = None;
-                    self.search(&at, &p, &mut vec![pid], &mut Vec::new(), &mut best, &mut seen);
-                    moves.extend(best);
-                }
-                idle[pid] = (moves.len() == before).then_some(seen);
+            // Each piece's search reads the layer as the round found it: they run in
+            // parallel, their moves taken in the order of the pieces.
+            let searched: Vec<(usize, Vec<Move>, Vec<usize>)> = (0..nets.len())
+                .into_par_iter()
+                .filter_map(|pid| {
+                    let p = nets[pid].as_ref()?;
+                    let unchanged = |seen: &Vec<usize>| seen.iter().all(|&q| nets[q].is_some());
+                    if idle[pid].as_ref().is_some_and(unchanged) {
+                        return None;
+                    }
+                    let (mut seen, mut found) = (Vec::new(), Vec::new());
+                    let ends = [p.clone(), p.clone().reversed()];
+                    for p in ends.into_iter().take(p.faces.len().min(2)) {
+                        let mut best = None;
+                        self.search(&at, &p, &mut vec![pid], &mut Vec::new(), &mut best, &mut seen);
+                        found.extend(best);
+                    }
+                    Some((pid, found, seen))
+                })
+                .collect();
+            let mut moves = Vec::new();
+            for (pid, found, seen) in searched {
+                idle[pid] = found.is_empty().then_some(seen);
+                moves.extend(found);
             }
             moves.sort_by(|x, y| x.added.total_cmp(&y.added).then(x.key.cmp(&y.key)));
             let mut touched = vec![false; nets.len()];
