@@ -334,8 +334,11 @@ pub fn select(
                 }
             }))
         };
-    // The candidates run in parallel; the first best in candidate order wins.
-    let results: Vec<_> = candidates.par_iter().map(|&a| run(a)).collect();
+    // The candidates run in parallel; the first best in candidate order wins. They start
+    // last first: `straight` takes longest (it solves its direction field on one thread), so
+    // it starts at once while the others share the other threads.
+    let mut results: Vec<_> = candidates.par_iter().rev().map(|&a| run(a)).collect();
+    results.reverse();
     let mut trials = Vec::new();
     let mut kept = Vec::new();
     let mut notes = Vec::new();
