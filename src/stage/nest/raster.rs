@@ -247,15 +247,19 @@ impl FreeSpace {
     }
 
     /// The free rows `rows` recomputed from the shapes still placed (after a piece was taken
-    /// off).
+    /// off): from those that meet them, found once.
     pub fn rebuild<'a>(
         &mut self,
         rows: std::ops::Range<i32>,
-        placed: impl Iterator<Item = &'a Cells> + Clone,
+        placed: impl Iterator<Item = &'a Cells>,
     ) {
-        for row in rows.start.max(0)..rows.end.min(self.free.len() as i32) {
-            let mut used: Vec<(i32, i32)> = placed
-                .clone()
+        let rows = rows.start.max(0)..rows.end.min(self.free.len() as i32);
+        let meeting: Vec<&Cells> = placed
+            .filter(|c| c.bottom < rows.end && c.bottom + c.rows.len() as i32 > rows.start)
+            .collect();
+        for row in rows {
+            let mut used: Vec<(i32, i32)> = meeting
+                .iter()
                 .filter_map(|c| c.rows.get(usize::try_from(row - c.bottom).ok()?))
                 .flatten()
                 .copied()
