@@ -8,6 +8,8 @@
 //! engine, no exact check, no look-ahead: on 176 strip sets of 11 meshes it gave the nester's
 //! sheets per layer or one more, rarely one fewer.
 
+use rayon::prelude::*;
+
 use super::raster::{Cells, FreeSpace, Grid};
 use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area, smallest_rectangle};
 
@@ -37,8 +39,9 @@ pub(crate) fn sheets(
         .map(|(i, faces)| (faces.iter().map(|f| signed_area(f).abs()).sum(), i))
         .collect();
     order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    // Each piece's cells are its own: made in parallel, kept in order.
     let shapes: Vec<Vec<Cells>> =
-        order.iter().map(|&(_, i)| orientations(pieces[i], &grid)).collect();
+        order.par_iter().map(|&(_, i)| orientations(pieces[i], &grid)).collect();
     // Per sheet: its free space and the pieces on it (by rank in `order`).
     let mut sheets: Vec<(FreeSpace, Vec<usize>)> = Vec::new();
     // Pieces the raster cannot place (none here that fits the sheet): a sheet each.
