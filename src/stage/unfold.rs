@@ -56,6 +56,8 @@ pub struct Fold {
     pub angle: f64,
 }
 
+use rayon::prelude::*;
+
 use crate::diagnostic::Diagnostic;
 use crate::flat;
 use crate::geom::{Bounds, DVec3, net_faces_overlap};
@@ -125,10 +127,22 @@ pub fn unfold(
             }
         }
         let nets = &mut layers[layer.index()];
+        // Each strip unfolds from its own folds: the layer's strips in parallel, then in
+        // order; a strip cut in parts changes only its own folds, and its parts (added at the
+        // end) unfold in turn.
+        let unfold_one = |strip: &Strip, fold_neighbours: &[Vec<ConnectionId>]| {
+            let (net, parents) = unfold_strip(mesh, dual, points, strip, fold_neighbours);
+            let pairs = overlaps(mesh, &net);
+            (net, parents, pairs)
+        };
+        let mut unfolded: Vec<Option<_>> =
+            strips.par_iter().map(|strip| Some(unfold_one(strip, &fold_neighbours))).collect();
         let mut k = 0;
         while k < strips.len() {
-            let (net, parents) = unfold_strip(mesh, dual, points, &strips[k], &fold_neighbours);
-            let pairs = overlaps(mesh, &net);
+            let (net, parents, pairs) = match unfolded.get_mut(k).and_then(Option::take) {
+                Some(done) => done,
+                None => unfold_one(&strips[k], &fold_neighbours),
+            };
             if pairs.is_empty() {
                 debug_assert!(invariants::net_is_isometric(mesh, points, &net, 1e-6));
                 nets.push(net);
