@@ -1108,39 +1108,34 @@ mod tests {
             moved
         };
         let centre = (150.0, 100.0);
-        let (mut tests, mut collisions) = (0, 0);
-        let collides = |placed: usize, probe: usize, t: (f32, f32)| {
+        // An empty sheet with `piece` placed at the centre.
+        let holding = |piece: &SPolygon| {
             let mut engine = empty.clone();
-            let piece = at(parts[placed].orientations[0].shape().unwrap(), centre);
-            engine.register_hazard(Hazard::new(SheetHazard::Piece(0), Arc::new(piece)));
-            let probe = parts[probe].orientations[0].shape().unwrap();
-            engine.detect_poly_collision(&at(probe, (centre.0 + t.0, centre.1 + t.1)), &NoFilter)
+            engine.register_hazard(Hazard::new(SheetHazard::Piece(0), Arc::new(at(piece, centre))));
+            engine
+        };
+        let ours = |p: &Part| Arc::clone(p.orientations[0].shape().unwrap());
+        let collides = |placed: usize, probe: usize, t: (f32, f32)| {
+            let moved = at(&ours(&parts[probe]), (centre.0 + t.0, centre.1 + t.1));
+            holding(&ours(&parts[placed])).detect_poly_collision(&moved, &NoFilter)
         };
         // No edges cross in these: the square deep inside the plate, the plate over the
         // square, the square in the cup's hollow (which it does not touch).
         assert!(collides(0, 2, (1.0, -2.0)));
         assert!(collides(2, 0, (-3.0, 2.0)));
         assert!(!collides(1, 2, (0.0, 3.0)));
+        let (mut tests, mut collisions) = (0, 0);
         for placed in &parts {
             for probe in &parts {
-                let (ours, theirs) = (
-                    [placed, probe].map(|p| Arc::clone(p.orientations[0].shape().unwrap())),
-                    [placed, probe].map(|p| theirs(&p.orientations[0])),
-                );
-                let engines = [&ours, &theirs].map(|[piece, _]| {
-                    let mut engine = empty.clone();
-                    let piece = Arc::new(at(piece, centre));
-                    engine.register_hazard(Hazard::new(SheetHazard::Piece(0), piece));
-                    engine
-                });
+                let ours = (holding(&ours(placed)), ours(probe));
+                let theirs =
+                    (holding(&theirs(&placed.orientations[0])), theirs(&probe.orientations[0]));
                 for i in -40..=40 {
                     for j in -40..=40 {
                         let t = (centre.0 + 0.7 * i as f32, centre.1 + 0.7 * j as f32);
-                        let [a, b] = [(&engines[0], &ours[1]), (&engines[1], &theirs[1])].map(
-                            |(engine, probe)| {
-                                engine.detect_poly_collision(&at(probe, t), &NoFilter)
-                            },
-                        );
+                        let [a, b] = [&ours, &theirs].map(|(engine, probe)| {
+                            engine.detect_poly_collision(&at(probe, t), &NoFilter)
+                        });
                         assert_eq!(a, b, "at {t:?}");
                         tests += 1;
                         collisions += usize::from(a);
