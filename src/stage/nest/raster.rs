@@ -209,7 +209,7 @@ fn merge(runs: &mut Vec<(i32, i32)>) {
 #[derive(Clone, Debug)]
 pub(super) struct FreeSpace {
     columns: i32,
-    free: Vec<Arc<Vec<(i32, i32)>>>,
+    free: Vec<Arc<[(i32, i32)]>>,
     widest: Vec<i32>,
 }
 
@@ -219,7 +219,7 @@ impl FreeSpace {
         let row = if grid.columns > 0 { vec![(0, grid.columns)] } else { Vec::new() };
         let rows = grid.rows.max(0) as usize;
         // Every row shares the one free run until a piece covers it (copy on write).
-        let shared = Arc::new(row);
+        let shared: Arc<[(i32, i32)]> = Arc::from(row);
         FreeSpace {
             columns: grid.columns,
             free: vec![shared; rows],
@@ -239,10 +239,12 @@ impl FreeSpace {
             let Some(r) = usize::try_from(row).ok().filter(|&r| r < self.free.len()) else {
                 continue;
             };
+            let mut free = self.free[r].to_vec();
             for &(a, b) in runs {
-                subtract(Arc::make_mut(&mut self.free[r]), a, b);
+                subtract(&mut free, a, b);
             }
-            self.widest[r] = self.free[r].iter().map(|&(a, b)| b - a).max().unwrap_or(0);
+            self.widest[r] = free.iter().map(|&(a, b)| b - a).max().unwrap_or(0);
+            self.free[r] = Arc::from(free);
         }
     }
 
@@ -278,7 +280,7 @@ impl FreeSpace {
             }
             free.retain(|&(a, b)| a < b);
             self.widest[row as usize] = free.iter().map(|&(a, b)| b - a).max().unwrap_or(0);
-            self.free[row as usize] = Arc::new(free);
+            self.free[row as usize] = Arc::from(free);
         }
     }
 
