@@ -89,10 +89,10 @@ struct Models {
 
 /// What one model's strip checks gather across both of its layers.
 struct Folds {
-    /// The model's dual edges, recomputed from its faces.
-    edges: BTreeSet<(u32, u32)>,
-    /// The dual edges folded in either layer.
-    covered: BTreeSet<(u32, u32)>,
+    /// The model's dual edges, recomputed from its faces: sorted, each once.
+    edges: Vec<(u32, u32)>,
+    /// Per dual edge (as `edges` orders them), whether either layer folds it.
+    covered: Vec<bool>,
     /// The strip ids met so far, in either layer.
     ids: BTreeSet<String>,
 }
@@ -107,8 +107,9 @@ fn check_model(model: &LayoutModel, models: &mut Models, errors: &mut Vec<String
         return;
     }
     models.faces_of.insert(name.clone(), model.faces.clone());
-    let mut folds =
-        Folds { edges: dual_edges(&model.faces), covered: BTreeSet::new(), ids: BTreeSet::new() };
+    let edges = dual_edges(&model.faces);
+    let covered = vec![false; edges.len()];
+    let mut folds = Folds { edges, covered, ids: BTreeSet::new() };
     for (letter, layer) in [("A", &model.layers.a), ("B", &model.layers.b)] {
         let points: Vec<DVec3> =
             layer.vertices.iter().map(|p| DVec3::new(p[0].0, p[1].0, p[2].0)).collect();
@@ -140,7 +141,9 @@ fn check_layer_strips(
     let nf = model.faces.len();
     let mut seen = vec![0u32; nf];
     let mut trees = UnionFind::new(nf);
-    for strip in &layer.strips {
+    // Per face, the number (from 1) of the last strip that holds it.
+    let mut holder = vec![0usize; nf];
+    for (number, strip) in (1..).zip(&layer.strips) {
         if !folds.ids.insert(strip.id.clone()) {
             errors.push(format!("{name}: strip id {} is used twice", strip.id));
         }
@@ -148,26 +151,29 @@ fn check_layer_strips(
         models
             .strip_faces
             .insert((name.clone(), strip.id.clone()), (strip.faces.clone(), strip.folds.clone()));
-        let inside: BTreeSet<u32> = strip.faces.iter().copied().collect();
         for &f in &strip.faces {
             match seen.get_mut(f as usize) {
-                Some(s) => *s += 1,
+                Some(s) => {
+                    *s += 1;
+                    holder[f as usize] = number;
+                }
                 None => errors.push(format!("{name}/{}: face {f} out of range", strip.id)),
             }
         }
+        let inside = |f: u32| holder.get(f as usize) == Some(&number);
         for &[a, b] in &strip.folds {
             let e = (a.min(b), a.max(b));
-            if !folds.edges.contains(&e) {
+            let Ok(edge) = folds.edges.binary_search(&e) else {
                 errors.push(format!("{name}/{}: fold {a}-{b} is not a dual edge", strip.id));
                 continue;
-            }
-            if !inside.contains(&a) || !inside.contains(&b) {
+            };
+            if !inside(a) || !inside(b) {
                 errors.push(format!("{name}/{}: fold {a}-{b} leaves the strip", strip.id));
             }
             if !trees.union(a as usize, b as usize) {
                 errors.push(format!("{name}/{}: folds form a cycle at {a}-{b}", strip.id));
             }
-            folds.covered.insert(e);
+            folds.covered[edge] = true;
         }
         if strip.folds.len() + 1 != strip.faces.len() {
             errors.push(format!(
@@ -188,13 +194,12 @@ fn check_coverage(model: &LayoutModel, folds: &Folds, errors: &mut Vec<String>) 
     let name = &model.name;
     let unconnected: BTreeSet<(u32, u32)> =
         model.unconnected.iter().map(|&[a, b]| (a.min(b), a.max(b))).collect();
-    if unconnected.intersection(&folds.covered).next().is_some() {
+    let covered = |e: &(u32, u32)| folds.edges.binary_search(e).is_ok_and(|k| folds.covered[k]);
+    if unconnected.iter().any(covered) {
         errors.push(format!("{name}: an edge reported unconnected is folded"));
     }
-    let missing = folds
-        .edges
-        .iter()
-        .filter(|e| !folds.covered.contains(e) && !unconnected.contains(e))
+    let missing = (folds.edges.iter().zip(&folds.covered))
+        .filter(|&(e, &folded)| !folded && !unconnected.contains(e))
         .count();
     if missing > 0 {
         errors
@@ -269,7 +274,7 @@ fn check_piece(
         return;
     };
     let mut handedness = None;
-    let mut at: BTreeMap<(u32, u32), DVec2> = BTreeMap::new();
+    let mut at: Vec<((u32, u32), DVec2)> = Vec::new();
     for pf in &piece.placed {
         let Some(fv) = faces.get(pf.face as usize) else {
             errors.push(format!("{}/{}: face {} out of range", piece.model, piece.strip, pf.face));
@@ -290,15 +295,19 @@ fn check_piece(
             ));
         }
         check_face_on_sheet(sheet, piece, pf, &pts, errors);
-        for (i, &v) in fv.iter().enumerate() {
-            at.insert((pf.face, v), pts[i]);
-        }
+        at.extend(fv.iter().zip(&pts).map(|(&v, &p)| ((pf.face, v), p)));
         polygons.push((pi, fv.clone(), pts));
     }
     check_texts(piece, errors);
     let key = (piece.model.clone(), piece.strip.clone());
     if let Some((strip_faces, folds)) = models.strip_faces.get(&key) {
-        check_piece_is_its_strip(piece, faces, strip_faces, folds, &at, errors);
+        // By (face, vertex); where a face is placed twice (an error found below), its last.
+        at.sort_by_key(|&(key, _)| key);
+        let at = |key: (u32, u32)| {
+            let k = at.partition_point(|e| e.0 <= key);
+            (k > 0 && at[k - 1].0 == key).then(|| at[k - 1].1)
+        };
+        check_piece_is_its_strip(piece, faces, strip_faces, folds, at, errors);
     }
 }
 
@@ -368,7 +377,7 @@ fn check_piece_is_its_strip(
     faces: &[Vec<u32>],
     strip_faces: &[u32],
     folds: &[[u32; 2]],
-    at: &BTreeMap<(u32, u32), DVec2>,
+    at: impl Fn((u32, u32)) -> Option<DVec2>,
     errors: &mut Vec<String>,
 ) {
     let placed_faces: BTreeSet<u32> = piece.placed.iter().map(|p| p.face).collect();
@@ -381,8 +390,8 @@ fn check_piece_is_its_strip(
     for &[a, b] in folds {
         // A fold naming a face out of range was reported with the strip.
         for &v in faces.get(a as usize).map(Vec::as_slice).unwrap_or_default() {
-            if let (Some(p), Some(q)) = (at.get(&(a, v)), at.get(&(b, v)))
-                && p.distance(*q) > TOL_ABS * 10.0
+            if let (Some(p), Some(q)) = (at((a, v)), at((b, v)))
+                && p.distance(q) > TOL_ABS * 10.0
             {
                 errors.push(format!("{}/{}: fold {a}-{b} is torn apart", piece.model, piece.strip));
             }
@@ -456,19 +465,24 @@ fn convex_overlap(p: &[DVec2], q: &[DVec2]) -> bool {
 
 /// The dual edges of a list of faces: for every mesh edge of exactly two different faces,
 /// that pair, smaller face first.
-fn dual_edges(faces: &[Vec<u32>]) -> BTreeSet<(u32, u32)> {
-    let mut owners: BTreeMap<(u32, u32), Vec<u32>> = BTreeMap::new();
+fn dual_edges(faces: &[Vec<u32>]) -> Vec<(u32, u32)> {
+    // Each face's sides as (mesh edge, face), sorted: the faces of one mesh edge side by side.
+    let mut sides: Vec<((u32, u32), u32)> = Vec::new();
     for (f, fv) in faces.iter().enumerate() {
         for i in 0..fv.len() {
             let (a, b) = (fv[i], fv[(i + 1) % fv.len()]);
-            owners.entry((a.min(b), a.max(b))).or_default().push(f as u32);
+            sides.push(((a.min(b), a.max(b)), f as u32));
         }
     }
-    owners
-        .values()
-        .filter(|fs| fs.len() == 2 && fs[0] != fs[1])
-        .map(|fs| (fs[0].min(fs[1]), fs[0].max(fs[1])))
-        .collect()
+    sides.sort_unstable();
+    let mut edges: Vec<(u32, u32)> = sides
+        .chunk_by(|x, y| x.0 == y.0)
+        .filter(|fs| fs.len() == 2 && fs[0].1 != fs[1].1)
+        .map(|fs| (fs[0].1, fs[1].1))
+        .collect();
+    edges.sort_unstable();
+    edges.dedup();
+    edges
 }
 
 /// Faces on one sheet must not overlap; faces of different pieces must keep `spacing`.

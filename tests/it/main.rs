@@ -51,6 +51,7 @@ mod cutter;
 mod dxf;
 mod examples;
 mod incremental;
+mod layout_check;
 mod lettering;
 mod live_page;
 mod material;
