@@ -29,6 +29,7 @@
 //! stage results on disk under content keys, so the driver runs only what changed.
 
 pub mod cache;
+pub mod cell_hash;
 pub mod cli;
 pub mod diagnostic;
 pub mod flat;

@@ -9,11 +9,10 @@
 //! Determinism: hash maps are only ever looked up by key, never iterated, so no hash order can
 //! reach the output; everything that is iterated is a `Vec` in file order or a sorted `Vec`.
 
-use std::collections::HashMap;
-
 use glam::DVec3;
 
 use super::repair::{self, Faces, Repairs};
+use crate::cell_hash::CellMap;
 use crate::diagnostic::Diagnostic;
 use crate::manifest::{RepairMode, RepairOptions};
 use crate::mesh::{Mesh, newell_normal};
@@ -376,11 +375,12 @@ fn weld(raw: &RawMesh, positions: &[DVec3]) -> Result<Welded, Diagnostic> {
     let tolerance = (WELD_RELATIVE * diagonal).max(WELD_MINIMUM_MM);
     // Cells are counted from `min`, so cell coordinates stay below diagonal / tolerance
     // (at most 1e9) and fit an i64 easily.
-    let cell_of = |p: DVec3| -> [i64; 3] {
+    let cell_of = |p: DVec3| -> (i64, i64, i64) {
         let c = ((p - min) / tolerance).floor();
-        [c.x as i64, c.y as i64, c.z as i64]
+        (c.x as i64, c.y as i64, c.z as i64)
     };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    // Only looked up, never iterated.
+    let mut grid: CellMap<(i64, i64, i64), Vec<u32>> = CellMap::default();
     let mut welded_positions: Vec<DVec3> = Vec::new();
     let mut of_raw = vec![u32::MAX; positions.len()];
     for face in &raw.faces {
@@ -394,7 +394,7 @@ fn weld(raw: &RawMesh, positions: &[DVec3]) -> Result<Welded, Diagnostic> {
             for dx in -1..=1 {
                 for dy in -1..=1 {
                     for dz in -1..=1 {
-                        let key = [cell[0] + dx, cell[1] + dy, cell[2] + dz];
+                        let key = (cell.0 + dx, cell.1 + dy, cell.2 + dz);
                         for &w in grid.get(&key).into_iter().flatten() {
                             let close = welded_positions
                                 .get(w as usize)

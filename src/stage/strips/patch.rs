@@ -8,8 +8,6 @@
 //! mesh itself, the nets on the thickness-offset meshes, which differ by a fraction of a
 //! millimetre.
 
-use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
 use std::sync::Arc;
 
 use crate::flat;
@@ -434,32 +432,7 @@ impl<'m> Patches<'m> {
 
 /// A patch's collision grid: per cell, the faces (by slot) whose bounds meet it. Only looked
 /// up, never iterated, so its order cannot reach an output.
-type CellMap = HashMap<(i64, i64), Vec<u32>, BuildHasherDefault<CellHasher>>;
-
-/// A hash of grid cells by multiply and rotate (as rustc's `FxHasher`): cells are small
-/// integer pairs from the mesh itself, which need no defence against chosen collisions.
-#[derive(Default)]
-struct CellHasher(u64);
-
-impl Hasher for CellHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
-        }
-    }
-
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
-    }
-
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
+type CellMap = crate::cell_hash::CellMap<(i64, i64), Vec<u32>>;
 
 fn cell_of(p: DVec2, cell: f64) -> (i64, i64) {
     ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
