@@ -95,7 +95,19 @@ pub fn convex_hull(points: &[DVec2]) -> Vec<DVec2> {
 /// [`convex_hull`] of `points` into `hull` (cleared first), for loops that reuse their
 /// buffers; `points` is left sorted and without duplicates.
 pub fn convex_hull_into(points: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
-    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    points.sort_by(lowest_first);
+    convex_hull_of_sorted(points, hull);
+}
+
+/// The order [`convex_hull`] sorts points in before its chains: by `x`, then `y`.
+pub fn lowest_first(a: &DVec2, b: &DVec2) -> std::cmp::Ordering {
+    a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
+}
+
+/// [`convex_hull_into`] of points already in [`lowest_first`] order (the same hull: points
+/// that order equal are the same point).
+pub fn convex_hull_of_sorted(points: &mut Vec<DVec2>, hull: &mut Vec<DVec2>) {
+    debug_assert!(points.is_sorted_by(|a, b| lowest_first(a, b).is_le()));
     points.dedup();
     hull.clear();
     let n = points.len();

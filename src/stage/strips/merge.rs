@@ -20,10 +20,14 @@
 //! except at the fewest-strips end, must not raise the sheets the layer's pieces are predicted
 //! to take.
 
+use std::sync::{Arc, OnceLock};
+
 use rayon::prelude::*;
 
 use crate::flat;
-use crate::geom::{Bounds, DVec2, convex_hull, convex_separated_by};
+use crate::geom::{
+    Bounds, DVec2, convex_hull, convex_hull_of_sorted, convex_separated_by, lowest_first,
+};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::dual::{ConnectionId, DualGraph};
 
@@ -39,6 +43,9 @@ pub(super) struct Net {
     pub(super) points: Vec<Vec<DVec2>>,
     hull: Vec<DVec2>,
     area: f64,
+    /// Every face's points with the face's place in the chain, in [`lowest_first`] order:
+    /// made when the net is first cut in parts, so that a long part's hull needs no sort.
+    sorted: OnceLock<Arc<[(DVec2, u32)]>>,
 }
 
 impl Net {
@@ -52,22 +59,41 @@ impl Net {
         self.faces.reverse();
         self.links.reverse();
         self.points.reverse();
+        // The faces' places changed; sorted again if ever needed.
+        self.sorted = OnceLock::new();
         self
     }
 
-    /// Faces `from..to` of the net (its area unknown until measured).
+    /// Faces `from..to` of the net (its area unknown until measured). A part of more than a
+    /// quarter of the faces takes its points in hull order from the whole net's, sorted once;
+    /// a smaller one sorts its own.
     fn part(&self, from: usize, to: usize) -> Net {
-        Net::new(
-            self.faces[from..to].to_vec(),
-            self.links[from..to - 1].to_vec(),
-            self.points[from..to].to_vec(),
-        )
+        let (faces, links) = (self.faces[from..to].to_vec(), self.links[from..to - 1].to_vec());
+        let points = self.points[from..to].to_vec();
+        if 4 * (to - from) <= self.faces.len() {
+            return Net::new(faces, links, points);
+        }
+        let sorted = self.sorted.get_or_init(|| {
+            let mut all: Vec<(DVec2, u32)> = (0..)
+                .zip(&self.points)
+                .flat_map(|(k, face)| face.iter().map(move |&p| (p, k)))
+                .collect();
+            all.sort_by(|a, b| lowest_first(&a.0, &b.0));
+            all.into()
+        });
+        let range = from as u32..to as u32;
+        let mut all: Vec<DVec2> =
+            sorted.iter().filter(|(_, k)| range.contains(k)).map(|&(p, _)| p).collect();
+        let mut hull = Vec::new();
+        convex_hull_of_sorted(&mut all, &mut hull);
+        Net { faces, links, points, hull, area: f64::NAN, sorted: OnceLock::new() }
     }
 
     /// A net of these faces, links and flat points (its area unknown until measured).
     fn new(faces: Vec<FaceId>, links: Vec<ConnectionId>, points: Vec<Vec<DVec2>>) -> Net {
         let all: Vec<DVec2> = points.iter().flatten().copied().collect();
-        Net { faces, links, points, hull: convex_hull(&all), area: f64::NAN }
+        let hull = convex_hull(&all);
+        Net { faces, links, points, hull, area: f64::NAN, sorted: OnceLock::new() }
     }
 }
 
@@ -341,6 +367,7 @@ impl Splicer<'_> {
             points: head.points.clone(),
             hull,
             area,
+            sorted: OnceLock::new(),
         };
         net.faces.extend(&tail.faces);
         net.links.push(c);
@@ -495,6 +522,30 @@ mod tests {
             .filter(|r: &Vec<u32>| !r.is_empty())
             .collect();
         merged(&grid, &rows, |_, _| false, sheet, piece_cost, hold_sheets).len()
+    }
+
+    #[test]
+    fn a_part_has_the_hull_of_its_own_faces() {
+        // The first zigzag row of a saddle grid (collinear and near-collinear corners, some
+        // jittered), laid flat: each square's second triangle, then its first.
+        let grid = shapes::jitter(&shapes::saddle_grid(40, 10.0, 400.0), 0.02, 3);
+        let mesh = grid.to_mesh();
+        let dual = dual_graph(&mesh);
+        let chain: Vec<u32> = (0..40).flat_map(|q| [2 * q + 1, 2 * q]).collect();
+        let mut folded = vec![false; dual.connections.len()];
+        for pair in chain.windows(2) {
+            let c = dual.between(FaceId(pair[0]), FaceId(pair[1])).expect("a zigzag row");
+            folded[c.index()] = true;
+        }
+        let nets = nets(&mesh, &dual, &folded);
+        let net = nets.iter().find(|n| n.faces.len() == 80).expect("the row is one net");
+        let n = net.faces.len();
+        for (from, to) in [(0, n), (1, n), (0, n - 1), (0, 2), (n - 3, n), (10, 70), (0, 21)] {
+            let part = net.part(from, to);
+            let fresh = Net::new(part.faces.clone(), part.links.clone(), part.points.clone());
+            assert_eq!(part.hull, fresh.hull, "faces {from}..{to}");
+            assert_eq!(part.faces, net.faces[from..to]);
+        }
     }
 
     #[test]
