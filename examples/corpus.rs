@@ -29,6 +29,12 @@ fn main() {
         ),
         ("hypar930", shapes::hypar_triangular(30)),
     ];
+    // The speed corpus: saddle grids with 2 mm edges (`scripts/corpus.sh` puts the first two on
+    // A3 and the rest on a 1000 x 1000 sheet).
+    let grids = [(112, "grid25088"), (158, "grid49928"), (224, "grid100k"), (388, "grid300k")];
+    let list = list
+        .into_iter()
+        .chain(grids.map(|(n, name)| (name, shapes::saddle_grid(n, 2.0, 2.0 * n as f64))));
     for (name, s) in list {
         std::fs::write(dir.join(format!("{name}.obj")), s.to_obj(name)).expect("write");
     }
