@@ -122,7 +122,7 @@ impl<'a> Checks<'a> {
     ) -> Option<f64> {
         let number = *value.get();
         let message = if !number.is_finite() {
-            format!("{label} must be a finite number, not {number}")
+            format!("{label} must be a finite number, not {}", Shown(number))
         } else if let Some(broken) = key.bounds.iter().find(|bound| !bound.holds(number)) {
             broken.message(label, number, key.unit)
         } else {
@@ -186,7 +186,7 @@ impl<'a> Checks<'a> {
         }
         self.error(
             span,
-            format!("the {label} [{width}, {height}] is not usable"),
+            format!("the {label} [{}, {}] is not usable", Shown(width), Shown(height)),
             Some(format!(
                 "width and height are millimetres, each more than 0 and at most {MAX_SHEET_SIDE}"
             )),
@@ -232,7 +232,23 @@ impl Bound {
             Bound::LessThan(limit) => ("less than", limit),
         };
         let unit = if limit == 0.0 { "" } else { unit.suffix() };
-        format!("{label} must be {relation} {limit}{unit} (it is {number}{unit})")
+        format!("{label} must be {relation} {}{unit} (it is {}{unit})", Shown(limit), Shown(number))
+    }
+}
+
+/// A number from the manifest as its messages show it: as written for everyday sizes, in
+/// exponent form (`1e300`) when very large or very small, not as its hundreds of digits.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let size = self.0.abs();
+        if size != 0.0 && size.is_finite() && !(1e-6..1e9).contains(&size) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
     }
 }
 
@@ -333,6 +349,21 @@ fn levenshtein(a: &str, b: &str) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_show_short() {
+        let shown = |x: f64| Shown(x).to_string();
+        assert_eq!(shown(420.0), "420");
+        assert_eq!(shown(0.38), "0.38");
+        assert_eq!(shown(-1.0), "-1");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(123456789.0), "123456789");
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-2.5e20), "-2.5e20");
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(f64::INFINITY), "inf");
+    }
 
     #[test]
     fn levenshtein_counts_edits() {

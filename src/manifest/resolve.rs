@@ -18,7 +18,7 @@ use serde::Deserialize;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use super::check::{Checks, closest, list};
+use super::check::{Checks, Shown, closest, list};
 use super::keys;
 use super::raw::{self, Located};
 use super::{
@@ -425,8 +425,10 @@ fn paper(
         checks.error(
             span,
             format!(
-                "the sheet ({} × {} mm) is smaller than its margins (2 × {margin} mm)",
-                sheet.width, sheet.height
+                "the sheet ({} × {} mm) is smaller than its margins (2 × {} mm)",
+                Shown(sheet.width),
+                Shown(sheet.height),
+                Shown(margin)
             ),
             Some("make `margin` smaller or `sheet` larger".into()),
         );
@@ -438,8 +440,9 @@ fn paper(
         checks.error(
             span,
             format!(
-                "spacing ({spacing} mm) leaves no room for pieces: the printable width is {} mm",
-                printable[0]
+                "spacing ({} mm) leaves no room for pieces: the printable width is {} mm",
+                Shown(spacing),
+                Shown(printable[0])
             ),
             Some("spacing is the gap between pieces; a few millimetres is plenty".into()),
         );

@@ -388,6 +388,19 @@ fn too_thick() {
 }
 
 #[test]
+fn huge_numbers_are_shown_short() {
+    let d = error(&MINIMAL.replace("sheet = \"A4\"", "sheet = \"A3\"\nmargin = 1e300"));
+    assert_eq!(d.message, "the sheet (420 × 297 mm) is smaller than its margins (2 × 1e300 mm)");
+    let d = error(&MINIMAL.replace("sheet = \"A4\"", "sheet = \"A3\"\nspacing = 1e300"));
+    assert_eq!(
+        d.message,
+        "spacing (1e300 mm) leaves no room for pieces: the printable width is 410 mm"
+    );
+    let d = error(&MINIMAL.replace("sheet = \"A4\"", "sheet = [1e308, 1e308]"));
+    assert_eq!(d.message, "the sheet size [1e308, 1e308] is not usable");
+}
+
+#[test]
 fn sheet_smaller_than_margins() {
     let text = MINIMAL.replace("sheet = \"A4\"", "sheet = \"A3\"\nmargin = 200");
     let d = error(&text);
