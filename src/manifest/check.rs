@@ -122,7 +122,7 @@ impl<'a> Checks<'a> {
     ) -> Option<f64> {
         let number = *value.get();
         let message = if !number.is_finite() {
-            format!("{label} must be a finite number, not {}", Shown(number))
+            format!("{label} must be a finite number, not {number}")
         } else if let Some(broken) = key.bounds.iter().find(|bound| !bound.holds(number)) {
             broken.message(label, number, key.unit)
         } else {
@@ -236,8 +236,9 @@ impl Bound {
     }
 }
 
-/// A number from the manifest as its messages show it: as written for everyday sizes, in
-/// exponent form (`1e300`) when very large or very small, not as its hundreds of digits.
+/// A number from the manifest as its messages show it: in its shortest decimal form for
+/// everyday sizes (`0.38`, `420`), in exponent form (`1e300`) when very large or very small,
+/// not as hundreds of digits.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Shown(pub f64);
 
