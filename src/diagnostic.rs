@@ -129,3 +129,40 @@ pub fn location_of(text: &str, offset: usize) -> Location {
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     Location { line, column: before[line_start..].chars().count() + 1 }
 }
+
+/// A number (a manifest's, say) as messages show it: in its shortest decimal form for
+/// everyday sizes (`0.38`, `420`), in exponent form (`1e300`) when very large or very small,
+/// not as hundreds of digits.
+#[derive(Clone, Copy, Debug)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let size = self.0.abs();
+        if size != 0.0 && size.is_finite() && !(1e-6..1e9).contains(&size) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_show_short() {
+        let shown = |x: f64| Shown(x).to_string();
+        assert_eq!(shown(420.0), "420");
+        assert_eq!(shown(0.38), "0.38");
+        assert_eq!(shown(-1.0), "-1");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(123456789.0), "123456789");
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-2.5e20), "-2.5e20");
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(f64::NAN), "NaN");
+        assert_eq!(shown(f64::INFINITY), "inf");
+    }
+}

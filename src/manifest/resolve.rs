@@ -18,7 +18,7 @@ use serde::Deserialize;
 use toml::Spanned;
 use toml::de::{DeTable, DeValue};
 
-use super::check::{Checks, Shown, closest, list};
+use super::check::{Checks, closest, list};
 use super::keys;
 use super::raw::{self, Located};
 use super::{
@@ -27,6 +27,7 @@ use super::{
     RepairMode, RepairOptions, SheetSize, SideUp, StripAlgorithm, StripChoice, StripShape,
     TagStyle, Tags,
 };
+use crate::diagnostic::Shown;
 use crate::diagnostic::{Diagnostic, location_of};
 
 /// Named sheet sizes, landscape (width ≥ height), in mm.

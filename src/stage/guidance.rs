@@ -9,7 +9,7 @@
 //! - with the thickness compensation off, paper thicker than 1 % of the mean edge makes the
 //!   layers misalign visibly (Figure 16).
 
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Shown};
 use crate::manifest::{CutterProfile, Paper, SideUp, TagStyle, Tags};
 use crate::mesh::{FaceId, Mesh};
 use crate::stage::Layer;
@@ -44,11 +44,12 @@ pub fn is_laser(profile: &CutterProfile) -> bool {
 /// laser, and tags engraved on the exposed side.
 pub fn project_warnings(paper: &Paper, cutter: &CutterProfile, tags: &Tags) -> Vec<Diagnostic> {
     let t = paper.thickness;
+    let shown = Shown(t);
     let mut warnings = Vec::new();
     if !(MIN_THICKNESS..=MAX_THICKNESS).contains(&t) {
         warnings.push(
             Diagnostic::warning(format!(
-                "paper {t} mm thick is outside the {MIN_THICKNESS}–{MAX_THICKNESS} mm the \
+                "paper {shown} mm thick is outside the {MIN_THICKNESS}–{MAX_THICKNESS} mm the \
                  Double Shell method was tried with"
             ))
             .with_help(if t < MIN_THICKNESS {
@@ -61,7 +62,7 @@ pub fn project_warnings(paper: &Paper, cutter: &CutterProfile, tags: &Tags) -> V
     if is_laser(cutter) && t < MIN_LASER_THICKNESS {
         warnings.push(
             Diagnostic::warning(format!(
-                "paper {t} mm thick is hard to cut on a laser (below {MIN_LASER_THICKNESS} mm)"
+                "paper {shown} mm thick is hard to cut on a laser (below {MIN_LASER_THICKNESS} mm)"
             ))
             .with_help("use card of at least 0.2 mm, or a drag knife (`[cutter] profile`)"),
         );
@@ -180,6 +181,16 @@ mod tests {
 
     fn messages(warnings: &[Diagnostic]) -> Vec<&str> {
         warnings.iter().map(|d| d.message.as_str()).collect()
+    }
+
+    #[test]
+    fn tiny_thickness_is_shown_short() {
+        let warnings =
+            project_warnings(&paper(1e-300), &profile("laser"), &tags(TagStyle::Engrave));
+        assert!(
+            messages(&warnings).iter().any(|m| m.starts_with("paper 1e-300 mm thick is outside"))
+        );
+        assert!(messages(&warnings).iter().all(|m| m.len() < 120), "{warnings:#?}");
     }
 
     #[test]
