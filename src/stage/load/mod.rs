@@ -194,6 +194,22 @@ mod tests {
     }
 
     #[test]
+    fn a_mesh_scaled_to_nothing_names_the_scale() {
+        let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let mut options = options(MeshFormat::Obj, 1e-300);
+        options.repair.mode = RepairMode::Auto;
+        let error = load(obj, &no_resources, &options).expect_err("no face survives");
+        assert_eq!(error.message, "the mesh has no faces left after repair");
+        let help = error.help.as_deref().unwrap_or_default();
+        assert!(help.contains("less than 0.001 mm across") && help.contains("`scale`"), "{help}");
+        // At a sensible scale, a mesh of only degenerate faces gets the other hint.
+        let flat = b"v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n";
+        options.scale = 10.0;
+        let error = load(flat, &no_resources, &options).expect_err("the face is degenerate");
+        assert!(error.help.as_deref().unwrap_or_default().contains("right file"), "{error}");
+    }
+
+    #[test]
     fn obj_byte_order_mark_is_not_part_of_the_first_vertex() {
         let loaded =
             load_as(MeshFormat::Obj, b"\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();

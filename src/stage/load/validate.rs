@@ -13,7 +13,7 @@ use glam::DVec3;
 
 use super::repair::{self, Faces, Repairs};
 use crate::cell_hash::CellMap;
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Shown};
 use crate::manifest::{RepairMode, RepairOptions};
 use crate::mesh::{Mesh, newell_normal};
 
@@ -31,6 +31,8 @@ pub const MAX_FILE_BYTES: u64 = 512 << 20;
 const WELD_RELATIVE: f64 = 1e-9;
 /// The welding tolerance never drops below this, so a mesh of one repeated point still welds.
 const WELD_MINIMUM_MM: f64 = 1e-12;
+/// A mesh smaller than this across, mm, is taken to be scaled wrongly when no face survives.
+const TINY_MESH_MM: f64 = 1e-3;
 /// A face whose area is below this times the squared diagonal is degenerate.
 const AREA_RELATIVE: f64 = 1e-12;
 /// A polygon may leave its plane by this fraction of its diameter (exporters round).
@@ -256,9 +258,16 @@ pub(super) fn validate(
         }
     };
     if faces.faces.is_empty() {
-        return Err(Diagnostic::error("the mesh has no faces left after repair").with_help(
-            "every face was degenerate or a duplicate; check that this is the right file",
-        ));
+        let help = if welded.diagonal < TINY_MESH_MM {
+            format!(
+                "the mesh is less than {} mm across after scaling, too small for any face to \
+                 keep its shape; check the model's `scale` and the units the file was exported in",
+                Shown(TINY_MESH_MM)
+            )
+        } else {
+            "every face was degenerate or a duplicate; check that this is the right file".into()
+        };
+        return Err(Diagnostic::error("the mesh has no faces left after repair").with_help(help));
     }
     let oriented = orient(&raw, &positions, faces, &mut warnings)?;
     repairs.faces_reoriented = oriented.reoriented;
