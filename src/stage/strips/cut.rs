@@ -42,6 +42,15 @@ pub(super) fn predicted_sheets(area: f64, sheet: f64) -> usize {
     if area <= 0.0 { 0 } else { (area / (PACKING * sheet)).ceil() as usize }
 }
 
+/// How a layer picks among the cuttings of its piece costs, after the fewest connections lost:
+/// the fewest predicted sheets, then the fewest pieces; or the least pieces plus a sheet
+/// weighed as so many pieces (a cutting may save pieces at a sheet's price).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Pick {
+    Sheets,
+    Weighed(usize),
+}
+
 /// What pieces must fit: the printable area less the fit slack, mm.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct CutRules {
@@ -52,24 +61,30 @@ pub(super) struct CutRules {
 }
 
 /// Cuts both layers' chains for the sheet (layer A first, where B folds; then B, where A
-/// still folds), each layer with the best of `piece_costs` (see the module doc), joins the
-/// pieces again ([`merge`]; never raising a layer's predicted sheets if `hold_sheets`), and
-/// measures the result: what each layer's strips take on the sheet. Strips that branch are
-/// measured but not cut. `fit` is what a strip must fit.
-pub(super) fn for_sheet(
-    mesh: &Mesh,
-    dual: &DualGraph,
+/// still folds), each layer with the best of `piece_costs` by its [`Pick`] (see the module
+/// doc), joins the pieces again ([`merge`]; never raising a layer's predicted sheets if
+/// `hold_sheets`), and measures the result: what each layer's strips take on the sheet.
+/// Strips that branch are measured but not cut. `fit` is what a strip must fit.
+///
+/// `picks` name the picks of layers A and B; the first's cutting is made, the other distinct
+/// cuttings are returned cut but not yet joined ([`Pending`]): they share the first's
+/// programmes, and picks that choose alike are made once. The paper's algorithm, kept as the
+/// paper has it for comparison, is not joined.
+pub(super) fn for_sheet<'m>(
+    mesh: &'m Mesh,
+    dual: &'m DualGraph,
     sets: StripSets,
     fit: PatchRules,
     piece_costs: &[Option<f64>],
+    picks: &[[Pick; 2]],
     hold_sheets: bool,
-) -> Result<StripSets, TooLarge> {
+) -> Result<(StripSets, Vec<Pending<'m>>), TooLarge> {
     let open = PatchRules { width: f64::INFINITY, height: f64::INFINITY, ..fit };
     let singles = singletons(mesh, dual, open)?;
     let rules = CutRules { width: fit.width, height: fit.height };
     if !invariants::strips_are_chains(dual, &sets) {
         let footprint = measure(dual, &singles, &sets, &rules);
-        return Ok(StripSets { footprint, ..sets });
+        return Ok((StripSets { footprint, ..sets }, Vec::new()));
     }
     let mut layers = [Folding::new(singles.clone(), dual), Folding::new(singles.clone(), dual)];
     for (layer, strips) in layers.iter_mut().zip(&sets.layers) {
@@ -81,52 +96,176 @@ pub(super) fn for_sheet(
             }
         }
     }
-    let [mut a, mut b] = layers;
-    // What A's cuts lose, B may still fold before it is cut in turn (its patches check
-    // overlap only; the cut after them makes every piece fit). What B's cuts lose stays
-    // unfolded: A is cut already, and folding it there would join pieces unchecked.
-    let (lost, cost_a) = cut(&mut a, &b.folded, &rules, piece_costs);
-    for c in lost {
-        b.try_fold(c);
+    let [a, b] = layers;
+    let sheet = rules.width * rules.height;
+    let of_a = cuttings(&a, &b.folded, &rules, piece_costs);
+    let picked_a: Vec<usize> = picks.iter().map(|p| of_a.pick(p[0], sheet)).collect();
+    let mut distinct_a: Vec<usize> = Vec::new();
+    for &k in &picked_a {
+        if !distinct_a.contains(&k) {
+            distinct_a.push(k);
+        }
     }
-    let (_, cost_b) = cut(&mut b, &a.folded, &rules, piece_costs);
-    // The pieces laid flat afresh and joined where that pays (not for the paper's algorithm,
-    // kept as the paper has it for comparison). The cut layers' patches, a mesh's worth each,
-    // are dropped first.
-    let folded = [std::mem::take(&mut a.folded), std::mem::take(&mut b.folded)];
-    drop((a, b));
-    let (folded, footprint) = if sets.algorithm == Algorithm::Paper {
-        let [a, b] = folded.map(|folded| {
-            let mut layer = Folding::new(singles.clone(), dual);
-            for strip in strips_of_folds(mesh, dual, &folded) {
-                for c in outward(dual, &strip) {
-                    layer.try_fold(c);
-                }
-            }
-            layer
-        });
-        let footprint = [&a, &b].map(|layer| {
-            let strips = strips_of_folds(mesh, dual, &layer.folded);
-            // Each piece lies within one of its layer's patches, in that patch's frame.
-            layer_area(&layer.patches, &strips, &rules)
-        });
-        ([a.folded, b.folded], footprint)
-    } else {
-        // Splices cut where the other layer folds: one layer at a time, B seeing A's cuts.
-        let splicer = merge::Splicer { mesh, dual, fit, rules, hold_sheets };
-        let [folded_a, folded_b] = folded;
-        let a = splicer.splice(merge::nets(mesh, dual, &folded_a), &folded_b, cost_a);
-        let folded_a = merge::folds(dual, &a);
-        let b = splicer.splice(merge::nets(mesh, dual, &folded_b), &folded_a, cost_b);
-        let folded_b = merge::folds(dual, &b);
-        ([folded_a, folded_b], [&a, &b].map(|nets| nets.iter().map(|n| n.area()).sum()))
+    // The first pick's cutting of A is cut through B now; A's other cuttings only when their
+    // results are asked for (each with a copy of B as it stands before any of A's cuts).
+    let b_picks = |ka: usize| -> Vec<Pick> {
+        picks.iter().zip(&picked_a).filter(|(_, k)| **k == ka).map(|(p, _)| p[1]).collect()
     };
-    let [folded_a, folded_b] = folded;
+    let mut later: Vec<Pending<'_>> = distinct_a[1..]
+        .iter()
+        .map(|&ka| {
+            let mut folded_a = a.folded.clone();
+            let lost = of_a.apply(ka, &mut folded_a);
+            let cost_a = of_a.tried[ka].piece_cost;
+            let half = HalfCut { folded_a, lost, cost_a, b: b.clone(), picks: b_picks(ka) };
+            Pending::HalfCut(Box::new(half), piece_costs.to_vec())
+        })
+        .collect();
+    let ka = distinct_a[0];
+    let mut folded_a = a.folded.clone();
+    let lost = of_a.apply(ka, &mut folded_a);
+    let half = HalfCut { folded_a, lost, cost_a: of_a.tried[ka].piece_cost, b, picks: b_picks(ka) };
+    drop(a);
+    let mut cut = half.cut_b(&rules, piece_costs).into_iter();
+    let first = cut.next().expect("a pick");
+    later.splice(0..0, cut.map(Pending::Cut));
+    let others = later;
+    if sets.algorithm != Algorithm::Paper {
+        return Ok((first.join(mesh, dual, fit, hold_sheets, sets.algorithm), others));
+    }
+    // The paper's strips, laid flat afresh, as they were cut.
+    let [a, b] = first.folded.map(|folded| {
+        let mut layer = Folding::new(singles.clone(), dual);
+        for strip in strips_of_folds(mesh, dual, &folded) {
+            for c in outward(dual, &strip) {
+                layer.try_fold(c);
+            }
+        }
+        layer
+    });
+    let footprint = [&a, &b].map(|layer| {
+        let strips = strips_of_folds(mesh, dual, &layer.folded);
+        // Each piece lies within one of its layer's patches, in that patch's frame.
+        layer_area(&layer.patches, &strips, &rules)
+    });
+    let folded = [a.folded, b.folded];
+    Ok((measured(mesh, dual, folded, footprint, sets.algorithm), others))
+}
+
+/// Cuttings [`for_sheet`] was asked for beyond the first, made when their results are asked
+/// for ([`Pending::finish`]).
+pub(super) enum Pending<'m> {
+    /// Both layers cut; the pieces are still to be joined.
+    Cut(Cut),
+    /// Layer A cut; B still to be cut, once per pick, with these piece costs.
+    HalfCut(Box<HalfCut<'m>>, Vec<Option<f64>>),
+}
+
+impl Pending<'_> {
+    /// The strip sets of these cuttings (one per distinct cutting of B), their pieces joined.
+    pub(super) fn finish(
+        self,
+        mesh: &Mesh,
+        dual: &DualGraph,
+        fit: PatchRules,
+        hold_sheets: bool,
+        algorithm: Algorithm,
+    ) -> Vec<StripSets> {
+        let cuts = match self {
+            Pending::Cut(cut) => vec![cut],
+            Pending::HalfCut(half, piece_costs) => {
+                let rules = CutRules { width: fit.width, height: fit.height };
+                half.cut_b(&rules, &piece_costs)
+            }
+        };
+        cuts.into_iter().map(|cut| cut.join(mesh, dual, fit, hold_sheets, algorithm)).collect()
+    }
+}
+
+/// Layer A cut (its folds, the connections its cuts lose, its piece cost) and layer B as it
+/// was before, to be cut with each of `picks`.
+pub(super) struct HalfCut<'m> {
+    folded_a: Vec<bool>,
+    lost: Vec<ConnectionId>,
+    cost_a: Option<f64>,
+    b: Folding<'m>,
+    picks: Vec<Pick>,
+}
+
+impl HalfCut<'_> {
+    /// Layer B cut with each pick, where A still folds: one cutting per distinct choice, in
+    /// the order of the picks.
+    fn cut_b(mut self, rules: &CutRules, piece_costs: &[Option<f64>]) -> Vec<Cut> {
+        // What A's cuts lose, B may still fold before it is cut in turn (its patches check
+        // overlap only; the cut after them makes every piece fit). What B's cuts lose stays
+        // unfolded: A is cut already, and folding it there would join pieces unchecked.
+        for &c in &self.lost {
+            self.b.try_fold(c);
+        }
+        let of_b = cuttings(&self.b, &self.folded_a, rules, piece_costs);
+        let sheet = rules.width * rules.height;
+        let mut chosen: Vec<usize> = Vec::new();
+        for &pick in &self.picks {
+            let kb = of_b.pick(pick, sheet);
+            if !chosen.contains(&kb) {
+                chosen.push(kb);
+            }
+        }
+        chosen
+            .into_iter()
+            .map(|kb| {
+                let mut folded_b = self.b.folded.clone();
+                of_b.apply(kb, &mut folded_b);
+                let costs = [self.cost_a, of_b.tried[kb].piece_cost];
+                Cut { folded: [self.folded_a.clone(), folded_b], costs }
+            })
+            .collect()
+    }
+}
+
+/// Both layers cut, the pieces not yet joined again: each layer's folds, and the piece cost
+/// its cutting was made with.
+pub(super) struct Cut {
+    folded: [Vec<bool>; 2],
+    costs: [Option<f64>; 2],
+}
+
+impl Cut {
+    /// The pieces laid flat afresh and joined where that pays ([`merge`]), one layer at a
+    /// time, B seeing A's cuts; the strip sets they make, with what each layer takes.
+    fn join(
+        self,
+        mesh: &Mesh,
+        dual: &DualGraph,
+        fit: PatchRules,
+        hold_sheets: bool,
+        algorithm: Algorithm,
+    ) -> StripSets {
+        let rules = CutRules { width: fit.width, height: fit.height };
+        let splicer = merge::Splicer { mesh, dual, fit, rules, hold_sheets };
+        let [folded_a, folded_b] = self.folded;
+        let a = splicer.splice(merge::nets(mesh, dual, &folded_a), &folded_b, self.costs[0]);
+        let folded_a = merge::folds(dual, &a);
+        let b = splicer.splice(merge::nets(mesh, dual, &folded_b), &folded_a, self.costs[1]);
+        let folded_b = merge::folds(dual, &b);
+        let footprint = [&a, &b].map(|nets| nets.iter().map(|n| n.area()).sum());
+        measured(mesh, dual, [folded_a, folded_b], footprint, algorithm)
+    }
+}
+
+/// The strip sets of two layers' folds, with what each layer takes on the sheet.
+fn measured(
+    mesh: &Mesh,
+    dual: &DualGraph,
+    [folded_a, folded_b]: [Vec<bool>; 2],
+    footprint: [f64; 2],
+    algorithm: Algorithm,
+) -> StripSets {
     let cut_layers =
         [strips_of_folds(mesh, dual, &folded_a), strips_of_folds(mesh, dual, &folded_b)];
-    let mut cut_sets = assemble(mesh, dual, cut_layers, [folded_a, folded_b], sets.algorithm);
+    let mut cut_sets = assemble(mesh, dual, cut_layers, [folded_a, folded_b], algorithm);
     cut_sets.footprint = footprint;
-    Ok(cut_sets)
+    cut_sets
 }
 
 /// What each layer's strips take on the sheet, each layer laid flat once.
@@ -360,15 +499,60 @@ struct Plan {
     value: Value,
 }
 
-/// Cuts every chain of `layer` (see the module doc), with the best of `piece_costs`. `other`
-/// says which connections the other layer folds. Returns the connections cut that the other
-/// layer does not fold (lost unless someone folds them again), and the piece cost chosen.
-fn cut(
-    layer: &mut Folding<'_>,
+/// A layer's cuttings, one per piece cost: what each loses and takes, and its cuts.
+struct Cuttings {
+    tried: Vec<Tried>,
+}
+
+/// One piece cost's cutting of a layer: connections it loses (cuts where the other layer does
+/// not fold), pieces and the area they take, and the cuts.
+struct Tried {
+    lost: u32,
+    pieces: u32,
+    area: f64,
+    cuts: Vec<ConnectionId>,
+    lost_cuts: Vec<ConnectionId>,
+    piece_cost: Option<f64>,
+}
+
+impl Cuttings {
+    /// The cutting `pick` chooses (the first of equals), on sheets of `sheet` area.
+    fn pick(&self, pick: Pick, sheet: f64) -> usize {
+        let key = |t: &Tried| {
+            let sheets = predicted_sheets(t.area, sheet);
+            match pick {
+                Pick::Sheets => (t.lost, sheets, t.pieces),
+                Pick::Weighed(pieces) => (t.lost, t.pieces as usize + pieces * sheets, t.pieces),
+            }
+        };
+        (0..self.tried.len())
+            .fold(None, |best: Option<usize>, k| match best {
+                Some(b) if key(&self.tried[b]) <= key(&self.tried[k]) => Some(b),
+                _ => Some(k),
+            })
+            .unwrap_or(0)
+    }
+
+    /// Makes cutting `k`'s cuts in a layer's `folded`; returns the connections cut that the
+    /// other layer does not fold (lost unless someone folds them again), sorted. No cutting
+    /// (no chains to cut) cuts nothing.
+    fn apply(&self, k: usize, folded: &mut [bool]) -> Vec<ConnectionId> {
+        let Some(tried) = self.tried.get(k) else { return Vec::new() };
+        for c in &tried.cuts {
+            folded[c.index()] = false;
+        }
+        tried.lost_cuts.clone()
+    }
+}
+
+/// Every chain of `layer` cut (see the module doc) with each of `piece_costs`. `other` says
+/// which connections the other layer folds.
+fn cuttings(
+    layer: &Folding<'_>,
     other: &[bool],
     rules: &CutRules,
     piece_costs: &[Option<f64>],
-) -> (Vec<ConnectionId>, Option<f64>) {
+) -> Cuttings {
     let dual = layer.dual();
     let mut chains: Vec<(Vec<&[DVec2]>, Vec<ConnectionId>)> = Vec::new();
     // Pieces that are not chains of two or more (single faces) take what they take whatever
@@ -387,41 +571,36 @@ fn cut(
             }
         }
     }
-    let sheet = rules.width * rules.height;
     // Each chain's programme is its own: they run in parallel, their plans in chain order.
     let plans: Vec<Vec<Plan>> = chains
         .par_iter()
         .map(|(points, via)| plans(points, via, other, rules, piece_costs))
         .collect();
-    // Per piece cost tried: (connections lost, predicted sheets, pieces), the cuts, the cost.
-    struct Tried {
-        key: (u32, usize, u32),
-        cuts: Vec<ConnectionId>,
-        piece_cost: Option<f64>,
-    }
-    let mut best: Option<Tried> = None;
-    for (p, &piece_cost) in piece_costs.iter().enumerate() {
-        let mut cuts = Vec::new();
-        let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
-        for ((_, via), plans) in chains.iter().zip(&plans) {
-            let plan = &plans[p];
-            cuts.extend(plan.cuts.iter().map(|&k| via[k - 1]));
-            total.lost += plan.value.lost;
-            total.pieces += plan.value.pieces;
-            total.area += plan.value.area;
-        }
-        let key = (total.lost, predicted_sheets(total.area, sheet), total.pieces);
-        if best.as_ref().is_none_or(|b| key < b.key) {
-            best = Some(Tried { key, cuts, piece_cost });
-        }
-    }
-    let (cuts, chosen) = best.map(|b| (b.cuts, b.piece_cost)).unwrap_or_default();
-    let mut lost: Vec<ConnectionId> = cuts.iter().copied().filter(|c| !other[c.index()]).collect();
-    for c in cuts {
-        layer.unfold(c);
-    }
-    lost.sort_unstable();
-    (lost, chosen)
+    let tried = (0..piece_costs.len())
+        .map(|p| {
+            let mut cuts = Vec::new();
+            let mut total = Value { pieces: fixed.0 as u32, area: fixed.1, ..Value::ZERO };
+            for ((_, via), plans) in chains.iter().zip(&plans) {
+                let plan = &plans[p];
+                cuts.extend(plan.cuts.iter().map(|&k| via[k - 1]));
+                total.lost += plan.value.lost;
+                total.pieces += plan.value.pieces;
+                total.area += plan.value.area;
+            }
+            let mut lost_cuts: Vec<ConnectionId> =
+                cuts.iter().copied().filter(|c| !other[c.index()]).collect();
+            lost_cuts.sort_unstable();
+            Tried {
+                lost: total.lost,
+                pieces: total.pieces,
+                area: total.area,
+                cuts,
+                lost_cuts,
+                piece_cost: piece_costs[p],
+            }
+        })
+        .collect();
+    Cuttings { tried }
 }
 
 /// Cut points per sheet diagonal the programme chooses among, at most: finer than that moves

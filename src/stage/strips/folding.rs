@@ -8,6 +8,7 @@ use crate::stage::dual::{ConnectionId, DualGraph};
 use super::patch::Patches;
 
 /// Chains as adjacency: per face, up to two linked connections.
+#[derive(Clone)]
 pub(super) struct Chains {
     pub(super) links: Vec<[Option<ConnectionId>; 2]>,
     pub(super) faces: Vec<[Option<FaceId>; 2]>,
@@ -62,6 +63,7 @@ impl Chains {
 
 /// One layer's fold state while its strips are folded and cut: its rigid patches, its folds,
 /// and its chain structure (the degree limit the patches do not know about).
+#[derive(Clone)]
 pub(super) struct Folding<'m> {
     pub(super) patches: Patches<'m>,
     dual: &'m DualGraph,
@@ -97,16 +99,6 @@ impl<'m> Folding<'m> {
     /// The dual graph the layer folds.
     pub(super) fn dual(&self) -> &'m DualGraph {
         self.dual
-    }
-
-    /// Unfolds `c` again: a cut. The patches keep the joined geometry (a superset of each
-    /// piece's, so later overlap checks stay safe), and never join across `c` again.
-    pub(super) fn unfold(&mut self, c: ConnectionId) {
-        if self.folded[c.index()] {
-            let [f, g] = self.dual.connection(c).faces;
-            self.folded[c.index()] = false;
-            self.chains.unlink(c, f, g);
-        }
     }
 
     /// Folds, where it still can, connections the other layer folds: walking each of the

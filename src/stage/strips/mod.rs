@@ -57,6 +57,7 @@ use crate::mesh::{FaceId, Mesh};
 use crate::stage::Layer;
 use crate::stage::dual::{ConnectionId, DualGraph};
 use canonical::Canonical;
+use cut::Pick;
 use sheet::{TooLarge, fit_size};
 
 pub use optimum::{Optimum, optimum, unconnected_lower_bound};
@@ -313,9 +314,9 @@ pub fn select(
     // One candidate: its strip sets, or `None` where `regular` finds no grid under `auto`;
     // with a note when `regular` was asked for by name and had to fall back.
     let run =
-        |algorithm: Algorithm| -> Result<Option<(StripSets, Option<Diagnostic>)>, Diagnostic> {
+        |algorithm: Algorithm| -> Result<Option<(StripSets, Trades<'_>, Option<Diagnostic>)>, Diagnostic> {
             Ok(Some(match attempt(&copy, dual, options, algorithm)? {
-                Attempt::Sets(sets) => (sets, None),
+                Attempt::Sets(sets, trades) => (sets, trades, None),
                 Attempt::NotAGrid(_) if options.algorithm != Algorithm::Regular => {
                     return Ok(None);
                 }
@@ -326,11 +327,12 @@ pub fn select(
                          instead"
                     ))
                     .with_help("`algorithm = \"auto\"` makes this choice silently");
-                    let Attempt::Sets(sets) = attempt(&copy, dual, options, Algorithm::Cover)?
+                    let Attempt::Sets(sets, trades) =
+                        attempt(&copy, dual, options, Algorithm::Cover)?
                     else {
                         unreachable!("only `regular` asks for a grid")
                     };
-                    (sets, Some(note))
+                    (sets, trades, Some(note))
                 }
             }))
         };
@@ -341,14 +343,33 @@ pub fn select(
     results.reverse();
     let mut trials = Vec::new();
     let mut kept = Vec::new();
+    let mut trades = Vec::new();
     let mut notes = Vec::new();
     for result in results {
-        let Some((sets, note)) = result? else { continue };
+        let Some((sets, own, note)) = result? else { continue };
         notes.extend(note);
         trials.push(Trial { algorithm: sets.algorithm, figures: sets.figures(dual) });
         kept.push(sets);
+        trades.push(own);
     }
-    let mut best = choose(mesh, dual, options, kept).expect("cover always runs or is the fallback");
+    // The layers' estimates serve the choice and the trade.
+    let estimates = Estimates::new(mesh, dual, options);
+    let best = choose(&estimates, &kept).expect("cover always runs or is the fallback");
+    let chosen = kept.swap_remove(best);
+    // In the balanced economy the first best may still be traded for its own chains cut
+    // otherwise, or for another algorithm's result, where that costs less; its algorithm's
+    // trial then reports what it was traded for.
+    let mut best = match (options.economy, options.shape) {
+        (Economy::Balanced, Shape::Chain) => {
+            let mut offers = trades.swap_remove(best).finish(&copy, dual);
+            offers.extend(kept);
+            trade(&estimates, chosen, offers)
+        }
+        _ => chosen,
+    };
+    for trial in trials.iter_mut().filter(|t| t.algorithm == best.algorithm) {
+        trial.figures = best.figures(dual);
+    }
     best.warnings.extend(notes);
     best.trials = trials;
     number::number(mesh, &mut best.layers);
@@ -357,9 +378,9 @@ pub fn select(
 }
 
 /// What one algorithm gives on a mesh.
-enum Attempt {
-    /// Its strip sets, in the mesh's own ids.
-    Sets(StripSets),
+enum Attempt<'m> {
+    /// Its strip sets, in the mesh's own ids, and the same chains cut otherwise.
+    Sets(StripSets, Trades<'m>),
     /// Only from `regular`: why the mesh is not a grid, naming faces by the mesh's own ids.
     NotAGrid(String),
 }
@@ -370,12 +391,12 @@ enum Attempt {
 /// ([`fewest_strips`]) is kept, after growing each into trees when trees were asked for (the
 /// best chains do not always grow into the best trees). Fails only on a face too large for the
 /// sheet.
-fn attempt(
-    copy: &Canonical,
+fn attempt<'m>(
+    copy: &'m Canonical,
     dual: &DualGraph,
     options: &StripOptions,
     algorithm: Algorithm,
-) -> Result<Attempt, Diagnostic> {
+) -> Result<Attempt<'m>, Diagnostic> {
     let seed_face =
         options.seed_face.map(|f| if f.index() < dual.face_count() { copy.face(f) } else { f });
     let inner = StripOptions { seed_face, ..options.clone() };
@@ -402,8 +423,8 @@ fn attempt(
     let rules = sheet::patch_rules(mesh, options);
     // At the fewest-strips end the joins may take more sheets; otherwise they must not.
     let hold_sheets = options.economy != Economy::Strips;
-    let for_sheet = |sets, costs: &[Option<f64>]| {
-        cut::for_sheet(mesh, copy_dual, sets, rules, costs, hold_sheets)
+    let for_sheet = |sets, costs: &[Option<f64>], pick| {
+        cut::for_sheet(mesh, copy_dual, sets, rules, costs, pick, hold_sheets)
     };
     // Trees grow from the chains as they would be cut for the sheet, so they never do worse
     // than those chains; asked for to have fewer strips, they are then only measured.
@@ -411,7 +432,8 @@ fn attempt(
         Shape::Tree if algorithm != Algorithm::Paper => results
             .into_par_iter()
             .map(|sets| {
-                trees::grow_trees(mesh, copy_dual, &inner, for_sheet(sets, &options.piece_costs())?)
+                let (cut, _) = for_sheet(sets, &options.piece_costs(), &[[Pick::Sheets; 2]])?;
+                trees::grow_trees(mesh, copy_dual, &inner, cut)
             })
             .collect::<Result<_, _>>()
             .map_err(too_large)?,
@@ -423,14 +445,47 @@ fn attempt(
         Algorithm::Cover => vec![fewest_strips(copy_dual, options.shape, results)],
         _ => results,
     };
-    // Chains cut for the sheet, every result measured.
-    let results: Vec<StripSets> = results
+    // Chains cut for the sheet, every result measured. In the balanced economy each is also
+    // cut where a sheet is worth `SHEET_IN_STRIPS` pieces, in either layer or both: the
+    // chosen result's other cuttings are then offered as trades ([`trade`]).
+    const WEIGHED: Pick = Pick::Weighed(SHEET_IN_STRIPS);
+    let picks: &[[Pick; 2]] = match (options.economy, options.shape, algorithm) {
+        (_, _, Algorithm::Paper) => &[[Pick::Sheets; 2]],
+        (Economy::Balanced, Shape::Chain, _) => {
+            &[[Pick::Sheets; 2], [WEIGHED, Pick::Sheets], [Pick::Sheets, WEIGHED], [WEIGHED; 2]]
+        }
+        _ => &[[Pick::Sheets; 2]],
+    };
+    let cut: Vec<(StripSets, Vec<cut::Pending>)> = results
         .into_par_iter()
-        .map(|sets| for_sheet(sets, &economy_costs(options)))
+        .map(|sets| for_sheet(sets, &economy_costs(options), picks))
         .collect::<Result<_, _>>()
         .map_err(too_large)?;
-    let best = choose(mesh, copy_dual, options, results).expect("a result");
-    Ok(Attempt::Sets(copy.restore(dual, best)))
+    let (mut results, mut pending): (Vec<StripSets>, Vec<_>) = cut.into_iter().unzip();
+    let best = choose(&Estimates::new(mesh, copy_dual, options), &results).expect("a result");
+    let trades = Trades { pending: pending.swap_remove(best), fit: rules, hold_sheets, algorithm };
+    Ok(Attempt::Sets(copy.restore(dual, results.swap_remove(best)), trades))
+}
+
+/// A result's chains cut otherwise ([`cut::Pending`]), on the canonical copy: offered as
+/// trades ([`trade`]) if the result is chosen, and only then joined.
+struct Trades<'m> {
+    pending: Vec<cut::Pending<'m>>,
+    fit: patch::PatchRules,
+    hold_sheets: bool,
+    algorithm: Algorithm,
+}
+
+impl Trades<'_> {
+    /// The trades' strip sets, in the mesh's own ids (`dual` is the mesh's dual graph).
+    fn finish(self, copy: &Canonical, dual: &DualGraph) -> Vec<StripSets> {
+        let (fit, hold, algorithm) = (self.fit, self.hold_sheets, self.algorithm);
+        self.pending
+            .into_par_iter()
+            .flat_map_iter(|p| p.finish(&copy.mesh, &copy.dual, fit, hold, algorithm))
+            .map(|sets| copy.restore(dual, sets))
+            .collect()
+    }
 }
 
 /// The results in order, each strip set only at its first appearance.
@@ -474,7 +529,7 @@ fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Str
     best.expect("an algorithm gives at least one result")
 }
 
-/// The selection kept of several (on `mesh`, whose dual graph is `dual`): the first best by
+/// The selection kept of several (on the estimates' mesh), by index: the first best by
 /// [`first_best`]; in the `balanced` economy with chains, then, of those that leave no more
 /// connections unconnected and have at least [`MIN_SAVING`] fewer strips, the one with the
 /// fewest strips among those a quick nest ([`nest::estimate`](crate::stage::nest::estimate))
@@ -482,15 +537,11 @@ fn fewest_strips(dual: &DualGraph, shape: Shape, results: Vec<StripSets>) -> Str
 /// rectangles misjudge curled strips, which nest into each other: on the 1280-face icosphere
 /// `cover`'s 51 strips take the 2 + 2 sheets `straight`'s 72 take, though their rectangles add
 /// up to more.
-fn choose(
-    mesh: &Mesh,
-    dual: &DualGraph,
-    options: &StripOptions,
-    mut results: Vec<StripSets>,
-) -> Option<StripSets> {
+fn choose(estimates: &Estimates<'_>, results: &[StripSets]) -> Option<usize> {
+    let (dual, options) = (estimates.dual, estimates.options);
     let strips = |s: &StripSets| s.layers[0].len() + s.layers[1].len();
     let chains = |s: &StripSets| invariants::strips_are_chains(dual, s);
-    let best = first_best(dual, options, &results)?;
+    let best = first_best(dual, options, results)?;
     let mut chosen = best;
     if options.economy == Economy::Balanced
         && options.shape == Shape::Chain
@@ -508,14 +559,7 @@ fn choose(
         if !fewer.is_empty() {
             // Fewest strips first (ties in the order given): the first within the limit wins.
             fewer.sort_by_key(|&k| strips(&results[k]));
-            let sheets = |k: usize, l: usize, cap: usize| {
-                estimated_sheets(mesh, dual, options, &results[k], l, cap)
-            };
-            // Both layers at once: each estimate is a small nest of its own.
-            let both = |k: usize, cap: [usize; 2]| {
-                let (a, b) = rayon::join(|| sheets(k, 0, cap[0]), || sheets(k, 1, cap[1]));
-                [a, b]
-            };
+            let both = |k: usize, cap: [usize; 2]| estimates.both(&results[k], cap);
             let limit = both(best, [usize::MAX; 2]);
             let within = |&k: &usize| {
                 let [a, b] = both(k, limit);
@@ -524,7 +568,116 @@ fn choose(
             chosen = fewer.into_iter().find(within).unwrap_or(best);
         }
     }
-    Some(results.swap_remove(chosen))
+    Some(chosen)
+}
+
+/// The balanced economy's trade of sheets for strips: `chosen`, or the one of `trades` with
+/// fewer strips (its chains cut otherwise, [`Pick::Weighed`] in one layer or both, or another
+/// algorithm's) that costs least by [`Costs`], its sheets per layer estimated by a quick nest.
+/// A trade must keep chains and leave no more connections unconnected.
+fn trade(estimates: &Estimates<'_>, chosen: StripSets, trades: Vec<StripSets>) -> StripSets {
+    let (dual, options) = (estimates.dual, estimates.options);
+    let strips = |s: &StripSets| s.layers[0].len() + s.layers[1].len();
+    if !invariants::strips_are_chains(dual, &chosen) {
+        return chosen;
+    }
+    let mut trades: Vec<StripSets> = trades
+        .into_iter()
+        .filter(|t| {
+            strips(t) < strips(&chosen)
+                && t.unconnected.len() <= chosen.unconnected.len()
+                && invariants::strips_are_chains(dual, t)
+        })
+        .collect();
+    if trades.is_empty() {
+        return chosen;
+    }
+    // Fewest strips first (ties in the order given).
+    trades.sort_by_key(strips);
+    let limit = estimates.both(&chosen, [usize::MAX; 2]);
+    let (floor, cap) = sheet_bounds(estimates.mesh, options, limit);
+    let costs = Costs { best: (strips(&chosen), limit), floor, cap };
+    let estimate = |k: usize, caps: [usize; 2]| estimates.both(&trades[k], caps);
+    let candidates = trades.iter().enumerate().map(|(k, t)| (strips(t), k));
+    match costs.cheapest(candidates, estimate) {
+        Some(k) => trades.swap_remove(k),
+        None => chosen,
+    }
+}
+
+/// What a sheet is worth in strips where the balanced economy trades them (`cut.rs`'s
+/// [`Pick::Weighed`]): the paper's Table 1 has about 1.3 min of assembly per strip (79 min
+/// for the 930-face hypar's 60) and about 8 min of cutting per sheet (16 min for its two).
+const SHEET_IN_STRIPS: usize = 6;
+
+/// The sheets per layer no nest of the mesh's faces can go below (the area bound), and how
+/// many each layer may take when strips are traded for sheets: as many as the first best
+/// takes (`limit`), or a sheet more than a nest at 60 % density needs
+/// ([`material::DENSITY_60`](crate::stage::material::DENSITY_60)), whichever is more.
+fn sheet_bounds(
+    mesh: &Mesh,
+    options: &StripOptions,
+    limit: [usize; 2],
+) -> ([usize; 2], [usize; 2]) {
+    use crate::stage::material::{DENSITY_60, sheets_needed};
+    let points = mesh.vertices();
+    let area: f64 =
+        mesh.face_ids().map(|f| mesh.face_area_normal_in(f, points).length() / 2.0).sum();
+    let printable = options.printable_width * options.printable_height;
+    let floor = sheets_needed(area, printable, 1.0);
+    let at_60 = sheets_needed(area, printable, DENSITY_60);
+    ([floor; 2], limit.map(|sheets| sheets.max(at_60 + 1)))
+}
+
+/// The balanced economy's trade of strips against sheets: a selection costs its strips plus
+/// [`SHEET_IN_STRIPS`] per sheet its layers are estimated to take.
+struct Costs {
+    /// The first best's strips and estimated sheets per layer.
+    best: (usize, [usize; 2]),
+    /// Fewer sheets than this no selection takes, per layer (the area bound).
+    floor: [usize; 2],
+    /// The most sheets per layer a selection may take.
+    cap: [usize; 2],
+}
+
+impl Costs {
+    fn cost(strips: usize, sheets: [usize; 2]) -> usize {
+        strips + SHEET_IN_STRIPS * (sheets[0] + sheets[1])
+    }
+
+    /// Of `candidates` (strips, id), in order of strips, the one that costs least, within the
+    /// cap per layer, if it costs at least [`MIN_SAVING`] of the first best's strips less than
+    /// the first best (the estimate can be a sheet off: a trade must be worth that risk).
+    /// `sheets` estimates a candidate's sheets per layer, asked only whether each layer fits
+    /// so many (above that it may stop counting): the cap, or fewer where more would cost too
+    /// much. Candidates are estimated only while their strips and the floor could still cost
+    /// less; ties go to the earlier.
+    fn cheapest(
+        &self,
+        candidates: impl Iterator<Item = (usize, usize)>,
+        sheets: impl Fn(usize, [usize; 2]) -> [usize; 2],
+    ) -> Option<usize> {
+        let margin = (MIN_SAVING * self.best.0 as f64).ceil() as usize;
+        // What a candidate must cost less than.
+        let mut least = (Costs::cost(self.best.0, self.best.1) + 1).saturating_sub(margin);
+        let mut chosen = None;
+        for (strips, k) in candidates {
+            if strips + SHEET_IN_STRIPS * (self.floor[0] + self.floor[1]) >= least {
+                break;
+            }
+            // The most sheets both layers may take and still cost less than `least`.
+            let budget = (least - 1 - strips) / SHEET_IN_STRIPS;
+            let caps =
+                [self.cap[0].min(budget - self.floor[1]), self.cap[1].min(budget - self.floor[0])];
+            let estimate = sheets(k, caps);
+            let within = estimate[0] <= caps[0] && estimate[1] <= caps[1];
+            if within && Costs::cost(strips, estimate) < least {
+                least = Costs::cost(strips, estimate);
+                chosen = Some(k);
+            }
+        }
+        chosen
+    }
 }
 
 /// The share of strips a selection must save to replace the first best on the strength of the
@@ -532,31 +685,56 @@ fn choose(
 /// its sheets, a risk not worth a strip or two.
 const MIN_SAVING: f64 = 0.1;
 
-/// The sheets layer `l` of chains `sets` is estimated to take, laid flat as one piece per
-/// strip ([`nest::estimate`](crate::stage::nest::estimate)); above `cap` as soon as that is
-/// clear.
-fn estimated_sheets(
-    mesh: &Mesh,
-    dual: &DualGraph,
-    options: &StripOptions,
-    sets: &StripSets,
-    l: usize,
-    cap: usize,
-) -> usize {
-    let mut folded = vec![false; dual.connections.len()];
-    for c in sets.layers[l].iter().flat_map(|s| &s.folds) {
-        folded[c.index()] = true;
+/// Estimates of the sheets layers of chains take, each laid flat as one piece per strip
+/// ([`nest::estimate`](crate::stage::nest::estimate)), on one mesh. Each layer's strips are
+/// estimated once: a known answer serves again if it was exact (within the cap it was asked
+/// with; above it the estimate may stop counting) or over a cap no lower than the one asked.
+struct Estimates<'a> {
+    mesh: &'a Mesh,
+    dual: &'a DualGraph,
+    options: &'a StripOptions,
+    /// Per layer estimated: its strips, the cap asked, the answer.
+    made: std::sync::Mutex<Vec<(Vec<Strip>, usize, usize)>>,
+}
+
+impl<'a> Estimates<'a> {
+    fn new(mesh: &'a Mesh, dual: &'a DualGraph, options: &'a StripOptions) -> Self {
+        Estimates { mesh, dual, options, made: std::sync::Mutex::new(Vec::new()) }
     }
-    let nets = merge::nets(mesh, dual, &folded);
-    let pieces: Vec<&[Vec<crate::geom::DVec2>]> =
-        nets.iter().map(|n| n.points.as_slice()).collect();
-    crate::stage::nest::estimate::sheets(
-        &pieces,
-        options.printable_width,
-        options.printable_height,
-        options.spacing,
-        cap,
-    )
+
+    /// The sheets layer `l` of `sets` takes; above `cap` as soon as that is clear.
+    fn sheets(&self, sets: &StripSets, l: usize, cap: usize) -> usize {
+        let strips = &sets.layers[l];
+        let known = self.made.lock().expect("no panics").iter().find_map(|(s, asked, got)| {
+            (s == strips && (got <= asked || cap <= *asked)).then_some(*got)
+        });
+        if let Some(got) = known {
+            return got;
+        }
+        let (mesh, dual) = (self.mesh, self.dual);
+        let mut folded = vec![false; dual.connections.len()];
+        for c in strips.iter().flat_map(|s| &s.folds) {
+            folded[c.index()] = true;
+        }
+        let nets = merge::nets(mesh, dual, &folded);
+        let pieces: Vec<&[Vec<crate::geom::DVec2>]> =
+            nets.iter().map(|n| n.points.as_slice()).collect();
+        let got = crate::stage::nest::estimate::sheets(
+            &pieces,
+            self.options.printable_width,
+            self.options.printable_height,
+            self.options.spacing,
+            cap,
+        );
+        self.made.lock().expect("no panics").push((strips.clone(), cap, got));
+        got
+    }
+
+    /// Both layers at once (each estimate is a small nest of its own).
+    fn both(&self, sets: &StripSets, cap: [usize; 2]) -> [usize; 2] {
+        let (a, b) = rayon::join(|| self.sheets(sets, 0, cap[0]), || self.sheets(sets, 1, cap[1]));
+        [a, b]
+    }
 }
 
 /// Which of several selections is the first best (on the mesh of `dual`): fewer unconnected

@@ -138,3 +138,78 @@ fn the_same_strips_are_cut_once() {
     c.unconnected.push(ConnectionId(0));
     assert_eq!(distinct(vec![a, c]).len(), 2);
 }
+
+/// The balanced economy's trade: a candidate must cost (strips plus `SHEET_IN_STRIPS` per
+/// estimated sheet) a tenth of the first best's strips less than it, within the cap in each
+/// layer; the cheapest wins, ties to the fewer strips, and candidates that could not win on
+/// their strips and the floor are not estimated.
+#[test]
+fn a_trade_is_the_cheapest_that_saves_enough() {
+    use std::cell::RefCell;
+    // First best: 100 strips on 3 + 3 sheets, cost 136; a trade must cost at most 126.
+    let costs = Costs { best: (100, [3, 3]), floor: [2, 2], cap: [3, 3] };
+    let estimates = [
+        (80, [3, 4]), // over the cap in B
+        (85, [3, 3]), // cost 121
+        (88, [2, 3]), // cost 118, with more strips: wins
+        (90, [2, 3]), // would cost 120: over what it may take to cost less
+        (95, [2, 2]), // 95 + 6 × 4 = 119 ≥ 118 even on the floor: never estimated
+    ];
+    let asked = RefCell::new(Vec::new());
+    let sheets = |k: usize, caps: [usize; 2]| {
+        asked.borrow_mut().push((estimates[k].0, caps));
+        estimates[k].1
+    };
+    let candidates = estimates.iter().enumerate().map(|(k, e)| (e.0, k));
+    assert_eq!(costs.cheapest(candidates, sheets), Some(2));
+    let strips: Vec<usize> = asked.borrow().iter().map(|a| a.0).collect();
+    assert_eq!(strips, [80, 85, 88, 90]);
+    // Each asked only as far as could still pay: 90 strips after a cost of 118 may take
+    // (117 − 90) / 6 = 4 sheets, 2 in a layer beside the other's floor of 2.
+    assert_eq!(asked.borrow()[3].1, [2, 2]);
+    assert_eq!(asked.borrow()[0].1, [3, 3]);
+
+    // Without a saving of a tenth nothing trades: 95 strips on the same sheets save 5.
+    let costs = Costs { best: (100, [3, 3]), floor: [2, 2], cap: [3, 3] };
+    let one = [(95, [3, 3])];
+    assert_eq!(costs.cheapest([(95, 0)].into_iter(), |k, _| one[k].1), None);
+    // A sheet more than the first best's within the cap, for enough strips.
+    let costs = Costs { best: (100, [2, 2]), floor: [1, 1], cap: [3, 3] };
+    let more = [(70, [3, 2])];
+    assert_eq!(costs.cheapest([(70, 0)].into_iter(), |k, _| more[k].1), Some(0));
+}
+
+/// Cuttings asked for beyond the first leave the first as it would be alone, and each is a
+/// valid strip set of its own; on a jittered sphere a sheet weighed as pieces cuts fewer.
+#[test]
+fn more_cuttings_leave_the_first_as_it_was() {
+    let shape = shapes::jitter(&shapes::icosphere(3, 80.0), 6.0, 2);
+    let mesh = shape.to_mesh();
+    let dual = dual_graph(&mesh);
+    let options = StripOptions::new(410.0, 287.0, Algorithm::Cover);
+    let results = cover::select_cover(&mesh, &dual, &options).expect("fits");
+    let sets = fewest_strips(&dual, Shape::Chain, results);
+    let rules = sheet::patch_rules(&mesh, &options);
+    let costs = options.piece_costs();
+    let cut = |picks: &[[Pick; 2]]| {
+        cut::for_sheet(&mesh, &dual, sets.clone(), rules, &costs, picks, true).expect("fits")
+    };
+    let (alone, none) = cut(&[[Pick::Sheets; 2]]);
+    assert!(none.is_empty());
+    let weighed = Pick::Weighed(SHEET_IN_STRIPS);
+    let (first, pending) =
+        cut(&[[Pick::Sheets; 2], [weighed, Pick::Sheets], [Pick::Sheets, weighed], [weighed; 2]]);
+    assert_eq!(first.layers, alone.layers);
+    assert_eq!(first.footprint, alone.footprint);
+    let trades: Vec<StripSets> = pending
+        .into_iter()
+        .flat_map(|p| p.finish(&mesh, &dual, rules, true, Algorithm::Cover))
+        .collect();
+    assert!(!trades.is_empty() && trades.len() <= 3);
+    for t in &trades {
+        assert!(invariants::hold(&mesh, &dual, t));
+        assert!(invariants::strips_are_chains(&dual, t));
+        assert_ne!(t.layers, first.layers);
+    }
+    assert!(trades.iter().any(|t| total(t) < total(&first)), "fewer pieces");
+}
