@@ -63,7 +63,7 @@ use sheet::{TooLarge, fit_size};
 pub use optimum::{Optimum, optimum, unconnected_lower_bound};
 
 /// Bump when the selection changes for the same inputs (it is part of the stage's cache key).
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
