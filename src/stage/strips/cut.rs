@@ -116,7 +116,7 @@ pub(super) fn for_sheet<'m>(
         .map(|&ka| {
             let mut folded_a = a.folded.clone();
             let lost = of_a.apply(ka, &mut folded_a);
-            let cost_a = of_a.tried[ka].piece_cost;
+            let cost_a = of_a.piece_cost(ka);
             let half = HalfCut { folded_a, lost, cost_a, b: b.clone(), picks: b_picks(ka) };
             Pending::HalfCut(Box::new(half), piece_costs.to_vec())
         })
@@ -124,14 +124,15 @@ pub(super) fn for_sheet<'m>(
     let ka = distinct_a[0];
     let mut folded_a = a.folded.clone();
     let lost = of_a.apply(ka, &mut folded_a);
-    let half = HalfCut { folded_a, lost, cost_a: of_a.tried[ka].piece_cost, b, picks: b_picks(ka) };
+    let half = HalfCut { folded_a, lost, cost_a: of_a.piece_cost(ka), b, picks: b_picks(ka) };
     drop(a);
     let mut cut = half.cut_b(&rules, piece_costs).into_iter();
     let first = cut.next().expect("a pick");
     later.splice(0..0, cut.map(Pending::Cut));
     let others = later;
     if sets.algorithm != Algorithm::Paper {
-        return Ok((first.join(mesh, dual, fit, hold_sheets, sets.algorithm), others));
+        let joining = Joining { mesh, dual, fit, hold_sheets, algorithm: sets.algorithm };
+        return Ok((first.join(joining), others));
     }
     // The paper's strips, laid flat afresh, as they were cut.
     let [a, b] = first.folded.map(|folded| {
@@ -163,23 +164,27 @@ pub(super) enum Pending<'m> {
 
 impl Pending<'_> {
     /// The strip sets of these cuttings (one per distinct cutting of B), their pieces joined.
-    pub(super) fn finish(
-        self,
-        mesh: &Mesh,
-        dual: &DualGraph,
-        fit: PatchRules,
-        hold_sheets: bool,
-        algorithm: Algorithm,
-    ) -> Vec<StripSets> {
+    pub(super) fn finish(self, joining: Joining<'_>) -> Vec<StripSets> {
         let cuts = match self {
             Pending::Cut(cut) => vec![cut],
             Pending::HalfCut(half, piece_costs) => {
-                let rules = CutRules { width: fit.width, height: fit.height };
-                half.cut_b(&rules, &piece_costs)
+                let fit = joining.fit;
+                half.cut_b(&CutRules { width: fit.width, height: fit.height }, &piece_costs)
             }
         };
-        cuts.into_iter().map(|cut| cut.join(mesh, dual, fit, hold_sheets, algorithm)).collect()
+        cuts.into_iter().map(|cut| cut.join(joining)).collect()
     }
+}
+
+/// What joining a cutting's pieces needs ([`merge`]): the mesh, what a strip must fit, whether
+/// a join must not raise the layer's predicted sheets, and the algorithm the strips are from.
+#[derive(Clone, Copy)]
+pub(super) struct Joining<'m> {
+    pub(super) mesh: &'m Mesh,
+    pub(super) dual: &'m DualGraph,
+    pub(super) fit: PatchRules,
+    pub(super) hold_sheets: bool,
+    pub(super) algorithm: Algorithm,
 }
 
 /// Layer A cut (its folds, the connections its cuts lose, its piece cost) and layer B as it
@@ -216,7 +221,7 @@ impl HalfCut<'_> {
             .map(|kb| {
                 let mut folded_b = self.b.folded.clone();
                 of_b.apply(kb, &mut folded_b);
-                let costs = [self.cost_a, of_b.tried[kb].piece_cost];
+                let costs = [self.cost_a, of_b.piece_cost(kb)];
                 Cut { folded: [self.folded_a.clone(), folded_b], costs }
             })
             .collect()
@@ -233,14 +238,8 @@ pub(super) struct Cut {
 impl Cut {
     /// The pieces laid flat afresh and joined where that pays ([`merge`]), one layer at a
     /// time, B seeing A's cuts; the strip sets they make, with what each layer takes.
-    fn join(
-        self,
-        mesh: &Mesh,
-        dual: &DualGraph,
-        fit: PatchRules,
-        hold_sheets: bool,
-        algorithm: Algorithm,
-    ) -> StripSets {
+    fn join(self, joining: Joining<'_>) -> StripSets {
+        let Joining { mesh, dual, fit, hold_sheets, algorithm } = joining;
         let rules = CutRules { width: fit.width, height: fit.height };
         let splicer = merge::Splicer { mesh, dual, fit, rules, hold_sheets };
         let [folded_a, folded_b] = self.folded;
@@ -531,6 +530,11 @@ impl Cuttings {
                 _ => Some(k),
             })
             .unwrap_or(0)
+    }
+
+    /// The piece cost cutting `k` was made with (none where there is no cutting).
+    fn piece_cost(&self, k: usize) -> Option<f64> {
+        self.tried.get(k).and_then(|t| t.piece_cost)
     }
 
     /// Makes cutting `k`'s cuts in a layer's `folded`; returns the connections cut that the

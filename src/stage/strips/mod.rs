@@ -463,7 +463,8 @@ fn attempt<'m>(
         .map_err(too_large)?;
     let (mut results, mut pending): (Vec<StripSets>, Vec<_>) = cut.into_iter().unzip();
     let best = choose(&Estimates::new(mesh, copy_dual, options), &results).expect("a result");
-    let trades = Trades { pending: pending.swap_remove(best), fit: rules, hold_sheets, algorithm };
+    let joining = cut::Joining { mesh, dual: copy_dual, fit: rules, hold_sheets, algorithm };
+    let trades = Trades { pending: pending.swap_remove(best), joining };
     Ok(Attempt::Sets(copy.restore(dual, results.swap_remove(best)), trades))
 }
 
@@ -471,18 +472,16 @@ fn attempt<'m>(
 /// trades ([`trade`]) if the result is chosen, and only then joined.
 struct Trades<'m> {
     pending: Vec<cut::Pending<'m>>,
-    fit: patch::PatchRules,
-    hold_sheets: bool,
-    algorithm: Algorithm,
+    joining: cut::Joining<'m>,
 }
 
 impl Trades<'_> {
     /// The trades' strip sets, in the mesh's own ids (`dual` is the mesh's dual graph).
     fn finish(self, copy: &Canonical, dual: &DualGraph) -> Vec<StripSets> {
-        let (fit, hold, algorithm) = (self.fit, self.hold_sheets, self.algorithm);
+        let joining = self.joining;
         self.pending
             .into_par_iter()
-            .flat_map_iter(|p| p.finish(&copy.mesh, &copy.dual, fit, hold, algorithm))
+            .flat_map_iter(|p| p.finish(joining))
             .map(|sets| copy.restore(dual, sets))
             .collect()
     }
@@ -606,8 +605,10 @@ fn trade(estimates: &Estimates<'_>, chosen: StripSets, trades: Vec<StripSets>) -
 }
 
 /// What a sheet is worth in strips where the balanced economy trades them (`cut.rs`'s
-/// [`Pick::Weighed`]): the paper's Table 1 has about 1.3 min of assembly per strip (79 min
-/// for the 930-face hypar's 60) and about 8 min of cutting per sheet (16 min for its two).
+/// [`Pick::Weighed`]). A judgement from the paper's Table 1: its 930-face hypar took 79 min to
+/// assemble, about 1.3 min for each of the 60 strips twofold makes of it, and 16 min to cut;
+/// a sheet more (its card, its handling, its share of the cutting) is priced at about 8 min
+/// of assembly.
 const SHEET_IN_STRIPS: usize = 6;
 
 /// The sheets per layer no nest of the mesh's faces can go below (the area bound), and how
@@ -702,7 +703,8 @@ impl<'a> Estimates<'a> {
         Estimates { mesh, dual, options, made: std::sync::Mutex::new(Vec::new()) }
     }
 
-    /// The sheets layer `l` of `sets` takes; above `cap` as soon as that is clear.
+    /// The sheets layer `l` of `sets` is estimated to take; above `cap` as soon as that is
+    /// clear.
     fn sheets(&self, sets: &StripSets, l: usize, cap: usize) -> usize {
         let strips = &sets.layers[l];
         let known = self.made.lock().expect("no panics").iter().find_map(|(s, asked, got)| {

@@ -203,7 +203,16 @@ fn more_cuttings_leave_the_first_as_it_was() {
     assert_eq!(first.footprint, alone.footprint);
     let trades: Vec<StripSets> = pending
         .into_iter()
-        .flat_map(|p| p.finish(&mesh, &dual, rules, true, Algorithm::Cover))
+        .flat_map(|p| {
+            let (mesh, dual) = (&mesh, &dual);
+            p.finish(cut::Joining {
+                mesh,
+                dual,
+                fit: rules,
+                hold_sheets: true,
+                algorithm: Algorithm::Cover,
+            })
+        })
         .collect();
     assert!(!trades.is_empty() && trades.len() <= 3);
     for t in &trades {
