@@ -3,7 +3,7 @@
 //! a number may be. [`super::check::Checks`] applies them.
 
 use super::check::{Bound, CountKey, NumberKey, Unit};
-use super::resolve::MAX_THICKNESS;
+use super::resolve::{MAX_THICKNESS, MIN_THICKNESS};
 use super::{Bridges, NestStrategy, Openings, RepairOptions};
 
 /// More than 0.
@@ -14,7 +14,7 @@ const NON_NEGATIVE: &[Bound] = &[Bound::AtLeast(0.0)];
 /// `[paper] thickness`.
 pub const THICKNESS: NumberKey = NumberKey {
     name: "thickness",
-    bounds: &[Bound::MoreThan(0.0), Bound::AtMost(MAX_THICKNESS)],
+    bounds: &[Bound::AtLeast(MIN_THICKNESS), Bound::AtMost(MAX_THICKNESS)],
     unit: Unit::Mm,
     hint: Some("the paper thickness in mm: printer paper is about 0.1, card 0.2 to 0.4"),
 };

@@ -70,9 +70,9 @@ pub struct Project {
 #[derive(Clone, Debug, PartialEq, serde::Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Paper {
-    /// Paper thickness in mm, more than 0 and at most 5. Required. Ordinary printer paper is
-    /// about 0.1 mm, card 0.2 to 0.4 mm.
-    #[schemars(extend("exclusiveMinimum" = 0, "maximum" = 5))]
+    /// Paper thickness in mm, at least 0.01 and at most 5. Required. Ordinary printer paper
+    /// is about 0.1 mm, card 0.2 to 0.4 mm.
+    #[schemars(extend("minimum" = 0.01, "maximum" = 5))]
     pub thickness: Located<f64>,
     /// Distance in mm between the surfaces of the two layers: one layer is moved out by half
     /// of it and the other in by half, so that the glued layers nest. At least 0; 0 turns the

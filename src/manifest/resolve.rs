@@ -46,6 +46,10 @@ pub const MAX_SHEET_SIDE: f64 = 10_000.0;
 /// Largest paper thickness, mm (thicker than this is board, not paper).
 pub const MAX_THICKNESS: f64 = 5.0;
 
+/// Smallest paper thickness, mm (tissue paper is about 0.02 mm: thinner is surely a unit
+/// mistake).
+pub const MIN_THICKNESS: f64 = 0.01;
+
 /// Names of the built-in cutter profiles (`profiles/*.toml`), in [`cutter_profile`] order.
 pub const CUTTER_PROFILES: [&str; 4] = super::cutter::NAMES;
 

@@ -349,7 +349,7 @@ fn unknown_keys_and_wrong_values_are_reported_in_one_run() {
     let lines: Vec<usize> = diagnostics.iter().map(line).collect();
     assert_eq!(lines, [3, 7, 10, 5, 6], "{diagnostics:#?}");
     assert!(diagnostics[1].message.contains("spacin"));
-    assert!(diagnostics[3].message.contains("thickness must be more than 0"));
+    assert!(diagnostics[3].message.contains("thickness must be at least 0.01"));
     assert!(diagnostics[4].message.contains("A9"));
 }
 
@@ -371,7 +371,16 @@ fn wrong_type_names_its_line() {
 fn negative_thickness() {
     let d = error(&MINIMAL.replace("0.3", "-0.3"));
     assert_eq!(line(&d), 4);
-    assert!(d.message.contains("more than 0"), "{d:#?}");
+    assert!(d.message.contains("at least 0.01"), "{d:#?}");
+}
+
+/// A thickness thinner than any paper is a unit mistake, not a warning.
+#[test]
+fn vanishing_thickness() {
+    let d = error(&MINIMAL.replace("0.3", "1e-300"));
+    assert_eq!(line(&d), 4);
+    assert!(d.message.contains("thickness must be at least 0.01 mm (it is 1e-300 mm)"), "{d:#?}");
+    assert!(check(&MINIMAL.replace("0.3", "0.01")).is_ok());
 }
 
 #[test]
@@ -576,7 +585,7 @@ fn documented_messages() {
     assert_eq!(
         shown,
         [
-            "projects/sine/twofold.toml:6:13: error: thickness must be more than 0 (it is -0.38)\n  \
+            "projects/sine/twofold.toml:6:13: error: thickness must be at least 0.01 mm (it is -0.38 mm)\n  \
              help: the paper thickness in mm: printer paper is about 0.1, card 0.2 to 0.4",
             "projects/sine/twofold.toml:9:10: error: the sheet (420 × 297 mm) is smaller than its \
              margins (2 × 200 mm)\n  help: make `margin` smaller or `sheet` larger",
