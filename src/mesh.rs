@@ -136,6 +136,11 @@ impl Mesh {
         newell_normal(self.face(f).iter().map(|v| points[v.index()]))
     }
 
+    /// The area of face `f`.
+    pub fn face_area(&self, f: FaceId) -> f64 {
+        self.face_area_normal_in(f, &self.vertices).length() / 2.0
+    }
+
     /// The mean length of all edges, each edge counted once.
     pub fn average_edge_length(&self) -> f64 {
         let (sum, count) = self.undirected_edge_lengths();

@@ -111,11 +111,11 @@ pub(super) fn for_sheet<'m>(
     let b_picks = |ka: usize| -> Vec<Pick> {
         picks.iter().zip(&picked_a).filter(|(_, k)| **k == ka).map(|(p, _)| p[1]).collect()
     };
-    let mut later: Vec<Pending<'_>> = distinct_a[1..]
+    let later: Vec<Pending<'_>> = distinct_a[1..]
         .iter()
         .map(|&ka| {
             let mut folded_a = a.folded.clone();
-            let lost = of_a.apply(ka, &mut folded_a);
+            let lost = of_a.apply(ka, &mut folded_a, &b.folded);
             let cost_a = of_a.piece_cost(ka);
             let half = HalfCut { folded_a, lost, cost_a, b: b.clone(), picks: b_picks(ka) };
             Pending::HalfCut(Box::new(half), piece_costs.to_vec())
@@ -123,13 +123,12 @@ pub(super) fn for_sheet<'m>(
         .collect();
     let ka = distinct_a[0];
     let mut folded_a = a.folded.clone();
-    let lost = of_a.apply(ka, &mut folded_a);
+    let lost = of_a.apply(ka, &mut folded_a, &b.folded);
     let half = HalfCut { folded_a, lost, cost_a: of_a.piece_cost(ka), b, picks: b_picks(ka) };
     drop(a);
     let mut cut = half.cut_b(&rules, piece_costs).into_iter();
     let first = cut.next().expect("a pick");
-    later.splice(0..0, cut.map(Pending::Cut));
-    let others = later;
+    let others: Vec<Pending<'_>> = cut.map(Pending::Cut).chain(later).collect();
     if sets.algorithm != Algorithm::Paper {
         let joining = Joining { mesh, dual, fit, hold_sheets, algorithm: sets.algorithm };
         return Ok((first.join(joining), others));
@@ -220,7 +219,7 @@ impl HalfCut<'_> {
             .into_iter()
             .map(|kb| {
                 let mut folded_b = self.b.folded.clone();
-                of_b.apply(kb, &mut folded_b);
+                of_b.apply(kb, &mut folded_b, &self.folded_a);
                 let costs = [self.cost_a, of_b.piece_cost(kb)];
                 Cut { folded: [self.folded_a.clone(), folded_b], costs }
             })
@@ -510,7 +509,6 @@ struct Tried {
     pieces: u32,
     area: f64,
     cuts: Vec<ConnectionId>,
-    lost_cuts: Vec<ConnectionId>,
     piece_cost: Option<f64>,
 }
 
@@ -537,15 +535,18 @@ impl Cuttings {
         self.tried.get(k).and_then(|t| t.piece_cost)
     }
 
-    /// Makes cutting `k`'s cuts in a layer's `folded`; returns the connections cut that the
-    /// other layer does not fold (lost unless someone folds them again), sorted. No cutting
-    /// (no chains to cut) cuts nothing.
-    fn apply(&self, k: usize, folded: &mut [bool]) -> Vec<ConnectionId> {
+    /// Makes cutting `k`'s cuts in a layer's `folded`; returns the connections cut that
+    /// `other` (the other layer's folds) does not fold, lost unless someone folds them again,
+    /// sorted. No cutting (no chains to cut) cuts nothing.
+    fn apply(&self, k: usize, folded: &mut [bool], other: &[bool]) -> Vec<ConnectionId> {
         let Some(tried) = self.tried.get(k) else { return Vec::new() };
         for c in &tried.cuts {
             folded[c.index()] = false;
         }
-        tried.lost_cuts.clone()
+        let mut lost: Vec<ConnectionId> =
+            tried.cuts.iter().copied().filter(|c| !other[c.index()]).collect();
+        lost.sort_unstable();
+        lost
     }
 }
 
@@ -591,15 +592,11 @@ fn cuttings(
                 total.pieces += plan.value.pieces;
                 total.area += plan.value.area;
             }
-            let mut lost_cuts: Vec<ConnectionId> =
-                cuts.iter().copied().filter(|c| !other[c.index()]).collect();
-            lost_cuts.sort_unstable();
             Tried {
                 lost: total.lost,
                 pieces: total.pieces,
                 area: total.area,
                 cuts,
-                lost_cuts,
                 piece_cost: piece_costs[p],
             }
         })

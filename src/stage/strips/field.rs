@@ -154,10 +154,7 @@ impl Solver {
     fn new(mesh: &Mesh, dual: &DualGraph) -> Solver {
         let n = mesh.face_count();
         let frames: Vec<Frame> = mesh.face_ids().map(|f| Frame::of(mesh, f)).collect();
-        let area: Vec<f64> = mesh
-            .face_ids()
-            .map(|f| mesh.face_area_normal_in(f, mesh.vertices()).length() / 2.0)
-            .collect();
+        let area: Vec<f64> = mesh.face_ids().map(|f| mesh.face_area(f)).collect();
         let mean_area = area.iter().sum::<f64>() / n.max(1) as f64;
         let links = dual
             .connections

@@ -112,6 +112,12 @@ impl StripOptions {
         }
     }
 
+    /// Whether selection weighs strips against sheets by a quick nest ([`choose`], [`trade`]):
+    /// in the balanced economy, with chains.
+    fn weighs_by_estimate(&self) -> bool {
+        self.economy == Economy::Balanced && self.shape == Shape::Chain
+    }
+
     /// The piece costs chains are cut with, mm² of sheet area per piece (`None`: as few pieces
     /// as fit); each layer keeps the one whose pieces are predicted to take the fewest sheets,
     /// then the fewest pieces (`cut.rs`).
@@ -359,13 +365,12 @@ pub fn select(
     // In the balanced economy the first best may still be traded for its own chains cut
     // otherwise, or for another algorithm's result, where that costs less; its algorithm's
     // trial then reports what it was traded for.
-    let mut best = match (options.economy, options.shape) {
-        (Economy::Balanced, Shape::Chain) => {
-            let mut offers = trades.swap_remove(best).finish(&copy, dual);
-            offers.extend(kept);
-            trade(&estimates, chosen, offers)
-        }
-        _ => chosen,
+    let mut best = if options.weighs_by_estimate() {
+        let mut offers = trades.swap_remove(best).finish(&copy, dual);
+        offers.extend(kept);
+        trade(&estimates, chosen, offers)
+    } else {
+        chosen
     };
     for trial in trials.iter_mut().filter(|t| t.algorithm == best.algorithm) {
         trial.figures = best.figures(dual);
@@ -449,12 +454,10 @@ fn attempt<'m>(
     // cut where a sheet is worth `SHEET_IN_STRIPS` pieces, in either layer or both: the
     // chosen result's other cuttings are then offered as trades ([`trade`]).
     const WEIGHED: Pick = Pick::Weighed(SHEET_IN_STRIPS);
-    let picks: &[[Pick; 2]] = match (options.economy, options.shape, algorithm) {
-        (_, _, Algorithm::Paper) => &[[Pick::Sheets; 2]],
-        (Economy::Balanced, Shape::Chain, _) => {
-            &[[Pick::Sheets; 2], [WEIGHED, Pick::Sheets], [Pick::Sheets, WEIGHED], [WEIGHED; 2]]
-        }
-        _ => &[[Pick::Sheets; 2]],
+    let picks: &[[Pick; 2]] = if options.weighs_by_estimate() && algorithm != Algorithm::Paper {
+        &[[Pick::Sheets; 2], [WEIGHED, Pick::Sheets], [Pick::Sheets, WEIGHED], [WEIGHED; 2]]
+    } else {
+        &[[Pick::Sheets; 2]]
     };
     let cut: Vec<(StripSets, Vec<cut::Pending>)> = results
         .into_par_iter()
@@ -542,10 +545,7 @@ fn choose(estimates: &Estimates<'_>, results: &[StripSets]) -> Option<usize> {
     let chains = |s: &StripSets| invariants::strips_are_chains(dual, s);
     let best = first_best(dual, options, results)?;
     let mut chosen = best;
-    if options.economy == Economy::Balanced
-        && options.shape == Shape::Chain
-        && chains(&results[best])
-    {
+    if options.weighs_by_estimate() && chains(&results[best]) {
         let most = (1.0 - MIN_SAVING) * strips(&results[best]) as f64;
         let mut fewer: Vec<usize> = (0..results.len())
             .filter(|&k| {
@@ -621,9 +621,7 @@ fn sheet_bounds(
     limit: [usize; 2],
 ) -> ([usize; 2], [usize; 2]) {
     use crate::stage::material::{DENSITY_60, sheets_needed};
-    let points = mesh.vertices();
-    let area: f64 =
-        mesh.face_ids().map(|f| mesh.face_area_normal_in(f, points).length() / 2.0).sum();
+    let area: f64 = mesh.face_ids().map(|f| mesh.face_area(f)).sum();
     let printable = options.printable_width * options.printable_height;
     let floor = sheets_needed(area, printable, 1.0);
     let at_60 = sheets_needed(area, printable, DENSITY_60);
