@@ -10,7 +10,7 @@
 
 use rayon::prelude::*;
 
-use super::raster::{Cells, FreeSpace, Grid};
+use super::raster::{Cells, FreeSpace, Grid, Outline};
 use crate::geom::{Bounds, DVec2, Rotation, convex_hull, signed_area, smallest_rectangle};
 
 /// Cells at least this large, mm (finer costs more and gains nothing an estimate needs).
@@ -136,12 +136,10 @@ fn orientations(faces: &[Vec<DVec2>], grid: &Grid) -> Vec<Cells> {
     if turns.is_empty() {
         turns = turned(SCAN);
     }
+    // The faces' union once, its edges turned for each orientation.
+    let outline = Outline::of(faces.iter().map(Vec::as_slice));
     turns
         .into_iter()
-        .map(|(r, corner)| {
-            let turned: Vec<Vec<DVec2>> =
-                faces.iter().map(|f| f.iter().map(|&p| r.apply(p)).collect()).collect();
-            Grid::at(corner, grid.cell).cells_of_all(turned.iter().map(Vec::as_slice))
-        })
+        .map(|(r, corner)| Grid::at(corner, grid.cell).cells_of(&outline.turned(r)))
         .collect()
 }

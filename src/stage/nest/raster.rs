@@ -41,33 +41,94 @@ impl Grid {
 
     /// The cells `polygon` (simple, either orientation) touches, in this grid.
     pub fn cells(&self, polygon: &[DVec2]) -> Cells {
-        self.cells_of_all([polygon])
+        self.cells_of(&Outline::of([polygon]))
     }
 
-    /// The cells any of `polygons` touches, in this grid: each polygon's runs laid into the
-    /// rows they fall in, each row merged once (a piece's hundreds of faces make one shape
-    /// without a shape per face). The rows run from the lowest polygon's to the highest's
-    /// (counting from row 0 for a polygon too degenerate to touch any).
-    pub fn cells_of_all<'p>(&self, polygons: impl IntoIterator<Item = &'p [DVec2]>) -> Cells {
+    /// The cells the region `outline` encloses touches, in this grid. The rows run from the
+    /// lowest edge's to the highest's (none for an outline without edges).
+    pub fn cells_of(&self, outline: &Outline) -> Cells {
         let (origin, cell) = (self.origin, self.cell);
-        // Each polygon with the rows it touches (none for a degenerate one).
-        let polygons: Vec<(&[DVec2], Option<Rows>)> =
-            polygons.into_iter().map(|p| (p, polygon_rows(p, origin, cell))).collect();
-        let mut rows_of = polygons.iter().filter_map(|p| p.1);
-        let Some(first) = rows_of.next() else { return Cells::new(0, Vec::new()) };
-        let bottom = rows_of.fold(first.0, |b, r| b.min(r.0));
-        let top = polygons.iter().map(|p| p.1.map_or(0, |r| r.1 + 1)).max().unwrap_or(0);
-        let mut rows = vec![Vec::new(); (top - bottom) as usize];
-        let mut crossings = Vec::new();
-        for &(polygon, span) in &polygons {
-            if span.is_some() {
-                polygon_runs(polygon, (origin, cell), (&mut rows, bottom), &mut crossings);
-            }
+        let slack = SLACK / cell;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in outline.edges.iter().flatten() {
+            let y = (p.y - origin.y) / cell;
+            lo = lo.min(y);
+            hi = hi.max(y);
         }
+        if outline.edges.is_empty() {
+            return Cells::new(0, Vec::new());
+        }
+        let (bottom, top) = ((lo - slack).floor() as i32, (hi + slack).floor() as i32 + 1);
+        let mut rows = vec![Vec::new(); (top - bottom) as usize];
+        edge_runs(&outline.edges, (origin, cell), (&mut rows, bottom));
         for row in &mut rows {
             merge(row);
         }
         Cells::new(bottom, rows)
+    }
+}
+
+/// A region as directed edges: a point lies in it where the edges wind round it other than zero
+/// times (for one polygon's edges in order, its inside).
+#[derive(Clone, Debug)]
+pub(super) struct Outline {
+    edges: Vec<[DVec2; 2]>,
+}
+
+impl Outline {
+    /// The union of `polygons` (each simple, either orientation; those of fewer than three
+    /// points, or with a point not finite, left out): each polygon's edges counter-clockwise, less
+    /// every pair of edges two of them share in opposite directions, as the faces of a net do
+    /// (their points copied exactly). Such an edge lies inside the union, and the pair winds
+    /// round no point: the region is the same, and its cells ([`Grid::cells_of`]) are the
+    /// union of each polygon's, from a third of a strip's edges.
+    pub fn of<'p>(polygons: impl IntoIterator<Item = &'p [DVec2]>) -> Outline {
+        // Every edge with its polygon, counter-clockwise.
+        let mut edges: Vec<([DVec2; 2], usize)> = Vec::new();
+        for (k, polygon) in polygons.into_iter().enumerate() {
+            if polygon.len() < 3 || !polygon.iter().all(|p| p.is_finite()) {
+                continue;
+            }
+            let n = polygon.len();
+            let turned = crate::geom::signed_area(polygon) < 0.0;
+            for i in 0..n {
+                let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+                edges.push((if turned { [b, a] } else { [a, b] }, k));
+            }
+        }
+        // Edges by their ends whichever way round: a shared pair falls together.
+        let bits = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
+        let key = |[a, b]: [DVec2; 2]| {
+            let (a, b) = (bits(a), bits(b));
+            if a <= b { (a, b) } else { (b, a) }
+        };
+        let mut order: Vec<usize> = (0..edges.len()).collect();
+        order.sort_unstable_by_key(|&i| (key(edges[i].0), i));
+        let mut dropped = vec![false; edges.len()];
+        for group in order.chunk_by(|&i, &j| key(edges[i].0) == key(edges[j].0)) {
+            for (x, &i) in group.iter().enumerate() {
+                if dropped[i] || edges[i].0[0] == edges[i].0[1] {
+                    continue;
+                }
+                let opposite = group[x + 1..].iter().copied().find(|&j| {
+                    !dropped[j]
+                        && edges[j].1 != edges[i].1
+                        && bits(edges[j].0[0]) == bits(edges[i].0[1])
+                });
+                if let Some(j) = opposite {
+                    dropped[i] = true;
+                    dropped[j] = true;
+                }
+            }
+        }
+        let edges = edges.iter().zip(&dropped).filter(|(_, d)| !**d).map(|(e, _)| e.0).collect();
+        Outline { edges }
+    }
+
+    /// The same region turned by `rotation` about the origin.
+    pub fn turned(&self, rotation: crate::geom::Rotation) -> Outline {
+        let edges = self.edges.iter().map(|e| e.map(|p| rotation.apply(p))).collect();
+        Outline { edges }
     }
 }
 
@@ -115,49 +176,29 @@ impl Cells {
     }
 }
 
-/// A polygon's lowest and highest rows.
-type Rows = (i32, i32);
-
-/// The rows of the grid at `origin` with side `cell` that `polygon` touches, lowest and
-/// highest, or `None` if it is degenerate (it then touches none).
-fn polygon_rows(polygon: &[DVec2], origin: DVec2, cell: f64) -> Option<Rows> {
-    let slack = SLACK / cell;
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &p in polygon {
-        let y = (p.y - origin.y) / cell;
-        lo = lo.min(y);
-        hi = hi.max(y);
-    }
-    if polygon.len() < 3 || lo.is_nan() || hi.is_nan() || lo > hi {
-        return None;
-    }
-    Some(((lo - slack).floor() as i32, (hi + slack).floor() as i32))
-}
-
-/// The cells of `polygon` on the grid at `origin` with side `cell` (not degenerate, its rows
-/// as [`polygon_rows`] gives them within `rows`): each row's runs `[first, past)` of columns
-/// are appended, unmerged, to `rows[row − base]`. `crossings` is a buffer.
+/// The cells of the region `edges` enclose ([`Outline`]) on the grid at `origin` with side
+/// `cell`: each row's runs `[first, past)` of columns are appended, unmerged, to
+/// `rows[row − base]` (`rows` spans the edges' rows).
 ///
-/// A point of the polygon in row band j either lies on a vertical segment that reaches the
-/// band's middle line inside the polygon, or that segment leaves the polygon through an edge
-/// within the band at the same x: so the band's covered x are the polygon's spans on the
-/// middle line together with the x ranges of its edges clipped to the band.
-fn polygon_runs(
-    polygon: &[DVec2],
+/// A point of the region in row band j either lies on a vertical segment that reaches the
+/// band's middle line inside the region, or that segment leaves the region through an edge
+/// within the band at the same x: so the band's covered x are the region's spans on the middle
+/// line (where the edges crossing it wind round) together with the x ranges of its edges
+/// clipped to the band.
+fn edge_runs(
+    edges: &[[DVec2; 2]],
     (origin, cell): (DVec2, f64),
     (rows, base): (&mut [Vec<(i32, i32)>], i32),
-    crossings: &mut Vec<(i32, f64)>,
 ) {
-    let n = polygon.len();
     let slack = SLACK / cell;
-    let local = |i: usize| (polygon[i % n] - origin) / cell;
     let column = |x: f64| (x - slack).floor() as i32;
     let past = |x: f64| (x + slack).floor() as i32 + 1;
     let row = |j: i32| (j - base) as usize;
-    crossings.clear();
-    for i in 0..n {
-        let (a, b) = (local(i), local(i + 1));
-        let (low, high) = if a.y <= b.y { (a, b) } else { (b, a) };
+    // Crossings of the bands' middle lines: row, x, +1 upwards or -1 downwards.
+    let mut crossings: Vec<(i32, f64, i32)> = Vec::new();
+    for edge in edges {
+        let [a, b] = edge.map(|p| (p - origin) / cell);
+        let (low, high, up) = if a.y <= b.y { (a, b, 1) } else { (b, a, -1) };
         let first = (low.y - slack).floor() as i32;
         let last = (high.y + slack).floor() as i32;
         let x_at = |y: f64| {
@@ -175,15 +216,24 @@ fn polygon_runs(
             // Crossing of the band's middle line, half-open in y so a vertex counts once.
             let middle = f64::from(j) + 0.5;
             if low.y <= middle && middle < high.y {
-                crossings.push((j, x_at(middle)));
+                crossings.push((j, x_at(middle), up));
             }
         }
     }
-    // Per row, the middle line's crossings in order, paired: the spans inside the polygon.
-    crossings.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    // Per row, the middle line's crossings in order: the spans where the edges wind round.
+    crossings.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
     for run in crossings.chunk_by(|a, b| a.0 == b.0) {
         let k = row(run[0].0);
-        rows[k].extend(run.chunks_exact(2).map(|c| (column(c[0].1), past(c[1].1))));
+        let (mut winding, mut start) = (0, 0.0);
+        for &(_, x, up) in run {
+            if winding == 0 {
+                start = x;
+            }
+            winding += up;
+            if winding == 0 {
+                rows[k].push((column(start), past(x)));
+            }
+        }
     }
 }
 
@@ -511,9 +561,27 @@ mod tests {
         Grid::at(origin, cell).cells(polygon)
     }
 
+    /// Each polygon's cells alone, laid into one set of rows and merged (the empty ones left
+    /// out).
+    fn union_of_each(grid: &Grid, polygons: &[Vec<DVec2>]) -> Cells {
+        let each: Vec<Cells> = polygons.iter().map(|p| grid.cells(p)).collect();
+        let live = || each.iter().filter(|c| !c.rows.is_empty());
+        let Some(bottom) = live().map(|c| c.bottom).min() else { return Cells::new(0, vec![]) };
+        let top = live().map(|c| c.bottom + c.rows.len() as i32).max().expect("live");
+        let mut rows = vec![Vec::new(); (top - bottom) as usize];
+        for c in live() {
+            for (k, runs) in c.rows.iter().enumerate() {
+                rows[(c.bottom - bottom) as usize + k].extend_from_slice(runs);
+            }
+        }
+        rows.iter_mut().for_each(merge);
+        Cells::new(bottom, rows)
+    }
+
     #[test]
     fn the_cells_of_many_polygons_are_the_union_of_each_ones() {
-        // A strip of triangles as a net lays them, a stray one far below, degenerate ones.
+        // Triangles overlapping each other either way round, a stray square far below,
+        // degenerate ones.
         let mut unit = crate::geom::units(7u64);
         for case in 0..200 {
             let cell = 0.3 + 2.0 * unit();
@@ -530,22 +598,56 @@ mod tests {
                 polygons.push(vec![DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0)]);
             }
             let grid = Grid::at(DVec2::new(-0.37, 0.11), cell);
-            let all = grid.cells_of_all(polygons.iter().map(Vec::as_slice));
-            // Each polygon alone, its rows laid into one set of rows and merged.
-            let each: Vec<Cells> = polygons.iter().map(|p| grid.cells(p)).collect();
-            let live = || each.iter().filter(|c| !c.rows.is_empty());
-            let bottom = live().map(|c| c.bottom).min().expect("a live polygon");
-            let top = each.iter().map(|c| c.bottom + c.rows.len() as i32).max().unwrap();
-            let mut rows = vec![Vec::new(); (top - bottom) as usize];
-            for c in live() {
-                for (k, runs) in c.rows.iter().enumerate() {
-                    rows[(c.bottom - bottom) as usize + k].extend_from_slice(runs);
+            let all = grid.cells_of(&Outline::of(polygons.iter().map(Vec::as_slice)));
+            assert_eq!(all, union_of_each(&grid, &polygons), "case {case}");
+        }
+        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells_of(&Outline::of([])), Cells::new(0, vec![]));
+    }
+
+    #[test]
+    fn the_edges_a_net_shares_cancel_and_its_cells_stay_the_union() {
+        // Wandering strips of triangles laid as a net lays them: each face across an edge of
+        // the one before, those two points copied; a fan round a point shares its first
+        // face's edge with its last at the same points. Either orientation of the whole.
+        let mut unit = crate::geom::units(11u64);
+        for case in 0..200 {
+            let mut faces: Vec<Vec<DVec2>> = Vec::new();
+            if case % 4 == 3 {
+                let centre = DVec2::new(unit(), unit());
+                let n = 3 + case % 7;
+                let rim: Vec<DVec2> = (0..n)
+                    .map(|k| {
+                        let t = crate::geom::Rotation::turn(k as u32, n as u32);
+                        centre + (1.0 + unit()) * DVec2::new(t.cos, t.sin)
+                    })
+                    .collect();
+                faces.extend((0..n).map(|k| vec![centre, rim[k], rim[(k + 1) % n]]));
+            } else {
+                let (mut a, mut b) = (DVec2::ZERO, DVec2::new(1.0, 0.2));
+                for _ in 0..2 + case % 30 {
+                    let across = (b - a).perp() * (0.5 + unit());
+                    let c = a + (b - a) * unit() + across;
+                    faces.push(vec![a, b, c]);
+                    // The next face across b–c or c–a, on the side away from this one.
+                    (a, b) = if unit() < 0.5 { (c, b) } else { (a, c) };
                 }
             }
-            rows.iter_mut().for_each(merge);
-            assert_eq!(all, Cells::new(bottom, rows), "case {case}");
+            if case % 2 == 1 {
+                faces.iter_mut().for_each(|f| f.reverse());
+            }
+            let outline = Outline::of(faces.iter().map(Vec::as_slice));
+            // A face's edges are its own, but for the ones it shares with a neighbour.
+            let shared = 2 * (faces.len() - 1) + usize::from(case % 4 == 3) * 2;
+            assert_eq!(outline.edges.len(), 3 * faces.len() - shared, "case {case}");
+            let grid = Grid::at(DVec2::new(-0.37, 0.11), 0.05 + 0.5 * unit());
+            assert_eq!(grid.cells_of(&outline), union_of_each(&grid, &faces), "case {case}");
+            // Turned, the edges still cancel and cover the turned faces.
+            let turn = crate::geom::Rotation::turn(1 + case as u32 % 5, 7);
+            let turned: Vec<Vec<DVec2>> =
+                faces.iter().map(|f| f.iter().map(|&p| turn.apply(p)).collect()).collect();
+            let cells = grid.cells_of(&outline.turned(turn));
+            assert_eq!(cells, union_of_each(&grid, &turned), "case {case} turned");
         }
-        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells_of_all([]), Cells::new(0, Vec::new()));
     }
 
     #[test]

@@ -675,6 +675,16 @@ fn plans(
             // The pieces from cut point i that some programme may take: up to where two of
             // their faces lie further apart than the sheet's diagonal.
             wanted.clear();
+            // Whether the piece up to cut point j, taking at least `least`, could improve
+            // some programme.
+            let may_improve = |best: &[Vec<Option<(Value, usize)>>], j: usize, least: f64| {
+                piece_costs.iter().zip(best).any(|(&cost, programme)| {
+                    let Some((base, _)) = programme[i] else { return false };
+                    let at_least = base.then(least, cost, loses[j]);
+                    programme[j]
+                        .is_none_or(|(current, _)| at_least.better(&current, cost.is_none()))
+                })
+            };
             for j in i + 1..m {
                 if centres[cuts[i]].distance(centres[cuts[j] - 1]) > diagonal {
                     break;
@@ -682,13 +692,7 @@ fn plans(
                 let single = cuts[j] - cuts[i] == 1;
                 let least =
                     if single { 0.0 } else { (before[cuts[j]] - before[cuts[i]]) * (1.0 - 1e-6) };
-                let may_improve = piece_costs.iter().zip(&best).any(|(&cost, programme)| {
-                    let Some((base, _)) = programme[i] else { return false };
-                    let at_least = base.then(least, cost, loses[j]);
-                    programme[j]
-                        .is_none_or(|(current, _)| at_least.better(&current, cost.is_none()))
-                });
-                if may_improve {
+                if may_improve(&best, j, least) {
                     wanted.push(j);
                 }
             }
@@ -704,6 +708,15 @@ fn plans(
                     continue;
                 }
                 let single = cuts[j] - cuts[i] == 1;
+                // A piece's rectangle holds its hull too: where the hull's area already
+                // improves nothing, the rectangle is not measured (the whole chain always is,
+                // for `whole_is_best`).
+                if !(single || i == 0 && j == m - 1) {
+                    let least = signed_area(&hull).abs() * (1.0 - 1e-6);
+                    if !may_improve(&best, j, least) {
+                        continue;
+                    }
+                }
                 let print = footprint_with(&hull, rules.width, rules.height, &mut clean);
                 let Some(area) = print.area.or(single.then_some(0.0)) else {
                     if print.hopeless {
