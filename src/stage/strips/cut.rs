@@ -622,8 +622,9 @@ const CUT_POINTS_PER_DIAGONAL: f64 = 48.0;
 /// The programmes of all piece costs run together, cut point by cut point, and share what a
 /// piece takes on the sheet: a piece is measured (its rectangle by rotating calipers) only
 /// when it could do better than the best cutting found so far to its end in some programme,
-/// judged by what it takes at least, its faces' area (a piece's rectangle holds its faces,
-/// which do not overlap; a part in a million spared for rounding). A chain that fits whole and
+/// judged by what it takes at least: its faces' area before its hull is made, its hull's
+/// after (a piece's rectangle holds its hull, which holds its faces, which do not overlap; a
+/// part in a million spared for rounding). A chain that fits whole and
 /// whose footprint exceeds its face area by less than the least piece cost is best left whole
 /// (any cutting takes at least its face area and one more piece): the pieces from later cut
 /// points are not looked at. Either way each programme finds what it would find measuring
