@@ -597,11 +597,19 @@ mod tests {
             if case % 5 == 0 {
                 polygons.push(vec![DVec2::new(1.0, 1.0), DVec2::new(2.0, 2.0)]);
             }
+            if case % 7 == 0 {
+                // A point not finite leaves its polygon out, whole.
+                let bad = [f64::NAN, f64::INFINITY][case % 2];
+                polygons.push(vec![DVec2::new(bad, 0.0), DVec2::X, DVec2::Y]);
+            }
             let grid = Grid::at(DVec2::new(-0.37, 0.11), cell);
             let all = grid.cells_of(&Outline::of(polygons.iter().map(Vec::as_slice)));
             assert_eq!(all, union_of_each(&grid, &polygons), "case {case}");
         }
-        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells_of(&Outline::of([])), Cells::new(0, vec![]));
+        let none = Cells::new(0, vec![]);
+        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells_of(&Outline::of([])), none);
+        let bad = [DVec2::new(0.0, f64::NAN), DVec2::X, DVec2::Y];
+        assert_eq!(Grid::at(DVec2::ZERO, 1.0).cells(&bad), none);
     }
 
     #[test]
