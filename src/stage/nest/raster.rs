@@ -85,16 +85,22 @@ impl Outline {
     pub fn of<'p>(polygons: impl IntoIterator<Item = &'p [DVec2]>) -> Outline {
         // Every edge with its polygon, counter-clockwise.
         let mut edges: Vec<([DVec2; 2], usize)> = Vec::new();
+        let mut kept = 0;
         for (k, polygon) in polygons.into_iter().enumerate() {
             if polygon.len() < 3 || !polygon.iter().all(|p| p.is_finite()) {
                 continue;
             }
+            kept += 1;
             let n = polygon.len();
             let turned = crate::geom::signed_area(polygon) < 0.0;
             for i in 0..n {
                 let (a, b) = (polygon[i], polygon[(i + 1) % n]);
                 edges.push((if turned { [b, a] } else { [a, b] }, k));
             }
+        }
+        // Only edges of two polygons cancel: one polygon (the nester's outlines) keeps all.
+        if kept < 2 {
+            return Outline { edges: edges.into_iter().map(|(e, _)| e).collect() };
         }
         // Edges by their ends whichever way round: a shared pair falls together.
         let bits = |p: DVec2| (p.x.to_bits(), p.y.to_bits());
