@@ -480,12 +480,14 @@ fn strips_key(mesh_hash: Key, options: &StripOptions) -> StageKey {
         direction,
         economy,
         spacing,
+        nesting,
     } = options;
     StageKey::new("strips", strips::VERSION)
         .input("mesh", mesh_hash)
         .option("[paper] sheet, margin and spacing", &(printable_width, printable_height, spacing))
         .option("seed_face", &seed_face.map(|f| f.0))
         .option("[strips]", &(algorithm.name(), shape.name(), direction.name(), economy.name()))
+        .option("[nesting]", nesting)
 }
 
 /// What strip selection reads from the project, for one model.
@@ -503,6 +505,7 @@ fn strip_options(
         direction: choice.direction,
         economy: choice.economy,
         spacing: project.paper.spacing,
+        nesting: project.nesting,
     }
 }
 

@@ -281,6 +281,57 @@ pub fn nest_reporting(
     Ok(Nesting { sheets, packers, shelf_sheets })
 }
 
+/// Whether `pieces` (each its faces as flat polygons in one frame) nest as one layer on at
+/// most `sheets` sheets: by the shelves, or by the true-shape nester's second or third whole
+/// nest (its other two leans, made at once), for strip selection to check its quick estimate
+/// where that decides. The estimate is of the first nest's kind (largest first, lowest first)
+/// and a nest that fits ends the search, so this costs about a third of the layer's nest.
+pub(crate) fn fits_sheets(pieces: &[&[Vec<DVec2>]], options: &NestOptions, sheets: usize) -> bool {
+    let tag =
+        TagAnchor { position: DVec2::ZERO, direction: DVec2::X, max_height: 0.0, max_width: 0.0 };
+    let net = |faces: &[Vec<DVec2>]| Net {
+        faces: faces
+            .iter()
+            .map(|points| NetFace {
+                face: crate::mesh::FaceId(0),
+                points: points.clone(),
+                opening: None,
+            })
+            .collect(),
+        cuts: Vec::new(),
+        folds: Vec::new(),
+        tag,
+        marks: Vec::new(),
+    };
+    let nets: Vec<Net> = pieces.iter().map(|faces| net(faces)).collect();
+    let labels: Vec<String> = (1..=nets.len()).map(|k| k.to_string()).collect();
+    let items: Vec<NestItem<'_>> = (nets.iter().zip(&labels).enumerate())
+        .map(|(strip, (net, label))| NestItem {
+            model: 0,
+            layer: Layer::A,
+            strip,
+            label,
+            layer_labels: &labels,
+            net,
+        })
+        .collect();
+    let items: Vec<&NestItem<'_>> = items.iter().collect();
+    match shelf::pack(&items, options) {
+        Ok(shelves) if shelves.len() <= sheets => return true,
+        Ok(_) => {}
+        Err(_) => return false,
+    }
+    if options.strategy.packer == Packer::Shelf {
+        return false;
+    }
+    let attempts = true_shape::Attempts {
+        numbers: 1..options.strategy.effort.clamp(1, 3),
+        enough: Some(sheets),
+    };
+    true_shape::pack_trying(&items, options, &|_| {}, attempts)
+        .is_some_and(|nested| nested.len() <= sheets)
+}
+
 /// One layer's nest: its sheets' plans, the packer they came from, the shelves' sheet count.
 struct LayerNest {
     sheets: Vec<SheetPlan>,

@@ -209,6 +209,36 @@ fn a_net_the_nester_cannot_take_gets_a_sheet_of_its_own_and_the_rest_still_nest(
     }
 }
 
+/// The check strip selection makes of its estimate: the shelves, or the true-shape nester's
+/// second and third nests, on at most so many sheets.
+#[test]
+fn the_nest_check_fits_what_the_shelves_or_the_true_shapes_fit() {
+    let faces = |net: &Net| net.faces.iter().map(|f| f.points.clone()).collect::<Vec<_>>();
+    let fits = |nets: &[Net], options: &NestOptions, sheets: usize| {
+        let pieces: Vec<Vec<Vec<DVec2>>> = nets.iter().map(faces).collect();
+        let refs: Vec<&[Vec<DVec2>]> = pieces.iter().map(|p| p.as_slice()).collect();
+        fits_sheets(&refs, options, sheets)
+    };
+    // Four 100 × 50 triangles: two shelves' sheets, one sheet turned into pairs.
+    let triangles: Vec<Net> = (0..4).map(|_| triangle(100.0, 50.0, Rotation::IDENTITY)).collect();
+    let true_shape = options(230.0, 70.0, Packer::TrueShape);
+    assert!(fits(&triangles, &true_shape, 1));
+    assert!(fits(&triangles, &true_shape, 2));
+    let shelves = options(230.0, 70.0, Packer::Shelf);
+    assert!(!fits(&triangles, &shelves, 1));
+    assert!(fits(&triangles, &shelves, 2));
+    // Only the first nest asked for (effort 1): the check has none of its own to make.
+    let first_only =
+        NestOptions { strategy: Strategy { effort: 1, ..true_shape.strategy }, ..true_shape };
+    assert!(!fits(&triangles, &first_only, 1));
+    // Bars that fit only around a diagonal, two to a sheet.
+    let bars: Vec<Net> = (0..4).map(|_| bar(150.0, 6.0, 10)).collect();
+    let options = options(150.0, 110.0, Packer::TrueShape);
+    assert!(fits(&bars, &options, 2));
+    assert!(!fits(&bars, &options, 1));
+    assert!(fits(&[], &options, 0));
+}
+
 #[test]
 fn the_sheets_estimate_counts_what_fits_and_finds_the_diagonals() {
     use super::estimate::sheets;

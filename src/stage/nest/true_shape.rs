@@ -297,8 +297,11 @@ struct Nester<'a> {
     room: Rect,
     /// The raster over the container that proposes positions.
     grid: Grid,
-    /// The area bound: no nest of these parts takes fewer sheets.
-    bound: usize,
+    /// The sheets that end the search: the area bound (no nest of these parts takes fewer),
+    /// or more when fewer are not asked for ([`Attempts`]).
+    goal: usize,
+    /// The sheets a constructive fill may open before the attempt gives up.
+    most: usize,
     options: &'a NestOptions,
     /// Told the pieces an attempt's constructive pass has placed, as it places them.
     report: &'a (dyn Fn(usize) + Sync),
@@ -335,6 +338,26 @@ pub(super) fn pack(
     options: &NestOptions,
     report: &(dyn Fn(usize) + Sync),
 ) -> Option<Vec<SheetPlan>> {
+    let attempts = Attempts { numbers: 0..options.strategy.effort.max(1), enough: None };
+    pack_trying(items, options, report, attempts)
+}
+
+/// Which whole nests [`pack_trying`] makes: those numbered `numbers` (see [`Attempt::new`]),
+/// until one takes the area bound, or, if `enough` is asked, at most that many sheets: then a
+/// nest also stops improving there, and gives up (`None`) where its constructive fill opens
+/// two sheets more (emptying a sheet rarely gives back more than one).
+pub(super) struct Attempts {
+    pub numbers: Range<u32>,
+    pub enough: Option<usize>,
+}
+
+/// [`pack`] by the attempts asked for.
+pub(super) fn pack_trying(
+    items: &[&NestItem<'_>],
+    options: &NestOptions,
+    report: &(dyn Fn(usize) + Sync),
+    attempts: Attempts,
+) -> Option<Vec<SheetPlan>> {
     if items.is_empty() {
         return Some(Vec::new());
     }
@@ -366,18 +389,23 @@ pub(super) fn pack(
     let kept_items: Vec<&NestItem<'_>> = kept.iter().map(|&k| items[k]).collect();
     let area: f64 = parts.iter().map(|p| p.area).sum();
     let bound = (area / (printable.x * printable.y)).ceil() as usize;
-    let nester = Nester { items: &kept_items, parts, empty, room, grid, bound, options, report };
+    let Attempts { numbers: asked, enough } = attempts;
+    // Sheets enough for the nested parts, beside the lone nets'.
+    let enough = enough.map(|e| e.saturating_sub(lone_sheets.len()));
+    let goal = enough.unwrap_or(0).max(bound);
+    let most = enough.map_or(usize::MAX, |e| e + 1);
+    let nester =
+        Nester { items: &kept_items, parts, empty, room, grid, goal, most, options, report };
 
     // The first attempt runs alone, then the others a few at a time, in parallel; a nest at
-    // the area bound ends the search, as no later one can take fewer sheets. Fewest sheets,
-    // then the smallest total of the sheets' used bounding boxes win; ties go to the earlier
-    // attempt.
-    let effort = options.strategy.effort.max(1);
+    // the area bound (or with the sheets enough asked) ends the search, as no later one can
+    // take fewer sheets. Fewest sheets, then the smallest total of the sheets' used bounding
+    // boxes win; ties go to the earlier attempt.
     let mut best: Option<(usize, f64, Vec<SheetState>)> = None;
-    let mut first = 0;
-    while first < effort {
+    let mut first = asked.start;
+    while first < asked.end {
         let at_once = if first == 0 { 1 } else { ATTEMPTS_AT_ONCE as u32 };
-        let numbers = first..(first + at_once).min(effort);
+        let numbers = first..(first + at_once).min(asked.end);
         first = numbers.end;
         let nests: Vec<Option<Vec<SheetState>>> =
             numbers.into_par_iter().map(|number| nester.nest(&Attempt::new(number))).collect();
@@ -387,7 +415,7 @@ pub(super) fn pack(
                 best = Some((count, used, sheets));
             }
         }
-        if best.as_ref().is_some_and(|b| b.0 <= nester.bound) {
+        if best.as_ref().is_some_and(|b| b.0 <= nester.goal) {
             break;
         }
     }
@@ -623,6 +651,9 @@ impl Nester<'_> {
             (self.report)(placed + sheet.pieces.len());
             left.retain(|&k| !sheet.holds(k));
             sheets.push(sheet);
+            if sheets.len() > self.most {
+                return None;
+            }
         }
         let mut budget = RELOCATIONS * self.parts.len();
         self.tighten(&mut sheets, attempt, &mut budget);
@@ -682,11 +713,11 @@ impl Nester<'_> {
     /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto
     /// the other sheets, each directly or into the room a smaller piece leaves when it moves on
     /// (see [`Nester::relocate`]), then by nesting what is left of it afresh together with
-    /// another sheet's pieces on one. Stops at the area bound, or when `budget` searches are
+    /// another sheet's pieces on one. Stops at the goal (the area bound), or when `budget` searches are
     /// spent.
     fn tighten(&self, sheets: &mut Vec<SheetState>, attempt: &Attempt, budget: &mut usize) {
         loop {
-            if sheets.len() <= self.bound {
+            if sheets.len() <= self.goal {
                 return;
             }
             // The least filled sheet; ties to the later one.
@@ -1188,7 +1219,8 @@ mod tests {
             empty,
             room,
             grid,
-            bound: 2,
+            goal: 2,
+            most: usize::MAX,
             options: &options,
             report: &quiet,
         };

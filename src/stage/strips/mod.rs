@@ -63,7 +63,7 @@ use sheet::{TooLarge, fit_size};
 pub use optimum::{Optimum, optimum, unconnected_lower_bound};
 
 /// Bump when the selection changes for the same inputs (it is part of the stage's cache key).
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
@@ -94,6 +94,9 @@ pub struct StripOptions {
     pub economy: Economy,
     /// Distance between pieces on the sheet, mm (what the sheets' estimate keeps them apart).
     pub spacing: f64,
+    /// How the nest stage nests (`[nesting]`): the balanced economy nests a layer as it will,
+    /// where the quick estimate decides a trade by a sheet ([`trade`]).
+    pub nesting: crate::stage::nest::Strategy,
 }
 
 impl StripOptions {
@@ -109,6 +112,7 @@ impl StripOptions {
             direction: Direction::U,
             economy: Economy::Balanced,
             spacing: 2.0,
+            nesting: crate::stage::nest::Strategy::default(),
         }
     }
 
@@ -597,8 +601,9 @@ fn trade(estimates: &Estimates<'_>, chosen: StripSets, trades: Vec<StripSets>) -
     let (floor, cap) = sheet_bounds(estimates.mesh, options, limit);
     let costs = Costs { best: (strips(&chosen), limit), floor, cap };
     let estimate = |k: usize, caps: [usize; 2]| estimates.both(&trades[k], caps);
+    let fits = |k: usize, l: usize, sheets: usize| estimates.fits(&trades[k], l, sheets);
     let candidates = trades.iter().enumerate().map(|(k, t)| (strips(t), k));
-    match costs.cheapest(candidates, estimate) {
+    match costs.cheapest(candidates, estimate, fits) {
         Some(k) => trades.swap_remove(k),
         None => chosen,
     }
@@ -651,15 +656,24 @@ impl Costs {
     /// so many (above that it may stop counting): the cap, or fewer where more would cost too
     /// much. Candidates are estimated only while their strips and the floor could still cost
     /// less; ties go to the earlier.
+    ///
+    /// The estimate can put a layer of few long strips a sheet over what the nester gets (its
+    /// cells are coarse and it does not compact). A candidate estimated one sheet over its cap
+    /// in one layer, that would otherwise take no more sheets per layer than the first best
+    /// and cost less, has that layer nested for real (`fits`: candidate, layer, sheets), and
+    /// wins if it fits the cap: fewer strips on the first best's sheets. Only the first such
+    /// candidate is nested ([`NESTED_CHECKS`]).
     fn cheapest(
         &self,
         candidates: impl Iterator<Item = (usize, usize)>,
         sheets: impl Fn(usize, [usize; 2]) -> [usize; 2],
+        fits: impl Fn(usize, usize, usize) -> bool,
     ) -> Option<usize> {
         let margin = (MIN_SAVING * self.best.0 as f64).ceil() as usize;
         // What a candidate must cost less than.
         let mut least = (Costs::cost(self.best.0, self.best.1) + 1).saturating_sub(margin);
         let mut chosen = None;
+        let mut checks = NESTED_CHECKS;
         for (strips, k) in candidates {
             if strips + SHEET_IN_STRIPS * (self.floor[0] + self.floor[1]) >= least {
                 break;
@@ -668,14 +682,50 @@ impl Costs {
             let budget = (least - 1 - strips) / SHEET_IN_STRIPS;
             let caps =
                 [self.cap[0].min(budget - self.floor[1]), self.cap[1].min(budget - self.floor[0])];
-            let estimate = sheets(k, caps);
-            let within = estimate[0] <= caps[0] && estimate[1] <= caps[1];
+            let mut estimate = sheets(k, caps);
+            let mut within = estimate[0] <= caps[0] && estimate[1] <= caps[1];
+            if let Some(l) = self.worth_nesting(strips, estimate, caps, least)
+                && checks > 0
+            {
+                checks -= 1;
+                if fits(k, l, caps[l]) {
+                    estimate[l] = caps[l];
+                    within = true;
+                }
+            }
             if within && Costs::cost(strips, estimate) < least {
                 least = Costs::cost(strips, estimate);
                 chosen = Some(k);
             }
         }
         chosen
+    }
+}
+
+/// The candidates a trade nests for real ([`Costs::cheapest`]): each costs about a third of a
+/// layer's nest, and the estimate is right more often than not (on 33 builds, five candidates
+/// of three meshes qualified and one of them fit).
+const NESTED_CHECKS: usize = 1;
+
+impl Costs {
+    /// The layer of a candidate of `strips` to nest for real ([`Costs::cheapest`]): the only
+    /// one the estimate puts over its cap, by one sheet, where with a sheet fewer the candidate
+    /// takes no more sheets per layer than the first best and costs less than `least`.
+    fn worth_nesting(
+        &self,
+        strips: usize,
+        estimate: [usize; 2],
+        caps: [usize; 2],
+        least: usize,
+    ) -> Option<usize> {
+        let over: Vec<usize> = (0..2).filter(|&l| estimate[l] > caps[l]).collect();
+        let &[l] = over.as_slice() else { return None };
+        let mut fewer = estimate;
+        fewer[l] = caps[l];
+        (estimate[l] == caps[l] + 1
+            && (0..2).all(|m| fewer[m] <= self.best.1[m])
+            && Costs::cost(strips, fewer) < least)
+            .then_some(l)
     }
 }
 
@@ -711,12 +761,7 @@ impl<'a> Estimates<'a> {
         if let Some(got) = known {
             return got;
         }
-        let (mesh, dual) = (self.mesh, self.dual);
-        let mut folded = vec![false; dual.connections.len()];
-        for c in strips.iter().flat_map(|s| &s.folds) {
-            folded[c.index()] = true;
-        }
-        let nets = merge::nets(mesh, dual, &folded);
+        let nets = self.nets(strips);
         let pieces: Vec<&[Vec<crate::geom::DVec2>]> =
             nets.iter().map(|n| n.points.as_slice()).collect();
         let got = crate::stage::nest::estimate::sheets(
@@ -728,6 +773,32 @@ impl<'a> Estimates<'a> {
         );
         self.made.lock().expect("no panics").push((strips.clone(), cap, got));
         got
+    }
+
+    /// Whether layer `l` of `sets` nests on `sheets` sheets as the nest stage may nest it
+    /// ([`nest::fits_sheets`](crate::stage::nest::fits_sheets); from the mesh itself, not
+    /// its offset copies).
+    fn fits(&self, sets: &StripSets, l: usize, sheets: usize) -> bool {
+        let nets = self.nets(&sets.layers[l]);
+        let pieces: Vec<&[Vec<crate::geom::DVec2>]> =
+            nets.iter().map(|n| n.points.as_slice()).collect();
+        let options = crate::stage::nest::NestOptions {
+            width: self.options.printable_width,
+            height: self.options.printable_height,
+            margin: 0.0,
+            spacing: self.options.spacing,
+            strategy: self.options.nesting,
+        };
+        crate::stage::nest::fits_sheets(&pieces, &options, sheets)
+    }
+
+    /// The strips laid flat, one piece each.
+    fn nets(&self, strips: &[Strip]) -> Vec<merge::Net> {
+        let mut folded = vec![false; self.dual.connections.len()];
+        for c in strips.iter().flat_map(|s| &s.folds) {
+            folded[c.index()] = true;
+        }
+        merge::nets(self.mesh, self.dual, &folded)
     }
 
     /// Both layers at once (each estimate is a small nest of its own).

@@ -161,7 +161,14 @@ fn a_trade_is_the_cheapest_that_saves_enough() {
         estimates[k].1
     };
     let candidates = estimates.iter().enumerate().map(|(k, e)| (e.0, k));
-    assert_eq!(costs.cheapest(candidates, sheets), Some(2));
+    // The one a sheet over in B is nested for real (B on 3 sheets), here without room.
+    let nested = RefCell::new(Vec::new());
+    let fits = |k: usize, l: usize, sheets: usize| {
+        nested.borrow_mut().push((k, l, sheets));
+        false
+    };
+    assert_eq!(costs.cheapest(candidates, sheets, fits), Some(2));
+    assert_eq!(*nested.borrow(), [(0, 1, 3)]);
     let strips: Vec<usize> = asked.borrow().iter().map(|a| a.0).collect();
     assert_eq!(strips, [80, 85, 88, 90]);
     // Each asked only as far as could still pay: 90 strips after a cost of 118 may take
@@ -172,11 +179,53 @@ fn a_trade_is_the_cheapest_that_saves_enough() {
     // Without a saving of a tenth nothing trades: 95 strips on the same sheets save 5.
     let costs = Costs { best: (100, [3, 3]), floor: [2, 2], cap: [3, 3] };
     let one = [(95, [3, 3])];
-    assert_eq!(costs.cheapest([(95, 0)].into_iter(), |k, _| one[k].1), None);
+    let never = |_: usize, _: usize, _: usize| -> bool { panic!("nothing to nest") };
+    assert_eq!(costs.cheapest([(95, 0)].into_iter(), |k, _| one[k].1, never), None);
     // A sheet more than the first best's within the cap, for enough strips.
     let costs = Costs { best: (100, [2, 2]), floor: [1, 1], cap: [3, 3] };
     let more = [(70, [3, 2])];
-    assert_eq!(costs.cheapest([(70, 0)].into_iter(), |k, _| more[k].1), Some(0));
+    assert_eq!(costs.cheapest([(70, 0)].into_iter(), |k, _| more[k].1, never), Some(0));
+}
+
+/// The estimate can put a layer of few long strips a sheet over what the nester gets: a
+/// candidate a sheet over its cap in one layer is nested for real when, a sheet fewer, it
+/// would take no more sheets per layer than the first best and cost less; it wins if it fits.
+/// Only the first such candidate is nested.
+#[test]
+fn a_trade_a_sheet_over_is_nested_for_real() {
+    use std::cell::RefCell;
+    // First best: 100 strips on 3 + 3 sheets, cost 136; a trade must cost at most 126.
+    let costs = Costs { best: (100, [3, 3]), floor: [2, 2], cap: [3, 3] };
+    let estimates = [
+        (60, [3, 5]), // two sheets over: the estimate is trusted
+        (70, [3, 4]), // a sheet over in B: nested, and it fits
+        (75, [4, 3]), // a sheet over in A: after 70 strips cannot pay; else the check is spent
+        (85, [3, 3]), // cost 121, more than 70 + 36 = 106
+    ];
+    let candidates = || estimates.iter().enumerate().map(|(k, e)| (e.0, k));
+    let sheets = |k: usize, _: [usize; 2]| estimates[k].1;
+    let nested = RefCell::new(Vec::new());
+    let fits = |k: usize, l: usize, sheets: usize| {
+        nested.borrow_mut().push((k, l, sheets));
+        k == 1
+    };
+    assert_eq!(costs.cheapest(candidates(), sheets, fits), Some(1));
+    assert_eq!(*nested.borrow(), [(1, 1, 3)]);
+    // Where it does not fit, the estimate stands and the next that fits wins.
+    nested.borrow_mut().clear();
+    let fits = |k: usize, l: usize, sheets: usize| {
+        nested.borrow_mut().push((k, l, sheets));
+        false
+    };
+    assert_eq!(costs.cheapest(candidates(), sheets, fits), Some(3));
+    assert_eq!(*nested.borrow(), [(1, 1, 3)]);
+    // A sheet fewer would still be a sheet more than the first best's in B (the cap allows
+    // 3, the first best takes 2): not nested, since it could only trade sheets for strips on
+    // the estimate's word.
+    let costs = Costs { best: (100, [2, 2]), floor: [1, 1], cap: [3, 3] };
+    let over = [(60, [2, 4])];
+    let never = |_: usize, _: usize, _: usize| -> bool { panic!("not worth nesting") };
+    assert_eq!(costs.cheapest([(60, 0)].into_iter(), |k, _| over[k].1, never), None);
 }
 
 /// Cuttings asked for beyond the first leave the first as it would be alone, and each is a
