@@ -95,7 +95,7 @@ pub struct StripOptions {
     /// Distance between pieces on the sheet, mm (what the sheets' estimate keeps them apart).
     pub spacing: f64,
     /// How the nest stage nests (`[nesting]`): the balanced economy nests a layer as it will,
-    /// where the quick estimate decides a trade by a sheet ([`trade`]).
+    /// where the quick estimate decides a trade by a sheet.
     pub nesting: crate::stage::nest::Strategy,
 }
 
