@@ -713,8 +713,8 @@ impl Nester<'_> {
     /// Tries to empty the least filled sheet, again and again: first by moving its pieces onto
     /// the other sheets, each directly or into the room a smaller piece leaves when it moves on
     /// (see [`Nester::relocate`]), then by nesting what is left of it afresh together with
-    /// another sheet's pieces on one. Stops at the goal (the area bound), or when `budget` searches are
-    /// spent.
+    /// another sheet's pieces on one. Stops at the goal (the area bound), or when `budget`
+    /// searches are spent.
     fn tighten(&self, sheets: &mut Vec<SheetState>, attempt: &Attempt, budget: &mut usize) {
         loop {
             if sheets.len() <= self.goal {

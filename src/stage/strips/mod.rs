@@ -700,14 +700,7 @@ impl Costs {
         }
         chosen
     }
-}
 
-/// The candidates a trade nests for real ([`Costs::cheapest`]): each costs about a third of a
-/// layer's nest, and the estimate is right more often than not (on 33 builds, five candidates
-/// of three meshes qualified and one of them fit).
-const NESTED_CHECKS: usize = 1;
-
-impl Costs {
     /// The layer of a candidate of `strips` to nest for real ([`Costs::cheapest`]): the only
     /// one the estimate puts over its cap, by one sheet, where with a sheet fewer the candidate
     /// takes no more sheets per layer than the first best and costs less than `least`.
@@ -728,6 +721,11 @@ impl Costs {
             .then_some(l)
     }
 }
+
+/// The candidates a trade nests for real ([`Costs::cheapest`]): each costs about a third of a
+/// layer's nest, and the estimate is right more often than not (on 33 builds, four candidates
+/// of three meshes qualified and one of them fit).
+const NESTED_CHECKS: usize = 1;
 
 /// The share of strips a selection must save to replace the first best on the strength of the
 /// sheets' estimate ([`choose`]): the estimate can be a sheet off where a layer only just fits
