@@ -43,13 +43,21 @@ pub(super) fn predicted_sheets(area: f64, sheet: f64) -> usize {
 }
 
 /// How a layer picks among the cuttings of its piece costs, after the fewest connections lost:
-/// the fewest predicted sheets, then the fewest pieces; or the least pieces plus a sheet
-/// weighed as so many pieces (a cutting may save pieces at a sheet's price).
+/// the fewest predicted sheets, then the fewest pieces (of the cuttings whose piece cost is at
+/// most [`WEIGHED_ONLY`]); or the least pieces plus a sheet weighed as so many pieces (a
+/// cutting may save pieces at a sheet's price).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Pick {
     Sheets,
     Weighed(usize),
 }
+
+/// Piece costs above this share of the sheet's area make cuttings that only [`Pick::Weighed`]
+/// may choose. Such a cutting saves pieces where the cheaper ones save sheet area; where both
+/// are predicted to take the same sheets, [`Pick::Sheets`] would take it for the piece saved,
+/// though its longer pieces can nest worse (on a jittered torus, 89 → 102 strips: its first
+/// best became another algorithm's), so it is left to the trades, which weigh it by a nest.
+pub(super) const WEIGHED_ONLY: f64 = 0.2;
 
 /// What pieces must fit: the printable area less the fit slack, mm.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -515,6 +523,9 @@ struct Tried {
 impl Cuttings {
     /// The cutting `pick` chooses (the first of equals), on sheets of `sheet` area.
     fn pick(&self, pick: Pick, sheet: f64) -> usize {
+        let may = |t: &Tried| {
+            pick != Pick::Sheets || t.piece_cost.is_none_or(|c| c <= WEIGHED_ONLY * sheet)
+        };
         let key = |t: &Tried| {
             let sheets = predicted_sheets(t.area, sheet);
             match pick {
@@ -523,6 +534,7 @@ impl Cuttings {
             }
         };
         (0..self.tried.len())
+            .filter(|&k| may(&self.tried[k]))
             .fold(None, |best: Option<usize>, k| match best {
                 Some(b) if key(&self.tried[b]) <= key(&self.tried[k]) => Some(b),
                 _ => Some(k),
@@ -798,6 +810,38 @@ fn plan_of(best: &[Option<(Value, usize)>], cuts: &[usize], loses: &[bool]) -> P
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sheets' pick takes the fewest predicted sheets, then pieces, but never a cutting
+    /// made with a piece cost above `WEIGHED_ONLY`; a weighed pick may take that one.
+    #[test]
+    fn only_weighed_picks_take_the_dearest_piece_cost() {
+        let sheet = 100.0;
+        let tried = |pieces: u32, area: f64, cost: Option<f64>| Tried {
+            lost: 0,
+            pieces,
+            area,
+            cuts: Vec::new(),
+            piece_cost: cost,
+        };
+        // Predicted sheets: 255 and 250 take 3 (at 0.85 of a sheet each), 160 takes 2.
+        let cuttings = Cuttings {
+            tried: vec![
+                tried(12, 255.0, None),
+                tried(20, 250.0, Some(8.0)),
+                tried(30, 160.0, Some(3.0)),
+                tried(10, 250.0, Some(25.0)),
+            ],
+        };
+        assert_eq!(cuttings.pick(Pick::Sheets, sheet), 2);
+        // Weighed as 6 pieces a sheet: 12 + 18 = 30, 20 + 18, 30 + 12 = 42, 10 + 18 = 28.
+        assert_eq!(cuttings.pick(Pick::Weighed(6), sheet), 3);
+        // Without the cutting for fewer sheets, the sheets' pick takes the fewest pieces of the
+        // rest on 3 sheets, not the dearest cost's 10.
+        let mut without = cuttings;
+        without.tried.remove(2);
+        assert_eq!(without.pick(Pick::Sheets, sheet), 0);
+        assert_eq!(without.pick(Pick::Weighed(6), sheet), 2);
+    }
 
     fn square(x: f64) -> Vec<DVec2> {
         vec![

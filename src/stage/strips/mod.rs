@@ -63,7 +63,7 @@ use sheet::{TooLarge, fit_size};
 pub use optimum::{Optimum, optimum, unconnected_lower_bound};
 
 /// Bump when the selection changes for the same inputs (it is part of the stage's cache key).
-pub const VERSION: u32 = 8;
+pub const VERSION: u32 = 9;
 
 /// The sheet's printable area may shrink by this fraction when the nets are made from the
 /// offset meshes (a strip on the convex side of a curved surface is a little longer); strips are
@@ -124,12 +124,15 @@ impl StripOptions {
 
     /// The piece costs chains are cut with, mm² of sheet area per piece (`None`: as few pieces
     /// as fit); each layer keeps the one whose pieces are predicted to take the fewest sheets,
-    /// then the fewest pieces (`cut.rs`).
+    /// then the fewest pieces (`cut.rs`). The balanced economy's last, above
+    /// `cut::WEIGHED_ONLY`, is cut for its trades of sheets for strips only.
     pub fn piece_costs(&self) -> Vec<Option<f64>> {
         let area = self.printable_width * self.printable_height;
         match self.economy {
             Economy::Sheets => vec![Some(0.002 * area)],
-            Economy::Balanced => vec![None, Some(0.08 * area), Some(0.03 * area)],
+            Economy::Balanced => {
+                vec![None, Some(0.08 * area), Some(0.03 * area), Some(0.25 * area)]
+            }
             Economy::Strips => vec![None],
         }
     }
